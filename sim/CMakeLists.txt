@@ -6,6 +6,9 @@ add_library(diffbot_sim STATIC
   plant/plant.cpp
   runner/closed_loop.cpp
   runner/bus_loop.cpp
+  runner/controller_dispatch.cpp
+  runner/table1.cpp
+  runner/campaign.cpp
   runner/metrics.cpp
   runner/report.cpp
   scenario/scenario_keys.cpp)

@@ -8,9 +8,11 @@
 #include <vector>
 
 #include "runner/bus_loop.hpp"
+#include "runner/campaign.hpp"
 #include "runner/closed_loop.hpp"
 #include "runner/metrics.hpp"
 #include "runner/report.hpp"
+#include "runner/table1.hpp"
 #include "scenario/scenario_keys.hpp"
 
 namespace {
@@ -48,6 +50,17 @@ int main(int argc, char** argv) {
          "the reference source over the virtual CAN bus (bus.* keys set its faults)")
       ->check(CLI::IsMember({"none", "virtual"}));
   app.add_option("--canlog", canlog_path, "with --bus virtual: write every frame in candump -L format");
+  std::string controller_type, campaign_path;
+  bool table1 = false;
+  unsigned runs = 0, threads = 2;
+  app.add_option("--controller", controller_type, "tracking controller (sets controller.type)")
+      ->check(CLI::IsMember({"ionc", "nbc", "hosm", "pi"}));
+  app.add_flag("--table1", table1,
+               "run every controller on every Table-1 row and print Table 1 (--json: all runs)");
+  app.add_option("--campaign", campaign_path, "robustness campaign file (--csv: per run, --json: summary)");
+  app.add_option("--runs", runs, "with --campaign: runs per controller instead of the file's campaign.n");
+  app.add_option("--threads", threads, "with --table1 / --campaign: worker threads")
+      ->check(CLI::Range(1u, 64u));
   app.add_flag("--list-keys", list_keys, "print every scenario key with its value and exit");
   app.add_flag("--quiet", quiet, "no summary on stdout");
   try {
@@ -65,6 +78,7 @@ int main(int argc, char** argv) {
     if (!goal.empty()) s.goal = parse_vector3("--goal", goal);
     if (duration_opt->count() > 0) set_scenario_key(s, "duration", std::to_string(duration));
     if (seed_opt->count() > 0) s.seed = seed;
+    if (!controller_type.empty()) set_scenario_key(s, "controller.type", controller_type);
     for (const auto& o : overrides) apply_override(s, o);
     if (!(s.duration > 0.0) || !(s.T > 0.0)) throw ScenarioError("duration and T must be > 0");
     if (list_keys) {
@@ -72,13 +86,17 @@ int main(int argc, char** argv) {
       return 0;
     }
 
+    if (table1) return run_table1_command(s, json_path, quiet, threads);
+    if (!campaign_path.empty())
+      return run_campaign_command(s, campaign_path, runs, threads, csv_path, json_path);
+
     if (!canlog_path.empty() && bus_mode != "virtual") throw ScenarioError("--canlog needs --bus virtual");
     std::ofstream canlog;
     if (!canlog_path.empty()) canlog = open_output(canlog_path);
     const RunLog log = bus_mode == "virtual" ? run_virtual_bus(s, canlog_path.empty() ? nullptr : &canlog)
                                              : run_closed_loop(s);
     const RunSummary m = summarize(log, s.goal);
-    const std::string controller = "ionc";
+    const std::string controller = controller_name(s.controller);
     if (!csv_path.empty()) {
       auto f = open_output(csv_path);
       write_csv(f, log);

@@ -10,6 +10,7 @@
 #include "diffbot/hal/virtual_can.hpp"
 #include "nodes/drive_emulator.hpp"
 #include "nodes/reference_source.hpp"
+#include "runner/controller_dispatch.hpp"
 
 namespace diffbot::sim {
 namespace {
@@ -50,9 +51,8 @@ void add_can_counters(NodeCounters& n, const hal::CanCounters& c) {
   n.counters.push_back({"bus_off_recoveries", c.bus_off_recoveries});
 }
 
-}  // namespace
-
-RunLog run_virtual_bus(const Scenario& s, std::ostream* canlog) {
+template <class Controller>
+RunLog run_bus_typed(const Scenario& s, std::ostream* canlog, const typename Controller::Settings& settings) {
   if (!(s.bus.micro_step_us >= 1.0) || !(s.bus.controller_phase_us >= 0.0) || !(s.bus.reference_rate > 0.0))
     throw std::invalid_argument(
         "bus.micro_step_us, bus.controller_phase_us and bus.reference_rate must be > 0");
@@ -86,8 +86,8 @@ RunLog run_virtual_bus(const Scenario& s, std::ostream* canlog) {
   task_config.limits = core::cast_settings<float>(s.limits);
   task_config.odometry = {static_cast<float>(s.bus.counts_per_rev), static_cast<float>(s.ionc.nominal.r),
                           static_cast<float>(s.ionc.nominal.R)};
-  app::ControlTask<Port> task;
-  if (!task.configure(task_config)) throw std::invalid_argument("invalid controller settings");
+  app::ControlTask<Port, Controller> task;
+  if (!task.configure(task_config, settings)) throw std::invalid_argument("invalid controller settings");
 
   DriveEmulatorConfig drive_config;
   drive_config.ids = ids;
@@ -253,6 +253,14 @@ RunLog run_virtual_bus(const Scenario& s, std::ostream* canlog) {
   report.nodes.push_back(be);
   log.bus = report;
   return log;
+}
+
+}  // namespace
+
+RunLog run_virtual_bus(const Scenario& s, std::ostream* canlog) {
+  return dispatch_controller<float>(s, [&]<class C>(std::type_identity<C>, const typename C::Settings& cs) {
+    return run_bus_typed<C>(s, canlog, cs);
+  });
 }
 
 }  // namespace diffbot::sim

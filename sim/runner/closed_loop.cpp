@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "plant/plant.hpp"
+#include "runner/controller_dispatch.hpp"
 #include "runner/loop_core.hpp"
 
 namespace diffbot::sim {
@@ -22,8 +23,8 @@ Eigen::Vector2d disturbance_at(const Disturbance& d, double t, std::mt19937_64& 
   return tau;
 }
 
-template <typename S>
-RunLog run_typed(const Scenario& s) {
+template <typename S, typename Controller>
+RunLog run_typed(const Scenario& s, const typename Controller::Settings& settings) {
   const Plant plant_check(s.plant);  // validates the plant settings with a clear message
   LoopConfig c;
   c.T = s.T;
@@ -36,8 +37,8 @@ RunLog run_typed(const Scenario& s) {
   c.ionc = s.ionc;
   c.planner = s.planner;
   c.limits = s.limits;
-  LoopCore<S> loop;
-  if (!loop.configure(c)) throw std::invalid_argument("invalid controller settings");
+  LoopCore<S, Controller> loop;
+  if (!loop.configure(c, settings)) throw std::invalid_argument("invalid controller settings");
 
   std::mt19937_64 sensor_rng(s.seed);
   std::mt19937_64 torque_rng(s.seed ^ 0x9e3779b97f4a7c15ULL);
@@ -80,7 +81,7 @@ RunLog run_typed(const Scenario& s) {
     r.u = tick.u_applied;
     log.ticks.push_back(r);
   }
-  log.covariance_resets = loop.controller().identifier().covariance_resets();
+  log.covariance_resets = controller_covariance_resets(loop.controller());
   return log;
 }
 
@@ -88,7 +89,11 @@ RunLog run_typed(const Scenario& s) {
 
 RunLog run_closed_loop(const Scenario& s) {
   if (!(s.T > 0.0) || !(s.duration > 0.0)) throw std::invalid_argument("T and duration must be > 0");
-  return s.scalar == Scalar::kFloat ? run_typed<float>(s) : run_typed<double>(s);
+  auto run = [&s]<class C>(std::type_identity<C>, const typename C::Settings& cs) {
+    return run_typed<typename C::Scalar, C>(s, cs);
+  };
+  return s.scalar == Scalar::kFloat ? dispatch_controller<float>(s, run)
+                                    : dispatch_controller<double>(s, run);
 }
 
 }  // namespace diffbot::sim

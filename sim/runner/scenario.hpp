@@ -7,12 +7,16 @@
 
 #include <Eigen/Core>
 
+#include "diffbot/core/baseline_defaults.hpp"
 #include "diffbot/core/defaults.hpp"
 #include "plant/plant.hpp"
 
 namespace diffbot::sim {
 
 enum class Scalar { kDouble, kFloat };
+
+/// Which tracking controller closes the loop (controller.type); the baselines are in docs/controllers.md.
+enum class ControllerType { kIonc, kNbc, kHosm, kPi };
 
 struct SensorNoise {
   double pose = 0.0;         ///< std of x, y [m] and theta [rad] measurement noise
@@ -58,6 +62,12 @@ struct Scenario {
   PlantConfig plant{};
   Scalar scalar = Scalar::kDouble;
   core::IoncSettings<double> ionc = core::default_ionc_settings<double>();
+  ControllerType controller = ControllerType::kIonc;
+  /// Baselines. Their T, u_max and nominal parameters are taken from T, controller.u_max and
+  /// controller.nominal.* (runner/controller_dispatch.hpp), so every controller knows the same.
+  core::NbcSettings<double> nbc = core::default_nbc_settings<double>();
+  core::HosmSettings<double> hosm = core::default_hosm_settings<double>();
+  core::PiKanayamaSettings<double> pi = core::default_pi_settings<double>();
   core::PlannerSettings<double> planner = core::default_planner_settings<double>();
   core::TwistLimits<double> limits = core::default_twist_limits<double>();
   SensorNoise noise{};

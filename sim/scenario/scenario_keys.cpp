@@ -141,6 +141,45 @@ void add_params(Registry& r, const std::string& prefix,
   add_number(r, prefix + "d22", [p](Scenario& s) -> double& { return p(s).d22; });
 }
 
+void add_ekf(Registry& r, const std::string& prefix, std::function<core::EkfSettings<double>&(Scenario&)> e) {
+  add_number(r, prefix + "p0", [e](Scenario& s) -> double& { return e(s).p0; });
+  add_number(r, prefix + "r", [e](Scenario& s) -> double& { return e(s).r; });
+  add_number(r, prefix + "q", [e](Scenario& s) -> double& { return e(s).q; });
+  add_number(r, prefix + "eta", [e](Scenario& s) -> double& { return e(s).eta; });
+}
+
+/// The baselines' own tuning (docs/controllers.md); T, u_max and the nominal parameters are shared.
+void add_baseline_keys(Registry& r) {
+  add_vector<3>(r, "nbc.k1", [](Scenario& s) -> Eigen::Vector3d& { return s.nbc.k1; });
+  add_vector<2>(r, "nbc.k2", [](Scenario& s) -> Eigen::Vector2d& { return s.nbc.k2; });
+  add_vector<2>(r, "nbc.k3", [](Scenario& s) -> Eigen::Vector2d& { return s.nbc.k3; });
+  add_number(r, "nbc.k_lateral", [](Scenario& s) -> double& { return s.nbc.k_lateral; });
+  add_number(r, "nbc.prior_pose", [](Scenario& s) -> double& { return s.nbc.prior_pose; });
+  add_number(r, "nbc.prior_wheel", [](Scenario& s) -> double& { return s.nbc.prior_wheel; });
+  add_number(r, "nbc.prior_current", [](Scenario& s) -> double& { return s.nbc.prior_current; });
+  add_ekf(r, "nbc.ekf_pose.", [](Scenario& s) -> core::EkfSettings<double>& { return s.nbc.ekf_pose; });
+  add_ekf(r, "nbc.ekf_wheel.", [](Scenario& s) -> core::EkfSettings<double>& { return s.nbc.ekf_wheel; });
+  add_ekf(r, "nbc.ekf_current.", [](Scenario& s) -> core::EkfSettings<double>& { return s.nbc.ekf_current; });
+
+  add_number(r, "hosm.lambda", [](Scenario& s) -> double& { return s.hosm.lambda; });
+  add_number(r, "hosm.k_lateral", [](Scenario& s) -> double& { return s.hosm.k_lateral; });
+  add_number(r, "hosm.wheel_bound", [](Scenario& s) -> double& { return s.hosm.wheel_bound; });
+  add_number(r, "hosm.current_bound", [](Scenario& s) -> double& { return s.hosm.current_bound; });
+  add_number(r, "hosm.wheel_v_max", [](Scenario& s) -> double& { return s.hosm.wheel_v_max; });
+  add_number(r, "hosm.current_v_max", [](Scenario& s) -> double& { return s.hosm.current_v_max; });
+
+  add_number(r, "pi.k_x", [](Scenario& s) -> double& { return s.pi.k_x; });
+  add_number(r, "pi.k_y", [](Scenario& s) -> double& { return s.pi.k_y; });
+  add_number(r, "pi.k_theta", [](Scenario& s) -> double& { return s.pi.k_theta; });
+  add_number(r, "pi.lambda", [](Scenario& s) -> double& { return s.pi.lambda; });
+  add_number(r, "pi.tracking_time", [](Scenario& s) -> double& { return s.pi.tracking_time; });
+  r.push_back({"pi.feedforward",
+               Key{[](Scenario& s, const std::string& k, const std::string& v) {
+                     s.pi.feedforward = parse_bool(k, v);
+                   },
+                   [](const Scenario& s) { return std::string(s.pi.feedforward ? "true" : "false"); }}});
+}
+
 Registry build_registry() {
   Registry r;
   r.push_back({"name", Key{[](Scenario& s, const std::string&, const std::string& v) { s.name = trim(v); },
@@ -208,6 +247,13 @@ Registry build_registry() {
     add_number(r, p + "q", [i](Scenario& s) -> double& { return s.ionc.rhonn.ekf[i].q; });
     add_number(r, p + "eta", [i](Scenario& s) -> double& { return s.ionc.rhonn.ekf[i].eta; });
   }
+
+  add_enum<ControllerType>(r, "controller.type", [](Scenario& s) -> ControllerType& { return s.controller; },
+                           {{"ionc", ControllerType::kIonc},
+                            {"nbc", ControllerType::kNbc},
+                            {"hosm", ControllerType::kHosm},
+                            {"pi", ControllerType::kPi}});
+  add_baseline_keys(r);
 
   add_number(r, "planner.k_d", [](Scenario& s) -> double& { return s.planner.k_d; });
   add_number(r, "planner.k_o", [](Scenario& s) -> double& { return s.planner.k_o; });
