@@ -174,7 +174,11 @@ CampaignSpec load_campaign_file(const std::string& path, const Scenario& base) {
           DrawnKey d;
           d.key = e.first.as<std::string>();
           d.draw = parse_draw(e.second, path + ": draws." + d.key);
-          d.components = key_components(base, d.key);
+          try {
+            d.components = key_components(base, d.key);
+          } catch (const ScenarioError& err) {
+            throw ScenarioError(path + ": draws: " + err.what());
+          }
           spec.draws.push_back(d);
         }
       } else {
@@ -186,7 +190,8 @@ CampaignSpec load_campaign_file(const std::string& path, const Scenario& base) {
   }
   // Every override and draw must reach a real key with a valid value: try them once on the base.
   try {
-    (void)campaign_scenario(spec, base, 0);
+    const Scenario s = campaign_scenario(spec, base, 0);
+    if (!(s.duration > 0.0) || !(s.T > 0.0)) throw ScenarioError("duration and T must be > 0");
   } catch (const ScenarioError& e) {
     throw ScenarioError(path + ": " + e.what());
   }

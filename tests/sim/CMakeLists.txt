@@ -19,3 +19,23 @@ diffbot_add_gtest(bus_loop_tests
   SOURCES bus_loop_test.cpp
   LIBS diffbot_sim
   LABELS closed_loop bus)
+
+# Table 1 for every controller and the robustness campaign (runner/table1.*, runner/campaign.*).
+diffbot_add_gtest(table1_tests
+  SOURCES table1_test.cpp
+  LIBS diffbot_sim
+  LABELS closed_loop table1)
+diffbot_add_gtest(campaign_tests
+  SOURCES campaign_test.cpp
+  LIBS diffbot_sim
+  LABELS closed_loop campaign)
+if(TARGET campaign_tests)
+  target_compile_definitions(campaign_tests PRIVATE DIFFBOT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  # CI's campaign: ten runs per controller of the shipped file, its outputs and the distributions plot.
+  find_program(DIFFBOT_SYSTEM_PYTHON /usr/bin/python3 NO_DEFAULT_PATH)
+  set(_campaign_out ${CMAKE_CURRENT_BINARY_DIR}/campaign_ci)
+  add_test(NAME campaign_ci_ten_runs
+           COMMAND ${CMAKE_COMMAND} -E env
+                   sh -c "$<TARGET_FILE:diffbot-sim> --campaign ${PROJECT_SOURCE_DIR}/sim/scenarios/campaign.yaml --runs 10 --csv ${_campaign_out}.csv --json ${_campaign_out}.json && ${DIFFBOT_SYSTEM_PYTHON} ${PROJECT_SOURCE_DIR}/host_tools/plot/campaign_plot.py ${_campaign_out}.csv ${_campaign_out}.png")
+  set_tests_properties(campaign_ci_ten_runs PROPERTIES LABELS "unit;closed_loop;campaign" TIMEOUT 300)
+endif()

@@ -1,5 +1,6 @@
 // Explicit instantiations of the header-only controller core in float32: every member function is compiled
 // for the Cortex-M4F with -Wconversion -Wdouble-promotion -Werror, whether or not an image calls it.
+#include "diffbot/core/baseline_defaults.hpp"
 #include "diffbot/core/defaults.hpp"
 #include "diffbot/core/settings_cast.hpp"
 
@@ -11,10 +12,17 @@ template class Rhonn<float>;
 template class Ionc<float>;
 template class ReferenceGenerator<float>;
 template class KinematicPlanner<float>;
+// The baselines of Table 1 (nbc.hpp, hosm.hpp, pi_kanayama.hpp), so they too build for the board.
+template class Nbc<float>;
+template class Hosm<float>;
+template class PiKanayama<float>;
 
 template IoncSettings<float> default_ionc_settings<float>();
 template PlannerSettings<float> default_planner_settings<float>();
 template TwistLimits<float> default_twist_limits<float>();
+template NbcSettings<float> default_nbc_settings<float>();
+template HosmSettings<float> default_hosm_settings<float>();
+template PiKanayamaSettings<float> default_pi_settings<float>();
 template IoncSettings<float> cast_settings<float, double>(const IoncSettings<double>&);
 template PlannerSettings<float> cast_settings<float, double>(const PlannerSettings<double>&);
 template TwistLimits<float> cast_settings<float, double>(const TwistLimits<double>&);

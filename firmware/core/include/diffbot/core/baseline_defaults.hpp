@@ -13,17 +13,32 @@ namespace diffbot::core {
 
 template <typename S>
 [[nodiscard]] NbcSettings<S> default_nbc_settings() {
-  return NbcSettings<S>{};
+  NbcSettings<S> s;
+  s.k1 = Vec3<S>::Constant(S(0.2828));
+  s.ekf_pose.p0 = S(14.14);
+  s.ekf_wheel.p0 = S(0.07071);
+  s.ekf_current.p0 = S(0.007071);
+  return s;
 }
 
 template <typename S>
 [[nodiscard]] HosmSettings<S> default_hosm_settings() {
-  return HosmSettings<S>{};
+  HosmSettings<S> s;
+  s.lambda = S(40);
+  s.k_lateral = S(500);
+  s.wheel_bound = S(50);
+  s.current_bound = S(100);
+  return s;
 }
 
 template <typename S>
 [[nodiscard]] PiKanayamaSettings<S> default_pi_settings() {
-  return PiKanayamaSettings<S>{};
+  PiKanayamaSettings<S> s;
+  s.lambda = S(0.02121);
+  s.k_x = S(10);
+  s.k_theta = S(56.57);
+  s.k_y = S(800);
+  return s;
 }
 
 static_assert(TrackingController<Nbc<float>> && TrackingController<Nbc<double>>);

@@ -35,10 +35,11 @@ class HighOrderUnit {
 
   [[nodiscard]] S output(const Vector& phi) const { return weights().dot(phi); }
 
-  /// One EKF step toward `target` for the regressor `phi`: e = target - y(phi).  (17)-(19)
+  /// One EKF step toward `target` for the regressor `phi`: e = target - (w_0 + w)^T phi, the estimate
+  /// itself unprojected so that it never winds up against the floor.  (17)-(19)
   EkfStatus train(const Vector& phi, S target) {
     if (!phi.allFinite() || !std::isfinite(target)) return EkfStatus::kSkipped;
-    return ekf_.update(phi, target - output(phi));
+    return ekf_.update(phi, target - (prior_ + ekf_.weights()).dot(phi));
   }
 
   /// w_0 + w, with the first weight projected onto [floor, inf).

@@ -1,0 +1,21 @@
+# The baseline controllers of Table 1 (NBC, HOSM, PI/Kanayama) and their building blocks: unit behaviour and
+# closed-loop tracking of the paper scenario.
+diffbot_add_gtest(controller_tests
+  SOURCES
+    baseline_support_test.cpp
+    hon_test.cpp
+    nbc_test.cpp
+    hosm_test.cpp
+    pi_kanayama_test.cpp
+  LIBS diffbot_core diffbot_sim
+  LABELS controllers closed_loop)
+
+# Every baseline, and the control task around each, compiled in float32 under the firmware warning set with
+# -fno-exceptions -fno-rtti on every host build (the Cortex-M4F build instantiates them in
+# firmware/board/common/src/core_instances.cpp).
+if(DIFFBOT_BUILD_TESTS)
+  add_library(diffbot_baselines_check OBJECT baselines_instance.cpp)
+  target_link_libraries(diffbot_baselines_check PRIVATE diffbot_app)
+  target_compile_options(diffbot_baselines_check PRIVATE -fno-exceptions -fno-rtti)
+  diffbot_firmware_warnings(diffbot_baselines_check)
+endif()

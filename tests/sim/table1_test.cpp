@@ -1,0 +1,113 @@
+// Table 1 for every controller and row: what it prints, its JSON, and IONC against the paper's row.
+
+#include "runner/table1.hpp"
+
+#include <gtest/gtest.h>
+
+#include <sstream>
+
+#include "scenario/scenario_keys.hpp"
+
+namespace diffbot::sim {
+namespace {
+
+const std::vector<Table1Entry>& full_table() {
+  static const std::vector<Table1Entry> t =
+      run_table1(Scenario{}, default_table1_rows(), all_controllers(), 2);
+  return t;
+}
+
+TEST(Table1, HasTheThreeRowsOfTheIssueFirst) {
+  const auto rows = default_table1_rows();
+  ASSERT_GE(rows.size(), 3u);
+  EXPECT_TRUE(rows[0].overrides.empty());
+  EXPECT_EQ(rows[1].overrides, std::vector<std::string>{"plant.payload=30"});
+  EXPECT_EQ(rows[2].overrides, (std::vector<std::string>{"plant.Ra=3.25", "plant.KT=0.209"}));
+}
+
+TEST(Table1, PrintsEveryControllerOnEveryRowWithThePaperBeside) {
+  const auto& t = full_table();
+  ASSERT_EQ(t.size(), default_table1_rows().size() * all_controllers().size());
+  std::ostringstream out;
+  print_table1(out, t);
+  const std::string text = out.str();
+  for (const auto& row : default_table1_rows()) EXPECT_NE(text.find(row.name), std::string::npos) << row.name;
+  for (ControllerType c : all_controllers())
+    EXPECT_NE(text.find(std::string("  ") + controller_name(c) + " "), std::string::npos)
+        << controller_name(c);
+  EXPECT_NE(text.find("+0.0034 / 0.0398"), std::string::npos);
+  EXPECT_NE(text.find("-0.0149 / 0.0894"), std::string::npos);
+  EXPECT_NE(text.find("-0.0223 / 0.0967"), std::string::npos);
+}
+
+TEST(Table1, JsonHasOneObjectPerRunWithTheSingleRunKeys) {
+  const auto& t = full_table();
+  const auto j = table1_json(t);
+  ASSERT_TRUE(j.is_array());
+  ASSERT_EQ(j.size(), t.size());
+  for (const auto& e : j) {
+    for (const char* k : {"controller", "scenario", "tracking_error", "saturation_fraction", "mean_abs_du",
+                          "identification_rms", "goal_error", "ticks", "row"})
+      EXPECT_TRUE(e.contains(k)) << k;
+    EXPECT_EQ(e.contains("paper"), e["controller"] != "pi") << e["controller"];
+  }
+  EXPECT_EQ(j[0]["controller"], "ionc");
+  EXPECT_EQ(j[1]["controller"], "nbc");
+  EXPECT_EQ(j[0]["row"], "nominal");
+}
+
+TEST(Table1, OurIoncRowBeatsThePublishedIoncRowOnEveryAxis) {
+  for (const Table1Entry& e : full_table()) {
+    if (e.controller != ControllerType::kIonc || e.row != "nominal") continue;
+    for (unsigned a = 0; a < 3; ++a) {
+      EXPECT_LT(std::abs(e.summary.tracking[a].mean), 0.0034) << "axis " << a;
+      EXPECT_LT(e.summary.tracking[a].std, 0.0398) << "axis " << a;
+    }
+  }
+}
+
+TEST(Table1, EveryControllerMeetsTheSmoothnessBarsInTheNominalRow) {
+  for (const Table1Entry& e : full_table()) {
+    if (e.row != "nominal") continue;
+    EXPECT_LT(e.summary.saturation_fraction, 0.01) << controller_name(e.controller);
+    EXPECT_LE(e.summary.mean_abs_du, 0.5) << controller_name(e.controller);
+    EXPECT_LE(e.summary.goal_error, 0.02) << controller_name(e.controller);
+  }
+}
+
+TEST(Table1, ResultsDoNotDependOnTheThreadCount) {
+  Scenario base;
+  base.duration = 3.0;
+  const auto one = run_table1(base, default_table1_rows(), all_controllers(), 1);
+  const auto two = run_table1(base, default_table1_rows(), all_controllers(), 2);
+  ASSERT_EQ(one.size(), two.size());
+  for (std::size_t i = 0; i < one.size(); ++i) {
+    for (unsigned a = 0; a < 3; ++a)
+      EXPECT_EQ(one[i].summary.tracking[a].std, two[i].summary.tracking[a].std);
+  }
+}
+
+TEST(Table1, SigmaRatioIsIoncOverTheOther) {
+  const auto& t = full_table();
+  const auto r = sigma_ratio(t, "nominal", ControllerType::kPi);
+  for (const Table1Entry& e : t) {
+    if (e.row != "nominal" || e.controller != ControllerType::kIonc) continue;
+    for (const Table1Entry& o : t) {
+      if (o.row == "nominal" && o.controller == ControllerType::kPi) {
+        EXPECT_DOUBLE_EQ(r[0], e.summary.tracking[0].std / o.summary.tracking[0].std);
+      }
+    }
+  }
+}
+
+TEST(Table1, ABadRowKeyNamesTheKey) {
+  try {
+    (void)run_table1(Scenario{}, {{"bad", {"plant.nope=1"}}}, all_controllers(), 1);
+    FAIL() << "expected a ScenarioError";
+  } catch (const ScenarioError& e) {
+    EXPECT_NE(std::string(e.what()).find("plant.nope"), std::string::npos);
+  }
+}
+
+}  // namespace
+}  // namespace diffbot::sim
