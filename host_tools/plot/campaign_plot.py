@@ -1,6 +1,9 @@
 #!/usr/bin/python3
 """Distributions of a robustness campaign side by side, one panel per figure, one box per controller.
 
+sigma: true pose minus reference (as in Table 1); sigma seen: the pose the controller measured (odometry over
+the bus) minus reference, i.e. without the odometry's drift.
+
 Usage: /usr/bin/python3 host_tools/plot/campaign_plot.py runs.csv campaign.png
 
 runs.csv is the per-run CSV of `diffbot-sim --campaign FILE --csv runs.csv`. Boxes span the quartiles,
@@ -20,7 +23,9 @@ PANELS = [
     ("std_x", "sigma x [m]", True),
     ("std_y", "sigma y [m]", True),
     ("std_theta", "sigma theta [rad]", True),
-    ("rmse_x", "RMSE x [m]", True),
+    ("seen_std_x", "sigma x seen [m]", True),
+    ("seen_std_y", "sigma y seen [m]", True),
+    ("seen_std_theta", "sigma theta seen [rad]", True),
     ("saturation_fraction", "saturated ticks [%]", False),
     ("mean_abs_du", "mean |du| [V]", True),
     ("goal_error", "goal error [m]", True),
@@ -40,14 +45,18 @@ def read_runs(path):
 
 def main(argv):
     if len(argv) != 3:
-        print(__doc__.strip().splitlines()[2], file=sys.stderr)
+        print("usage: campaign_plot.py runs.csv campaign.png", file=sys.stderr)
         return 2
     rows = read_runs(argv[1])
     controllers = list(dict.fromkeys(r["controller"] for r in rows))
     failures = {c: sum(1 for r in rows if r["controller"] == c and r["failed"] == "1") for c in controllers}
     runs = {c: sum(1 for r in rows if r["controller"] == c) for c in controllers}
 
-    fig, axes = plt.subplots(1, len(PANELS), figsize=(3.0 * len(PANELS), 4.2))
+    cols = (len(PANELS) + 1) // 2
+    fig, axes = plt.subplots(2, cols, figsize=(3.0 * cols, 7.5))
+    axes = axes.flatten()
+    for ax in axes[len(PANELS):]:
+        ax.axis("off")
     for ax, (key, label, log) in zip(axes, PANELS):
         data = []
         for c in controllers:
@@ -66,7 +75,7 @@ def main(argv):
         ax.tick_params(axis="x", labelrotation=0, labelsize=9)
     summary = ", ".join(f"{c} {failures[c]}/{runs[c]}" for c in controllers)
     fig.suptitle(f"Robustness campaign: {runs[controllers[0]]} runs per controller; failures: {summary}", fontsize=11)
-    fig.tight_layout(rect=(0, 0, 1, 0.94))
+    fig.tight_layout(rect=(0, 0, 1, 0.95))
     fig.savefig(argv[2], dpi=110)
     return 0
 

@@ -13,6 +13,7 @@
 
 #include "runner/bus_loop.hpp"
 #include "runner/closed_loop.hpp"
+#include "runner/run_stats.hpp"
 #include "runner/table1.hpp"
 #include "scenario/scenario_keys.hpp"
 
@@ -254,6 +255,14 @@ std::vector<CampaignRun> run_campaign(
     r.seed = s.seed;
     const RunLog log = spec.bus ? run_virtual_bus(s) : run_closed_loop(s);
     r.summary = summarize(log, s.goal);
+    std::array<RunningStats, 3> seen;
+    for (const TickRecord& t : log.ticks) {
+      for (int a = 0; a < 3; ++a) {
+        const double e = t.measured_pose(a) - t.reference(a);
+        seen[static_cast<unsigned>(a)].add(a == 2 ? core::wrap_angle(e) : e);
+      }
+    }
+    for (unsigned a = 0; a < 3; ++a) r.seen[a] = seen[a].stats();
     r.verdict = classify_run(r.summary, log.invalid_ticks, spec.failure);
     if (progress) {
       const std::lock_guard<std::mutex> lock(mutex);
@@ -266,20 +275,33 @@ std::vector<CampaignRun> run_campaign(
 }
 
 const std::vector<std::string>& campaign_figures() {
-  static const std::vector<std::string> f = {
-      "mean_x",      "std_x",      "rmse_x",    "mean_y",     "std_y",
-      "rmse_y",      "mean_theta", "std_theta", "rmse_theta", "saturation_fraction",
-      "mean_abs_du", "goal_error"};
+  static const std::vector<std::string> f = {"mean_x",
+                                             "std_x",
+                                             "rmse_x",
+                                             "mean_y",
+                                             "std_y",
+                                             "rmse_y",
+                                             "mean_theta",
+                                             "std_theta",
+                                             "rmse_theta",
+                                             "seen_std_x",
+                                             "seen_std_y",
+                                             "seen_std_theta",
+                                             "saturation_fraction",
+                                             "mean_abs_du",
+                                             "goal_error"};
   return f;
 }
 
-double campaign_figure(const RunSummary& m, std::size_t figure) {
+double campaign_figure(const CampaignRun& r, std::size_t figure) {
+  const RunSummary& m = r.summary;
   if (figure < 9) {
     const AxisStats& a = m.tracking[figure / 3];
     return figure % 3 == 0 ? a.mean : (figure % 3 == 1 ? a.std : a.rmse);
   }
-  if (figure == 9) return m.saturation_fraction;
-  if (figure == 10) return m.mean_abs_du;
+  if (figure < 12) return r.seen[figure - 9].std;
+  if (figure == 12) return m.saturation_fraction;
+  if (figure == 13) return m.mean_abs_du;
   return m.goal_error;
 }
 
@@ -306,8 +328,7 @@ void write_campaign_csv(std::ostream& out, const CampaignSpec& spec, const std::
   for (const CampaignRun& r : runs) {
     out << r.index << ',' << controller_name(r.controller) << ',' << r.seed;
     for (double v : r.drawn) out << ',' << fmt(v);
-    for (std::size_t f = 0; f < campaign_figures().size(); ++f)
-      out << ',' << fmt(campaign_figure(r.summary, f));
+    for (std::size_t f = 0; f < campaign_figures().size(); ++f) out << ',' << fmt(campaign_figure(r, f));
     out << ',' << (r.verdict.failed() ? 1 : 0) << ',' << r.verdict.reason() << '\n';
   }
 }
@@ -341,7 +362,7 @@ nlohmann::ordered_json campaign_json(const CampaignSpec& spec, const std::vector
       goal += r.verdict.goal;
       sat += r.verdict.saturation;
       if (r.verdict.non_finite) continue;  // quantiles of the finite runs; the NaN ones are counted
-      for (std::size_t f = 0; f < values.size(); ++f) values[f].push_back(campaign_figure(r.summary, f));
+      for (std::size_t f = 0; f < values.size(); ++f) values[f].push_back(campaign_figure(r, f));
     }
     cj["runs"] = n;
     cj["failures"] = failed;
@@ -363,11 +384,12 @@ void print_campaign_summary(std::ostream& out, const CampaignSpec& spec, const s
   std::snprintf(line, sizeof line, "campaign: %u runs per controller, seed %llu, %s, %.1f s\n", spec.n,
                 static_cast<unsigned long long>(spec.seed), spec.bus ? "virtual bus" : "in-process", seconds);
   out << line;
-  out << "  median / p95      std_x      std_y  std_theta     rmse_x     rmse_y rmse_theta      sat %"
+  out << "  (std_*: true pose - reference; seen_*: the controller's measured pose - reference)\n";
+  out << "  median / p95      std_x      std_y  std_theta seen_std_x seen_std_y seen_std_th      sat %"
          "     du V   goal m  failures (nan goal sat)\n";
   for (ControllerType c : spec.controllers) {
     const auto& cj = j["controllers"][controller_name(c)];
-    const char* keys[] = {"std_x", "std_y", "std_theta", "rmse_x", "rmse_y", "rmse_theta"};
+    const char* keys[] = {"std_x", "std_y", "std_theta", "seen_std_x", "seen_std_y", "seen_std_theta"};
     for (const char* q : {"median", "p95"}) {
       std::snprintf(line, sizeof line, "  %-5s %-6s", q[0] == 'm' ? controller_name(c) : "", q);
       out << line;

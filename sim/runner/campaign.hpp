@@ -8,6 +8,7 @@
 /// controller (a paired comparison); the scenario seed of run i (sensor noise, bus faults) comes from the
 /// same generator. Runs are independent jobs, so results do not depend on the thread count.
 
+#include <array>
 #include <cstdint>
 #include <functional>
 #include <ostream>
@@ -76,6 +77,10 @@ struct CampaignRun {
   std::uint64_t seed = 0;
   std::vector<double> drawn;  ///< values in the order of the spec's draws (components flattened)
   RunSummary summary{};
+  /// The tracking error as the controller saw it: measured pose (odometry over the bus) minus reference.
+  /// The summary's figures are the true pose minus reference; the two differ by the odometry's drift
+  /// (a wheel radius off by 1 % puts the true pose 4 cm off over the 3.9 m run).
+  std::array<AxisStats, 3> seen{};
   RunVerdict verdict{};
 };
 
@@ -91,7 +96,7 @@ struct CampaignRun {
 
 /// The figures summarised per controller, in CSV/JSON order.
 [[nodiscard]] const std::vector<std::string>& campaign_figures();
-[[nodiscard]] double campaign_figure(const RunSummary& m, std::size_t figure);
+[[nodiscard]] double campaign_figure(const CampaignRun& r, std::size_t figure);
 
 /// p-quantile (0..1) by linear interpolation between order statistics; NaN-free input expected.
 [[nodiscard]] double quantile(std::vector<double> v, double p);

@@ -18,6 +18,10 @@ campaign:
 
 scenario:               # applied to every run before the draws
   duration: 30
+  # The bench node enables the controller once the reference stream runs. Enabled before the first
+  # reference frame arrived (0.05 s, the default: two frames at 30 Hz, both lost with probability loss^2)
+  # the task faults at once with a reference timeout, which latches; no controller is to blame for that.
+  bus.enable_at: 0.2
 
 draws:
   plant.mc: {uniform: [24, 36]}          # body mass, nominal 30 kg (+-20 %)

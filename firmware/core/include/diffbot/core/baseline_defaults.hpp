@@ -24,9 +24,9 @@ template <typename S>
 template <typename S>
 [[nodiscard]] HosmSettings<S> default_hosm_settings() {
   HosmSettings<S> s;
-  s.lambda = S(40);
-  s.k_lateral = S(500);
-  s.wheel_bound = S(50);
+  s.lambda = S(56.57);
+  s.k_lateral = S(707.1);
+  s.wheel_bound = S(14.14);
   s.current_bound = S(100);
   return s;
 }
@@ -34,7 +34,7 @@ template <typename S>
 template <typename S>
 [[nodiscard]] PiKanayamaSettings<S> default_pi_settings() {
   PiKanayamaSettings<S> s;
-  s.lambda = S(0.02121);
+  s.lambda = S(0.03);
   s.k_x = S(10);
   s.k_theta = S(56.57);
   s.k_y = S(800);

@@ -19,18 +19,23 @@
 /// so that the ideal virtual controls of model (1) are exactly representable.
 ///
 /// Training. The ideal virtual control alpha_i* is the one that would have met the block's demand. At tick k
-/// the block's achieved change over the last tick (d_i,k-1) is measured, and alpha_i*(d) is what the block's
-/// input actually was (x_i+1,k-1); for a unit linear in its demand this error equals
+/// the block's achieved change over the last tick (d_k-1) is measured, and alpha_i*(d_k-1) is what the
+/// block's input actually was over that tick (the average wheel speed and current, the voltage applied); for
+/// a unit linear in its demand this error equals
 ///   alpha_i* - alpha_i = z_i+1,k-1 + G_i^-1 (demand_k-1 - d_k-1),
 /// the next block's tracking error plus the unit's own estimate of the shortfall. So each unit trains on
-/// e = x_i+1,k-1 - alpha_i(phi(d_k-1, chi_k-1)) with H = phi(d_k-1, chi_k-1).
+/// e = x_i+1 - alpha_i(phi(d_k-1, chi_k-1)) with H = phi(d_k-1, chi_k-1). Ticks without a new measurement
+/// (and the one after) train nothing.
 ///
-/// One step ahead: alpha_i,k+1 is the unit evaluated at the state the desired error dynamics predict
-/// (z_i,k+1 = K_i z_i,k), so no model is needed for it either.
+/// One step ahead: alpha_1,k+1 and alpha_2,k+1 are the units evaluated at the pose and wheel speeds one tick
+/// ahead that the units themselves predict: the block-1 and block-2 units, solved for the twist and the
+/// accelerations that the present wheel speeds and currents produce (certainty equivalence, no model).
 ///
-/// Prior: the only prior knowledge is the sign of each control direction, given as fixed positive weights
-/// on the demand terms (w_0 of hon.hpp, order-of-magnitude guesses, default 1, 0.01, 0.1 in SI units); every
-/// weight is learned from there.
+/// Prior: the only prior knowledge is the sign of each control direction and its order of magnitude, given
+/// as fixed positive weights on the demand terms (w_0 of hon.hpp; defaults 1, 0.01, 0.1 in SI units, against
+/// 6.7, 0.023 and about 0.06 for the robot), with the demand weights projected onto at least 0.2 w_0. Every
+/// weight is learned from there; priors ten times too large or too small do not converge
+/// (docs/controllers.md).
 ///
 /// Contract: step() is O(1), allocation-free, non-blocking and never throws; non-finite inputs yield u = 0
 /// and valid = false. Call from the control task only.
