@@ -9,6 +9,7 @@
 #include <iostream>
 #include <thread>
 
+#include "runner/bus_loop.hpp"
 #include "runner/closed_loop.hpp"
 #include "runner/report.hpp"
 #include "scenario/scenario_keys.hpp"
@@ -46,6 +47,7 @@ std::vector<Table1Row> default_table1_rows() {
       {"torque pulse",
        {"disturbance.pulse_start=8", "disturbance.pulse_duration=0.5", "disturbance.pulse_torque=2,-2"}},
       {"sensor noise", {"noise.wheel_speed=0.01", "noise.current=0.005"}},
+      {"bus, 10 % loss, noise", {"bus.loss=0.1", "noise.wheel_speed=0.01", "noise.current=0.005"}, true},
   };
 }
 
@@ -70,6 +72,7 @@ std::vector<Table1Entry> run_table1(const Scenario& base, const std::vector<Tabl
     for (ControllerType c : controllers) {
       Table1Entry e;
       e.row = row.name;
+      e.bus = row.bus;
       e.controller = c;
       e.scenario = base;
       e.scenario.controller = c;
@@ -78,7 +81,8 @@ std::vector<Table1Entry> run_table1(const Scenario& base, const std::vector<Tabl
     }
   }
   parallel_jobs(entries.size(), threads, [&](std::size_t i) {
-    entries[i].summary = summarize(run_closed_loop(entries[i].scenario), entries[i].scenario.goal);
+    const Scenario& s = entries[i].scenario;
+    entries[i].summary = summarize(entries[i].bus ? run_virtual_bus(s) : run_closed_loop(s), s.goal);
   });
   return entries;
 }
@@ -119,6 +123,7 @@ nlohmann::ordered_json table1_json(const std::vector<Table1Entry>& entries) {
   for (const Table1Entry& e : entries) {
     nlohmann::ordered_json j = summary_json(e.scenario, controller_name(e.controller), e.summary);
     j["row"] = e.row;
+    j["bus"] = e.bus ? "virtual" : "none";
     if (const auto p = published_table1(e.controller)) j["paper"] = {{"mean", p->mean}, {"std", p->std}};
     a.push_back(j);
   }

@@ -24,13 +24,16 @@ namespace diffbot::sim {
 /// a job is rethrown here (the first one, by index) after every thread has joined.
 void parallel_jobs(std::size_t n, unsigned threads, const std::function<void(std::size_t)>& job);
 
-/// One row of the table: a name and the scenario keys that make it (applied to the base scenario).
+/// One row of the table: a name, the scenario keys that make it (applied to the base scenario) and whether
+/// it runs over the virtual bus (the firmware task in float32) instead of in-process.
 struct Table1Row {
   std::string name;
   std::vector<std::string> overrides;
+  bool bus = false;
 };
 
-/// nominal; +100 % body mass (plant.payload=30); R_a +30 % / K_T -20 %; a torque pulse; sensor noise.
+/// nominal; +100 % body mass (plant.payload=30); R_a +30 % / K_T -20 %; a torque pulse; sensor noise; the
+/// virtual bus with 10 % frame loss and sensor noise.
 [[nodiscard]] std::vector<Table1Row> default_table1_rows();
 
 /// The paper's published Table 1 entry (mean, std; the signal is unspecified), if the controller has one.
@@ -42,6 +45,7 @@ struct PublishedEntry {
 
 struct Table1Entry {
   std::string row;
+  bool bus = false;
   ControllerType controller = ControllerType::kIonc;
   Scenario scenario{};
   RunSummary summary{};

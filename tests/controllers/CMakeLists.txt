@@ -19,3 +19,10 @@ if(DIFFBOT_BUILD_TESTS)
   target_compile_options(diffbot_baselines_check PRIVATE -fno-exceptions -fno-rtti)
   diffbot_firmware_warnings(diffbot_baselines_check)
 endif()
+
+# Cost of one tick of every controller (Google Benchmark; not a ctest test).
+if(DIFFBOT_BUILD_BENCHMARKS)
+  add_executable(bench_controllers bench_controllers.cpp)
+  target_link_libraries(bench_controllers PRIVATE diffbot_sim benchmark::benchmark benchmark::benchmark_main)
+  diffbot_host_warnings(bench_controllers)
+endif()

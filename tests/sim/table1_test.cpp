@@ -17,9 +17,11 @@ const std::vector<Table1Entry>& full_table() {
   return t;
 }
 
-TEST(Table1, HasTheThreeRowsOfTheIssueFirst) {
+TEST(Table1, HasTheThreeRowsOfTheIssueFirstAndOneOverTheBus) {
   const auto rows = default_table1_rows();
   ASSERT_GE(rows.size(), 3u);
+  EXPECT_FALSE(rows[0].bus || rows[1].bus || rows[2].bus);
+  EXPECT_TRUE(rows.back().bus);
   EXPECT_TRUE(rows[0].overrides.empty());
   EXPECT_EQ(rows[1].overrides, std::vector<std::string>{"plant.payload=30"});
   EXPECT_EQ(rows[2].overrides, (std::vector<std::string>{"plant.Ra=3.25", "plant.KT=0.209"}));
@@ -47,7 +49,7 @@ TEST(Table1, JsonHasOneObjectPerRunWithTheSingleRunKeys) {
   ASSERT_EQ(j.size(), t.size());
   for (const auto& e : j) {
     for (const char* k : {"controller", "scenario", "tracking_error", "saturation_fraction", "mean_abs_du",
-                          "identification_rms", "goal_error", "ticks", "row"})
+                          "identification_rms", "goal_error", "ticks", "row", "bus"})
       EXPECT_TRUE(e.contains(k)) << k;
     EXPECT_EQ(e.contains("paper"), e["controller"] != "pi") << e["controller"];
   }
