@@ -33,14 +33,22 @@ PANELS = [
 
 
 def read_runs(path):
-    with open(path, newline="") as f:
-        rows = list(csv.DictReader(f))
+    try:
+        with open(path, newline="") as f:
+            rows = list(csv.DictReader(f))
+    except OSError as e:
+        fail(f"cannot read {path}: {e.strerror}")
     if not rows:
-        raise SystemExit(f"campaign_plot: {path} has no runs")
+        fail(f"{path} has no runs")
     missing = [k for k, _, _ in PANELS if k not in rows[0]] + [k for k in ("controller", "failed") if k not in rows[0]]
     if missing:
-        raise SystemExit(f"campaign_plot: {path} lacks the columns {', '.join(missing)}")
+        fail(f"{path} lacks the columns {', '.join(missing)}")
     return rows
+
+
+def fail(message):
+    print(f"campaign_plot: {message}", file=sys.stderr)
+    sys.exit(2)
 
 
 def main(argv):

@@ -33,8 +33,8 @@
 ///
 /// Prior: the only prior knowledge is the sign of each control direction and its order of magnitude, given
 /// as fixed positive weights on the demand terms (w_0 of hon.hpp; defaults 1, 0.01, 0.1 in SI units, against
-/// 6.7, 0.023 and about 0.06 for the robot), with the demand weights projected onto at least 0.2 w_0. Every
-/// weight is learned from there; priors ten times too large make the loop chatter at the supply
+/// 6.7, 0.023 and about 0.06 for the robot), with each unit's first demand weight projected onto at least 0.2
+/// w_0. Every weight is learned from there; priors ten times too large make the loop chatter at the supply
 /// (docs/controllers.md).
 ///
 /// Contract: step() is O(1), allocation-free, non-blocking and never throws; non-finite inputs yield u = 0
