@@ -9,6 +9,9 @@ add_library(diffbot_sim STATIC
   runner/closed_loop.cpp
   runner/bus_loop.cpp
   runner/vision_references.cpp
+  runner/controller_dispatch.cpp
+  runner/table1.cpp
+  runner/campaign.cpp
   runner/metrics.cpp
   runner/report.cpp
   scenario/scenario_keys.cpp)
