@@ -40,5 +40,6 @@ target_link_libraries(diffbot_vision_sim PUBLIC diffbot_vision diffbot_camera)
 diffbot_host_warnings(diffbot_vision_sim)
 
 add_executable(diffbot-vision app/vision_main.cpp)
-target_link_libraries(diffbot-vision PRIVATE diffbot_vision_sim CLI11::CLI11)
+# --can: the reference sender and the bus options of the robot's Linux processes (host_tools/bench_nodes).
+target_link_libraries(diffbot-vision PRIVATE diffbot_vision_sim diffbot_bench_nodes CLI11::CLI11)
 diffbot_host_warnings(diffbot-vision)

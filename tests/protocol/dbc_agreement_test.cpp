@@ -155,7 +155,7 @@ TEST(DiffbotDbc, ScaleAndRangeOfEverySignalMatchTheFirmwareLimits) {
       ++checked;
     }
   }
-  EXPECT_EQ(checked, 42);
+  EXPECT_EQ(checked, 45);
 }
 
 TEST(DiffbotDbc, EnumeratorNamesMatchTheFirmware) {
@@ -235,7 +235,7 @@ TEST(DiffbotDbc, FirmwareFramesDecodeThroughTheDbc) {
       }
     }
   }
-  EXPECT_EQ(frames, 12 * 4 * (5 + 16));
+  EXPECT_EQ(frames, 13 * 4 * (5 + 16));
 }
 
 TEST(DiffbotDbc, DbcFramesDecodeThroughTheFirmwareAndEqualItsOwnFrames) {

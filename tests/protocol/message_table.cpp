@@ -242,6 +242,11 @@ std::vector<Codec> make_codecs() {
                        {"u2_saturated", m.u2_saturated}};
               return s;
             }});
+  c.push_back(Codec{MessageKind::kSimTruthPose, "SimTruthPose", pose_fields,
+                    [](const Values& v, std::uint8_t k, const NodeIds& ids, hal::CanFrame& out) {
+                      return encode(pose_of<SimTruthPose>(v), k, ids, out);
+                    },
+                    decode_pose<SimTruthPose>});
   return c;
 }
 

@@ -50,6 +50,7 @@ TEST(MessageIds, DefaultNodeIdsGiveTheDocumentedIdentifiers) {
   EXPECT_EQ(frame_id(MessageKind::kTelemetryIdentPose, ids), 0x321u);
   EXPECT_EQ(frame_id(MessageKind::kTelemetryIdentDrive, ids), 0x331u);
   EXPECT_EQ(frame_id(MessageKind::kTelemetryClf, ids), 0x341u);
+  EXPECT_EQ(frame_id(MessageKind::kSimTruthPose, ids), 0x7D2u);  // the driver's (emulator's) node id
 }
 
 TEST(MessageIds, TableIsInKindOrder) {
@@ -176,7 +177,7 @@ TEST(MessageRoundTrip, EveryMessageAtItsLimitsAndOnRandomValues) {
       }
     }
   }
-  EXPECT_EQ(checked, 12 * 3 * (5 + 32));
+  EXPECT_EQ(checked, 13 * 3 * (5 + 32));
 }
 
 TEST(MessageRoundTrip, ExactLimitsDecodeToTheHeaderConstants) {
@@ -421,8 +422,8 @@ TEST(MessageDecode, RejectsEveryReservedBitOfEveryMessage) {
     }
   }
   // Reserved bits per message: Command 44, MotorCommand 19, feedback 2 x 2, Reference 20, poses and errors 4
-  // x 5, heartbeat 0, ident drive 4, CLF 1.
-  EXPECT_EQ(reserved, 44 + 19 + 2 + 2 + 20 + 4 + 0 + 4 + 4 + 4 + 4 + 1);
+  // x 6 (SimTruthPose included), heartbeat 0, ident drive 4, CLF 1.
+  EXPECT_EQ(reserved, 44 + 19 + 2 + 2 + 20 + 4 + 0 + 4 + 4 + 4 + 4 + 1 + 4);
 }
 
 TEST(MessageDecode, ValidateAcceptsEveryValidFrameOfEveryKind) {
@@ -553,7 +554,7 @@ TEST(MessageBitFlips, EveryDoubleBitFlipInTheDataIsDetected) {
       }
     }
   }
-  EXPECT_EQ(patterns, 12 * 2016);
+  EXPECT_EQ(patterns, 13 * 2016);
 }
 
 }  // namespace

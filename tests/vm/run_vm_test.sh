@@ -16,6 +16,7 @@
 #   --cache DIR        kernel package cache (default $DIFFBOT_VM_CACHE, else <repo>/build/vm-cache)
 #   --timeout SEC      limit for the whole VM run (default 150); the script gets SEC-25 inside the guest
 #   --mem SIZE         guest memory (default 512M)
+#   --smp N            guest CPUs (default 1; more than one runs TCG multi-threaded, one host thread each)
 #   --keep             keep the work directory
 #
 # Exit status: 0 guest script passed; 1 guest script failed; 2 bad usage; 3 VM set-up failed (kernel
@@ -43,13 +44,14 @@ console_copy=""
 cache_dir="${DIFFBOT_VM_CACHE:-${repo_dir}/build/vm-cache}"
 timeout_s=150
 mem="512M"
+smp=1
 keep=0
 
 log() { echo "run_vm_test: $*" >&2; }
 usage_error() {
   log "$*"
   log "usage: run_vm_test.sh --script FILE [--bin FILE]... [--file SRC[=DEST]]... [--module NAME]..."
-  log "       [--vcan NAME]... [--out DIR] [--console FILE] [--cache DIR] [--timeout SEC] [--mem SIZE] [--keep]"
+  log "       [--vcan NAME]... [--out DIR] [--console FILE] [--cache DIR] [--timeout SEC] [--mem SIZE] [--smp N] [--keep]"
   exit 2
 }
 fail() {
@@ -71,6 +73,7 @@ while [ $# -gt 0 ]; do
     --cache) [ $# -ge 2 ] || usage_error "--cache needs a directory"; cache_dir="$2"; shift 2 ;;
     --timeout) [ $# -ge 2 ] || usage_error "--timeout needs seconds"; timeout_s="$2"; shift 2 ;;
     --mem) [ $# -ge 2 ] || usage_error "--mem needs a size"; mem="$2"; shift 2 ;;
+    --smp) [ $# -ge 2 ] || usage_error "--smp needs a number"; smp="$2"; shift 2 ;;
     --keep) keep=1; shift ;;
     -h | --help) sed -n '2,/^set -euo/p' "${BASH_SOURCE[0]}" | sed '$d; s/^# \{0,1\}//'; exit 0 ;;
     *) usage_error "unknown argument '$1'" ;;
@@ -80,6 +83,7 @@ done
 [ -n "$script" ] || usage_error "--script is required"
 [ -f "$script" ] || usage_error "guest script '$script' not found"
 [[ "$timeout_s" =~ ^[0-9]+$ ]] && [ "$timeout_s" -ge 30 ] || usage_error "--timeout '$timeout_s' must be >= 30 s"
+[[ "$smp" =~ ^[1-8]$ ]] || usage_error "--smp '$smp' must be 1..8"
 for b in "${bins[@]+"${bins[@]}"}"; do [ -f "$b" ] && [ -x "$b" ] || usage_error "binary '$b' not found or not executable"; done
 for f in "${files[@]+"${files[@]}"}"; do
   [ -f "${f%%=*}" ] || usage_error "file '${f%%=*}' not found"
@@ -265,7 +269,7 @@ if [ -w /dev/kvm ]; then accel=(-accel kvm -cpu host); fi
 log "booting $kernel_pkg ($(du -h "$work/initrd.gz" | cut -f1) initramfs, modules: ${kCanModules[*]}${extra_modules[*]+ ${extra_modules[*]}}, timeout ${timeout_s}s)"
 start_s=$(date +%s)
 set +e
-timeout -k 5 "$timeout_s" qemu-system-x86_64 "${accel[@]}" -m "$mem" -smp 1 -display none -no-reboot -nic none \
+timeout -k 5 "$timeout_s" qemu-system-x86_64 "${accel[@]}" -m "$mem" -smp "$smp" -display none -no-reboot -nic none \
   -kernel "$kdir/vmlinuz" -initrd "$work/initrd.gz" \
   -append "console=ttyS0 panic=-1 quiet loglevel=3" \
   -serial "file:$work/console.log" -serial "file:$work/data.log" -monitor none </dev/null >"$work/qemu.log" 2>&1

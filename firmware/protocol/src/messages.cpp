@@ -103,7 +103,7 @@ constexpr std::uint64_t kUsed = kHeaderMask | kV.mask() | kOmega.mask();
 static_assert(kV.max() == kMaxLinearVelocity && kOmega.max() == kMaxAngularVelocity);
 }  // namespace reference
 
-namespace pose {  // ReferencePose and TelemetryPose
+namespace pose {  // ReferencePose, TelemetryPose and SimTruthPose
 constexpr Scaled kX{16, 16, true, 1000, 32767};
 constexpr Scaled kY{32, 16, true, 1000, 32767};
 constexpr Scaled kTheta{48, 16, true, 10000, 31416};
@@ -483,6 +483,14 @@ DecodeStatus decode(const hal::CanFrame& f, const NodeIds& ids, TelemetryPose& o
   return decode_pose(MessageKind::kTelemetryPose, f, ids, out, counter);
 }
 
+EncodeStatus encode(const SimTruthPose& m, std::uint8_t counter, const NodeIds& ids, hal::CanFrame& out) {
+  return encode_pose(MessageKind::kSimTruthPose, m, counter, ids, out);
+}
+
+DecodeStatus decode(const hal::CanFrame& f, const NodeIds& ids, SimTruthPose& out, std::uint8_t& counter) {
+  return decode_pose(MessageKind::kSimTruthPose, f, ids, out, counter);
+}
+
 // ---- Heartbeat
 
 EncodeStatus encode(const Heartbeat& m, std::uint8_t counter, const NodeIds& ids, hal::CanFrame& out) {
@@ -655,6 +663,10 @@ DecodeStatus validate(const hal::CanFrame& f, const NodeIds& ids) {
     }
     case MessageKind::kTelemetryClf: {
       TelemetryClf m;
+      return decode(f, ids, m, counter);
+    }
+    case MessageKind::kSimTruthPose: {
+      SimTruthPose m;
       return decode(f, ids, m, counter);
     }
     case MessageKind::kUnknown:

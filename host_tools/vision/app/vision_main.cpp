@@ -1,11 +1,15 @@
-// diffbot-vision: the companion vision node on image files or on rendered pairs.
+// diffbot-vision: the companion vision node on image files or on rendered pairs, optionally on a CAN bus.
 //
 //   diffbot-vision --desired-render 3.8,-0.8,0 --render 0,0,0
 //   diffbot-vision --desired-left d_l.png --desired-right d_r.png --dir frames/ --json
+//   diffbot-vision --can vcan0 --desired-render 3.8,-0.8,0 --render-from-can
 //
 // Per frame it prints the estimated relative pose and the planner's (v_r, omega_r), or "no-estimate" with the
-// reason; references go to a ReferenceSink (none is attached yet: the CAN sender plugs in there). Frames
-// without an estimate send nothing. Exit status: 0 done, 2 bad usage or input, 1 other errors.
+// reason. With --can IFACE every reference goes out as a Reference frame (docs/protocol.md), paced at --fps;
+// with --render-from-can the node renders the pair, at the camera rate, from the robot's true pose that the
+// driver emulator sends (SimTruthPose), so the whole robot runs as processes on one bus (docs/bench.md).
+// Frames without an estimate send nothing. Logs to stderr; SIGINT/SIGTERM or --duration stop a CAN run.
+// Exit status: 0 done, 2 bad usage or input (including an interface that cannot be opened), 1 other errors.
 
 #include <CLI/CLI.hpp>
 #include <algorithm>
@@ -19,6 +23,11 @@
 #include <string>
 #include <vector>
 
+#include "diffbot/bench/can_reference_sink.hpp"
+#include "diffbot/bench/node_cli.hpp"
+#include "diffbot/bench/sim_time.hpp"
+#include "diffbot/bench/truth_pose.hpp"
+#include "diffbot/hal/stop_signal.hpp"
 #include "diffbot/vision/camera_bridge.hpp"
 #include "diffbot/vision/png_io.hpp"
 #include "diffbot/vision/report_format.hpp"
@@ -28,6 +37,8 @@ namespace {
 
 namespace fs = std::filesystem;
 using diffbot::vision::Image;
+constexpr const char* kProgram = "diffbot-vision";
+using CanBus = diffbot::tools::ScaledTimeBus<diffbot::hal::SocketCanBus>;
 
 struct UsageError : std::runtime_error {
   using std::runtime_error::runtime_error;
@@ -106,6 +117,104 @@ std::vector<FramePair> list_dir(const std::string& dir) {
   return out;
 }
 
+/// The node on a CAN bus: references go out as Reference frames, one per good frame, paced at `fps` (in
+/// simulated time). Frames come from the true pose on the bus (render_from_can) or from the list.
+int run_on_can(const diffbot::tools::BusOptions& bus_options, bool render_from_can, double truth_max_age_ms,
+               double time_scale, double fps, bool json, diffbot::sim::StereoCamera& cam,
+               diffbot::vision::StereoPipeline pipeline,
+               const diffbot::core::PlannerSettings<double>& planner, const std::vector<FramePair>& frames) {
+  namespace tools = diffbot::tools;
+  std::optional<diffbot::hal::SocketCanBus> socket = tools::open_bus_or_report(kProgram, bus_options.iface);
+  if (!socket) return tools::kExitUsage;
+  const tools::ScaledTime time(time_scale);
+  CanBus bus(*socket, time);
+  const diffbot::hal::CanFilter truth_filter{
+      diffbot::protocol::frame_id(diffbot::protocol::MessageKind::kSimTruthPose, bus_options.ids),
+      diffbot::hal::kCanStandardIdMask};
+  // Nothing but the true pose is read; without --render-from-can the filter keeps the queue empty too.
+  (void)bus.set_filters(&truth_filter, 1);
+  tools::CanReferenceSink<CanBus> sink(bus, bus_options.ids);
+  diffbot::vision::VisionNode node(std::move(pipeline), planner, sink);
+  tools::TruthPoseReceiver truth(bus_options.ids);
+
+  if (!diffbot::hal::install_stop_signal_handlers())
+    throw std::runtime_error("cannot install signal handlers");
+  if (const std::string err = tools::apply_realtime(bus_options.rt_priority); !err.empty())
+    tools::log_line(kProgram, "warning: " + err + "; running with normal scheduling");
+  const auto period_us = static_cast<std::uint64_t>(std::llround(1e6 / fps));
+  std::string error;
+  auto loop = tools::PeriodicLoop::create(period_us, 0, time, diffbot::hal::stop_requested(), error);
+  if (!loop) throw std::runtime_error("timer: " + error);
+  char start[240];
+  std::snprintf(start, sizeof start,
+                "vision node %u on %s (controller %u, driver %u), %s, one frame every %llu us, time scale %g",
+                bus_options.ids.vision, bus_options.iface.c_str(), bus_options.ids.controller,
+                bus_options.ids.driver,
+                render_from_can ? "rendering from SimTruthPose" : "frames from the list",
+                static_cast<unsigned long long>(period_us), time.scale());
+  tools::log_line(kProgram, start);
+
+  const std::uint64_t end_us = bus_options.duration_s > 0.0
+                                   ? time.now_us() + static_cast<std::uint64_t>(bus_options.duration_s * 1e6)
+                                   : 0;
+  const auto max_age_us = static_cast<std::uint64_t>(truth_max_age_ms * 1000.0);
+  std::size_t next = 0, processed = 0, no_truth = 0, no_estimate = 0;
+  std::string last_condition = "start";
+  Image l, r;
+  while (loop->wait()) {
+    const std::uint64_t now = loop->release_us();
+    diffbot::hal::CanRxFrame rx;
+    while (bus.receive(rx)) (void)truth.on_frame(rx);
+    std::string condition;
+    if (render_from_can) {
+      const auto pose = truth.fresh(now, max_age_us);
+      if (pose) {
+        cam.render(*pose, l, r);
+      } else {
+        condition = "no SimTruthPose within " + std::to_string(max_age_us / 1000) + " ms: no frame";
+        ++no_truth;
+      }
+    } else {
+      if (next >= frames.size()) break;
+      const FramePair& f = frames[next++];
+      if (f.pose) {
+        cam.render(*f.pose, l, r);
+      } else {
+        l = load(f.left);
+        r = load(f.right);
+      }
+    }
+    if (condition.empty()) {
+      const auto report = node.process(l, r, static_cast<double>(now) * 1e-6);
+      ++processed;
+      std::cout << (json ? diffbot::vision::format_json(report, "can") : diffbot::vision::format_text(report))
+                << '\n';
+      if (report.estimate.ok) {
+        condition = "estimates ok, references sent";
+      } else {
+        condition = std::string("no estimate (") + diffbot::vision::to_string(report.estimate.reason) +
+                    "): no reference sent";
+        ++no_estimate;
+      }
+    }
+    if (condition != last_condition) tools::log_line(kProgram, condition);
+    last_condition = condition;
+    loop->body_done();
+    if (end_us != 0 && now >= end_us) break;
+  }
+  std::cout.flush();
+  char summary[300];
+  std::snprintf(
+      summary, sizeof summary,
+      "stopping: frames %zu, references sent %u (refused %u, not queued %u), frames without estimate "
+      "%zu, releases without a true pose %zu, SimTruthPose accepted %u rejected %u",
+      processed, sink.sent(), sink.refused(), sink.dropped(), no_estimate, no_truth, truth.accepted(),
+      truth.rejected());
+  tools::log_line(kProgram, summary);
+  tools::log_line(kProgram, "timing: " + loop->stats().summary());
+  return tools::kExitOk;
+}
+
 int run(int argc, char** argv) {
   CLI::App app{"diffbot companion vision node: stereo pairs -> relative pose -> planner references"};
   std::string left, right, dir, desired_left, desired_right, desired_render, colour_patch, save_dir;
@@ -127,6 +236,10 @@ int run(int argc, char** argv) {
   app.add_option("--fps", fps, "frame rate for time stamps [Hz]")->check(CLI::PositiveNumber);
   app.add_option("--colour-patch", colour_patch, "PNG patch of the target colour to learn the HSV mask from");
   app.add_option("--save-dir", save_dir, "write rendered pairs there as left_<n>.png / right_<n>.png");
+  app.add_option("--width", camera.width, "rendered image width [px]")->check(CLI::PositiveNumber);
+  app.add_option("--height", camera.height, "rendered image height [px]")->check(CLI::PositiveNumber);
+  app.add_option("--supersampling", camera.supersampling, "rendered samples per axis on circle edges")
+      ->check(CLI::PositiveNumber);
   app.add_option("--baseline", camera.baseline, "stereo baseline b [m]")->check(CLI::PositiveNumber);
   app.add_option("--focal", camera.focal_px, "focal length f [px]")->check(CLI::PositiveNumber);
   app.add_option("--cx", camera.cx, "principal point x [px]");
@@ -143,6 +256,23 @@ int run(int argc, char** argv) {
   app.add_option("--kappa-v", planner.kappa_v, "planner kappa_v (52)");
   app.add_option("--omega-max", planner.omega_max, "|omega_r| bound [rad/s]");
   app.add_option("--goal-tolerance", planner.goal_tolerance, "arrival radius [m]");
+  diffbot::tools::BusOptions bus_options;
+  diffbot::tools::add_bus_options(app, bus_options, diffbot::protocol::NodeRole::kVision, false);
+  bool render_from_can = false;
+  double truth_max_age_ms = 100.0, time_scale = 1.0;
+  auto* o_from_can = app.add_flag("--render-from-can", render_from_can,
+                                  "with --can: render each pair at the true pose the driver emulator sends "
+                                  "(SimTruthPose), at --fps");
+  app.add_option("--truth-max-age-ms", truth_max_age_ms,
+                 "with --render-from-can: render nothing when the latest SimTruthPose is older than this")
+      ->check(CLI::Range(1.0, 10000.0))
+      ->capture_default_str();
+  app.add_option("--time-scale", time_scale,
+                 "with --can: slow motion, simulated time = S x CLOCK_MONOTONIC (0 < S <= 1; the same S on "
+                 "every process of the bus)")
+      ->check(CLI::Range(0.01, 1.0))
+      ->capture_default_str();
+  o_from_can->excludes(o_left)->excludes(o_dir)->excludes(o_render);
   o_left->needs(o_right);
   o_right->needs(o_left);
   o_dl->needs(o_dr);
@@ -156,8 +286,9 @@ int run(int argc, char** argv) {
     const int code = app.exit(e);
     return code == 0 ? 0 : 2;
   }
-  if (left.empty() && dir.empty() && renders.empty())
-    throw UsageError("give --left/--right, --dir or --render");
+  if (render_from_can && bus_options.iface.empty()) throw UsageError("--render-from-can needs --can IFACE");
+  if (left.empty() && dir.empty() && renders.empty() && !render_from_can)
+    throw UsageError("give --left/--right, --dir, --render or --can IFACE --render-from-can");
   if (desired_left.empty() && desired_render.empty()) {
     throw UsageError("give the desired pair: --desired-left/--desired-right or --desired-render");
   }
@@ -190,6 +321,11 @@ int run(int argc, char** argv) {
   if (!dir.empty()) frames = list_dir(dir);
   for (const std::string& r : renders) frames.push_back({{}, {}, parse_pose(r, "--render")});
   if (!save_dir.empty()) fs::create_directories(save_dir);
+
+  if (!bus_options.iface.empty()) {
+    return run_on_can(bus_options, render_from_can, truth_max_age_ms, time_scale, fps, json, cam,
+                      std::move(*pipeline), planner, frames);
+  }
 
   unsigned sent = 0;
   diffbot::vision::CallbackSink sink([&sent](const diffbot::vision::ReferenceCommand&) { ++sent; });

@@ -68,9 +68,11 @@ enum class MessageKind : std::uint8_t {
   kTelemetryIdentPose,
   kTelemetryIdentDrive,
   kTelemetryClf,
-  kUnknown,  ///< not a frame of this protocol (identify() only)
+  kSimTruthPose,  ///< simulation only: the emulated plant's true pose (diffbot-drive-emu), never real
+                  ///< hardware
+  kUnknown,       ///< not a frame of this protocol (identify() only)
 };
-inline constexpr std::size_t kMessageKindCount = 12;  ///< every kind but kUnknown
+inline constexpr std::size_t kMessageKindCount = 13;  ///< every kind but kUnknown
 
 /// What the protocol fixes about a message; the DBC carries the same facts.
 struct MessageInfo {
@@ -98,6 +100,8 @@ inline constexpr std::array<MessageInfo, kMessageKindCount> kMessages{{
     {MessageKind::kTelemetryIdentDrive, "TelemetryIdentDrive", 0x330, NodeRole::kController,
      NodeRole::kController, 50},
     {MessageKind::kTelemetryClf, "TelemetryClf", 0x340, NodeRole::kController, NodeRole::kController, 50},
+    // Lowest priority of all; 0x7E0 and 0x7F0 are the bring-up image's echo and status identifiers.
+    {MessageKind::kSimTruthPose, "SimTruthPose", 0x7D0, NodeRole::kDriver, NodeRole::kDriver, 10},
 }};
 
 /// The table entry of a kind. `kind` must not be kUnknown (kUnknown maps to the first entry).
@@ -168,6 +172,9 @@ inline constexpr std::array<MessageInfo, kMessageKindCount> kMessages{{
       break;
     case 0x340:
       kind = MessageKind::kTelemetryClf;
+      break;
+    case 0x7D0:
+      kind = MessageKind::kSimTruthPose;
       break;
     default:
       return MessageKind::kUnknown;
@@ -368,6 +375,16 @@ struct TelemetryClf {
   bool u2_saturated = false;
 };
 
+/// SIMULATION ONLY. The true pose of the emulated plant (driver emulator -> vision renderer, test scripts),
+/// 100 Hz. Real motor drivers never send it and the controller never reads it (its filters drop it): it lets
+/// a process that renders the synthetic camera, or a test that measures the goal error, see the plant that
+/// lives in another process.
+struct SimTruthPose {
+  float x = 0.0f;      ///< world x [m]
+  float y = 0.0f;      ///< world y [m]
+  float theta = 0.0f;  ///< world heading [rad], in [-pi, pi] (wrap before encoding)
+};
+
 // ---- Encoders: struct + counter (0..15) -> frame
 
 [[nodiscard]] EncodeStatus encode(const Command& m, std::uint8_t counter, const NodeIds& ids,
@@ -391,6 +408,8 @@ struct TelemetryClf {
 [[nodiscard]] EncodeStatus encode(const TelemetryIdentDrive& m, std::uint8_t counter, const NodeIds& ids,
                                   hal::CanFrame& out);
 [[nodiscard]] EncodeStatus encode(const TelemetryClf& m, std::uint8_t counter, const NodeIds& ids,
+                                  hal::CanFrame& out);
+[[nodiscard]] EncodeStatus encode(const SimTruthPose& m, std::uint8_t counter, const NodeIds& ids,
                                   hal::CanFrame& out);
 
 // ---- Decoders: frame -> struct
@@ -419,6 +438,8 @@ struct TelemetryClf {
 [[nodiscard]] DecodeStatus decode(const hal::CanFrame& f, const NodeIds& ids, TelemetryIdentDrive& out,
                                   std::uint8_t& counter);
 [[nodiscard]] DecodeStatus decode(const hal::CanFrame& f, const NodeIds& ids, TelemetryClf& out,
+                                  std::uint8_t& counter);
+[[nodiscard]] DecodeStatus decode(const hal::CanFrame& f, const NodeIds& ids, SimTruthPose& out,
                                   std::uint8_t& counter);
 
 /// Checks everything a decoder checks before the payload (format, identifier of `kind`, dlc, CRC) and reads

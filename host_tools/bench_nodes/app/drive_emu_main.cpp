@@ -1,0 +1,199 @@
+// diffbot-drive-emu: the motor driver emulator on a SocketCAN interface, so that a bench without motors (or
+// a virtual bus) has a robot: it applies the latest usable motor command to the plant of model (1)
+// (sim::DriveEmulator, the simulator's own node), sends the wheel feedback every 10 ms and the
+// simulation-only SimTruthPose (the plant's true pose, docs/protocol.md) at --truth-rate.
+//
+//   diffbot-drive-emu --can vcan0 [--node-id 2] [--scenario sim/scenarios/paper.yaml] [--set
+//   plant.payload=30]
+//
+// The plant is integrated every --step-us (1 ms) on a grid aligned to multiples of the feedback period on
+// CLOCK_MONOTONIC, so the feedback leaves at offset 0 of every 10 ms and diffbot-fw (offset 2 ms by default)
+// reads it fresh. Logs to stderr; SIGINT/SIGTERM or --duration stop it (0 V on the emulated motors) with its
+// counters. Exit status 2: bad usage or the interface cannot be opened; 1: the timer failed.
+
+#include <CLI/CLI.hpp>
+
+#include <cmath>
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include "diffbot/bench/node_cli.hpp"
+#include "diffbot/bench/sim_time.hpp"
+#include "diffbot/bench/truth_pose.hpp"
+#include "diffbot/hal/stop_signal.hpp"
+#include "nodes/drive_emulator.hpp"
+#include "scenario/scenario_keys.hpp"
+
+namespace {
+
+using namespace diffbot;
+constexpr const char* kProgram = "diffbot-drive-emu";
+using Bus = tools::ScaledTimeBus<hal::SocketCanBus>;
+
+std::string pose_text(const Eigen::Vector3d& p) {
+  char b[96];
+  std::snprintf(b, sizeof b, "x %.4f m, y %.4f m, theta %.4f rad", p(0), p(1), p(2));
+  return b;
+}
+
+int run(int argc, char** argv) {
+  CLI::App app{
+      "diffbot-drive-emu: motor driver emulator with the plant of model (1) on a SocketCAN interface"};
+  tools::BusOptions bus_options;
+  tools::add_bus_options(app, bus_options, protocol::NodeRole::kDriver);
+  std::string scenario_path;
+  std::vector<std::string> overrides;
+  std::uint32_t step_us = 1000, feedback_period_us = 10000;
+  double truth_rate = 100.0, time_scale = 1.0;
+  app.add_option("--scenario", scenario_path,
+                 "scenario YAML: plant.*, start, seed, noise.*, bus.counts_per_rev");
+  app.add_option("--set", overrides, "override a scenario key: key=value (repeatable)");
+  app.add_option("--step-us", step_us, "plant integration step and command polling period [us]")
+      ->check(CLI::Range(100u, 10000u))
+      ->capture_default_str();
+  app.add_option("--feedback-period-us", feedback_period_us, "wheel feedback period [us]")
+      ->check(CLI::Range(1000u, 1000000u))
+      ->capture_default_str();
+  app.add_option("--truth-rate", truth_rate, "SimTruthPose frames per second (0: none)")
+      ->check(CLI::Range(0.0, 1000.0))
+      ->capture_default_str();
+  app.add_option("--time-scale", time_scale,
+                 "run in slow motion: simulated time = S x CLOCK_MONOTONIC (0 < S <= 1)")
+      ->check(CLI::Range(0.01, 1.0))
+      ->capture_default_str();
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    (void)app.exit(e);
+    return tools::kExitUsage;
+  }
+  if (feedback_period_us % step_us != 0) {
+    std::fprintf(stderr, "%s: --feedback-period-us %u must be a multiple of --step-us %u\n", kProgram,
+                 feedback_period_us, step_us);
+    return tools::kExitUsage;
+  }
+  std::uint64_t truth_period_us = 0;
+  if (truth_rate > 0.0) {
+    truth_period_us = static_cast<std::uint64_t>(std::llround(1e6 / truth_rate / step_us)) * step_us;
+    if (truth_period_us == 0) truth_period_us = step_us;
+  }
+
+  sim::Scenario s;
+  try {
+    if (!scenario_path.empty()) sim::load_scenario_file(s, scenario_path);
+    for (const auto& o : overrides) sim::apply_override(s, o);
+  } catch (const sim::ScenarioError& e) {
+    std::fprintf(stderr, "%s: %s\n", kProgram, e.what());
+    return tools::kExitUsage;
+  }
+  sim::DriveEmulatorConfig config;
+  config.ids = bus_options.ids;
+  config.plant = s.plant;
+  config.plant.substeps =
+      std::max(1, static_cast<int>(std::lround(s.plant.substeps * step_us / (s.T * 1e6))));
+  config.feedback_period_us = feedback_period_us;
+  config.counts_per_wheel_rev = s.bus.counts_per_rev;
+  config.speed_noise = s.noise.wheel_speed;
+  config.current_noise = s.noise.current;
+  config.seed = s.seed;
+  std::optional<sim::DriveEmulator<Bus>> drive;
+  try {
+    drive.emplace(config);
+  } catch (const std::invalid_argument& e) {
+    std::fprintf(stderr, "%s: %s\n", kProgram, e.what());
+    return tools::kExitUsage;
+  }
+  sim::State7 x0 = sim::State7::Zero();
+  x0.segment<3>(0) = s.start;
+  drive->plant().set_state(x0);
+
+  std::optional<hal::SocketCanBus> socket = tools::open_bus_or_report(kProgram, bus_options.iface);
+  if (!socket) return tools::kExitUsage;
+  const tools::ScaledTime time(time_scale);
+  Bus bus(*socket, time);
+  // Only motor commands addressed to this driver reach the process.
+  const hal::CanFilter filter{protocol::frame_id(protocol::MessageKind::kMotorCommand, bus_options.ids),
+                              hal::kCanStandardIdMask};
+  (void)bus.set_filters(&filter, 1);
+  tools::TruthPoseSender truth(bus_options.ids);
+
+  if (!hal::install_stop_signal_handlers()) {
+    std::fprintf(stderr, "%s: cannot install the SIGINT/SIGTERM handlers\n", kProgram);
+    return tools::kExitFailure;
+  }
+  if (const std::string err = tools::apply_realtime(bus_options.rt_priority); !err.empty())
+    tools::log_line(kProgram, "warning: " + err + "; running with normal scheduling");
+  std::string error;
+  // Releases on multiples of the step; the feedback starts on the first multiple of its period.
+  auto loop = tools::PeriodicLoop::create(step_us, 0, time, hal::stop_requested(), error);
+  if (!loop) {
+    std::fprintf(stderr, "%s: timer: %s\n", kProgram, error.c_str());
+    return tools::kExitFailure;
+  }
+  char start[240];
+  std::snprintf(start, sizeof start,
+                "driver node %u on %s (controller %u), step %u us, feedback every %u us, SimTruthPose every "
+                "%llu us, time scale %g; start pose %s",
+                bus_options.ids.driver, bus_options.iface.c_str(), bus_options.ids.controller, step_us,
+                feedback_period_us, static_cast<unsigned long long>(truth_period_us), time.scale(),
+                pose_text(s.start).c_str());
+  tools::log_line(kProgram, start);
+
+  const std::uint64_t end_us = bus_options.duration_s > 0.0
+                                   ? time.now_us() + static_cast<std::uint64_t>(bus_options.duration_s * 1e6)
+                                   : 0;
+  std::uint64_t next_truth_us = 0, truth_failed = 0;
+  std::uint32_t last_applied = 0, last_timeouts = 0;
+  bool started = false;
+  while (loop->wait()) {
+    const std::uint64_t now = loop->release_us();
+    // Feedback and truth go out on multiples of their periods: wait for the first such instant.
+    if (!started) {
+      if (now % feedback_period_us != 0) {
+        loop->body_done();
+        continue;
+      }
+      started = true;
+      next_truth_us = now;
+    }
+    drive->poll(bus, now);
+    if (truth_period_us != 0 && now >= next_truth_us) {
+      if (!truth.send(bus, drive->plant().state().segment<3>(0))) ++truth_failed;
+      next_truth_us += truth_period_us;
+    }
+    const sim::DriveEmulatorCounters& c = drive->counters();
+    if (c.commands_applied > 0 && last_applied == 0) tools::log_line(kProgram, "first motor command applied");
+    if (c.timeouts != last_timeouts)
+      tools::log_line(kProgram, "no usable motor command for " +
+                                    std::to_string(config.command_timeout_us / 1000) +
+                                    " ms: 0 V on both motors");
+    last_applied = c.commands_applied;
+    last_timeouts = c.timeouts;
+    // Missed releases still pass in the plant: it integrates the whole time since the last release.
+    drive->advance(static_cast<double>(step_us * (1 + loop->missed())) * 1e-6);
+    loop->body_done();
+    if (end_us != 0 && now >= end_us) break;
+  }
+  const sim::DriveEmulatorCounters& c = drive->counters();
+  char summary[400];
+  std::snprintf(
+      summary, sizeof summary,
+      "stopping: 0 V on both motors; commands applied %u, corrupt %u, stale %u, timeouts %u, feedback "
+      "sent %u, tx dropped %u, truth frames failed %llu; final pose %s",
+      c.commands_applied, c.commands_corrupt, c.commands_stale, c.timeouts, c.feedback_sent, c.tx_dropped,
+      static_cast<unsigned long long>(truth_failed), pose_text(drive->plant().state().segment<3>(0)).c_str());
+  tools::log_line(kProgram, summary);
+  tools::log_line(kProgram, "timing: " + loop->stats().summary());
+  if (loop->error_errno() != 0) {
+    std::fprintf(stderr, "%s: timer failed (errno %d)\n", kProgram, loop->error_errno());
+    return tools::kExitFailure;
+  }
+  return tools::kExitOk;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) { return run(argc, argv); }

@@ -1,0 +1,205 @@
+// diffbot-fw: the firmware's control task (app::ControlTask, exactly as on the board) on a SocketCAN
+// interface, released by a timerfd every 10 ms.
+//
+//   diffbot-fw --can vcan0 [--node-id 1] [--scenario sim/scenarios/paper.yaml] [--duration 30]
+//
+// It waits for an enable command on the bus (docs/bench.md has the cansend frames), logs every state change
+// and every newly raised fault bit to stderr, and on SIGINT/SIGTERM (or after --duration) commands 0 V with
+// the power stage disabled, prints its counters and exits 0. Exit status 2: bad usage, or the interface
+// cannot be opened (missing, down, permission denied: one line says which); 1: the timer failed.
+
+#include <CLI/CLI.hpp>
+
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include "diffbot/app/control_task.hpp"
+#include "diffbot/bench/node_cli.hpp"
+#include "diffbot/bench/sim_time.hpp"
+#include "diffbot/core/settings_cast.hpp"
+#include "diffbot/hal/stop_signal.hpp"
+#include "scenario/scenario_keys.hpp"
+
+namespace {
+
+using namespace diffbot;
+constexpr const char* kProgram = "diffbot-fw";
+using Bus = tools::ScaledTimeBus<hal::SocketCanBus>;
+
+std::string ms(std::uint64_t us) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.1f ms", static_cast<double>(us) * 1e-3);
+  return b;
+}
+
+std::string hex16(std::uint16_t v) {
+  char b[8];
+  std::snprintf(b, sizeof b, "0x%04X", static_cast<unsigned>(v));
+  return b;
+}
+
+int run(int argc, char** argv) {
+  CLI::App app{"diffbot-fw: the firmware control task on a SocketCAN interface, 100 Hz"};
+  tools::BusOptions bus_options;
+  tools::add_bus_options(app, bus_options, protocol::NodeRole::kController);
+  std::string scenario_path;
+  std::vector<std::string> overrides;
+  std::uint32_t period_us = 10000, phase_us = 2000;
+  double reference_timeout_ms = 250.0, feedback_timeout_ms = 100.0, time_scale = 1.0;
+  unsigned overrun_limit = 0;
+  app.add_option("--scenario", scenario_path,
+                 "scenario YAML: controller.*, limits.*, bus.counts_per_rev keys");
+  app.add_option("--set", overrides, "override a scenario key: key=value (repeatable)");
+  app.add_option("--period-us", period_us, "control period [us]")
+      ->check(CLI::Range(1000u, 1000000u))
+      ->capture_default_str();
+  app.add_option("--phase-us", phase_us,
+                 "release at this offset after each multiple of the period on CLOCK_MONOTONIC; the driver "
+                 "emulator sends its feedback at offset 0")
+      ->capture_default_str();
+  app.add_option("--reference-timeout-ms", reference_timeout_ms,
+                 "no usable reference this long: active brake")
+      ->check(CLI::Range(1.0, 60000.0))
+      ->capture_default_str();
+  app.add_option("--feedback-timeout-ms", feedback_timeout_ms,
+                 "no usable wheel feedback this long: motors off")
+      ->check(CLI::Range(1.0, 60000.0))
+      ->capture_default_str();
+  app.add_option(
+         "--overrun-limit", overrun_limit,
+         "releases a tick may miss in a row before the task is told of an overrun (task-overrun fault, "
+         "motors off); 0 = every missed release, as on the board")
+      ->capture_default_str();
+  app.add_option("--time-scale", time_scale,
+                 "run in slow motion: simulated time = S x CLOCK_MONOTONIC (0 < S <= 1)")
+      ->check(CLI::Range(0.01, 1.0))
+      ->capture_default_str();
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    (void)app.exit(e);
+    return tools::kExitUsage;
+  }
+  if (phase_us >= period_us) {
+    std::fprintf(stderr, "%s: --phase-us %u must be below --period-us %u\n", kProgram, phase_us, period_us);
+    return tools::kExitUsage;
+  }
+
+  sim::Scenario s;
+  try {
+    if (!scenario_path.empty()) sim::load_scenario_file(s, scenario_path);
+    for (const auto& o : overrides) sim::apply_override(s, o);
+  } catch (const sim::ScenarioError& e) {
+    std::fprintf(stderr, "%s: %s\n", kProgram, e.what());
+    return tools::kExitUsage;
+  }
+  app::TaskConfig config;
+  config.ids = bus_options.ids;
+  config.period_us = period_us;
+  config.reference_timeout_us = static_cast<std::uint32_t>(reference_timeout_ms * 1000.0);
+  config.feedback_timeout_us = static_cast<std::uint32_t>(feedback_timeout_ms * 1000.0);
+  config.controller = core::cast_settings<float>(s.ionc);
+  config.limits = core::cast_settings<float>(s.limits);
+  config.odometry = {static_cast<float>(s.bus.counts_per_rev), static_cast<float>(s.ionc.nominal.r),
+                     static_cast<float>(s.ionc.nominal.R)};
+  static app::ControlTask<Bus> task;  // large (the identifier's covariances): not on the stack
+  if (!task.configure(config)) {
+    std::fprintf(stderr, "%s: invalid controller configuration (scenario controller.* keys)\n", kProgram);
+    return tools::kExitUsage;
+  }
+
+  std::optional<hal::SocketCanBus> socket = tools::open_bus_or_report(kProgram, bus_options.iface);
+  if (!socket) return tools::kExitUsage;
+  const tools::ScaledTime time(time_scale);
+  Bus bus(*socket, time);
+
+  if (!hal::install_stop_signal_handlers()) {
+    std::fprintf(stderr, "%s: cannot install the SIGINT/SIGTERM handlers\n", kProgram);
+    return tools::kExitFailure;
+  }
+  if (const std::string err = tools::apply_realtime(bus_options.rt_priority); !err.empty())
+    tools::log_line(kProgram, "warning: " + err + "; running with normal scheduling");
+  std::string error;
+  auto loop = tools::PeriodicLoop::create(period_us, phase_us, time, hal::stop_requested(), error);
+  if (!loop) {
+    std::fprintf(stderr, "%s: timer: %s\n", kProgram, error.c_str());
+    return tools::kExitFailure;
+  }
+  char start[200];
+  std::snprintf(start, sizeof start,
+                "controller node %u on %s (driver %u, vision %u), period %u us, phase %u us, time scale %g; "
+                "waiting for an enable command",
+                bus_options.ids.controller, bus_options.iface.c_str(), bus_options.ids.driver,
+                bus_options.ids.vision, period_us, phase_us, time.scale());
+  tools::log_line(kProgram, start);
+
+  const std::uint64_t end_us = bus_options.duration_s > 0.0
+                                   ? time.now_us() + static_cast<std::uint64_t>(bus_options.duration_s * 1e6)
+                                   : 0;
+  protocol::NodeState last_state = protocol::NodeState::kBoot;
+  std::uint16_t last_latched = 0, last_info = 0;
+  std::uint64_t overruns_reported = 0;
+  while (loop->wait()) {
+    if (loop->missed() > overrun_limit) {
+      task.report_overrun();
+      ++overruns_reported;
+      tools::log_line(kProgram, "tick overrun: " + std::to_string(loop->missed()) + " release(s) missed");
+    } else if (loop->missed() > 0) {
+      tools::log_line(kProgram,
+                      std::to_string(loop->missed()) + " release(s) missed (within --overrun-limit)");
+    }
+    const std::uint64_t now = loop->release_us();
+    task.tick(bus, now);
+    const app::TaskStatus& st = task.status();
+    // Saturation is a per-tick fact, not a latched fault: counted, not logged.
+    const auto info = static_cast<std::uint16_t>(st.faults & ~protocol::kFaultSaturation);
+    if (st.supervisor.state != last_state || st.supervisor.faults != last_latched) {
+      std::string line = std::string("t=") + std::to_string(static_cast<double>(now) * 1e-6) + " state " +
+                         tools::state_name(last_state) + " -> " + tools::state_name(st.supervisor.state) +
+                         ", latched " + tools::fault_names(st.supervisor.faults) + " (" +
+                         hex16(st.supervisor.faults) + "), reference age " + ms(st.reference_age_us) +
+                         ", feedback age " + ms(st.feedback_age_us) + ", command u1 " +
+                         std::to_string(st.command.u1) + " V u2 " + std::to_string(st.command.u2) + " V " +
+                         (st.command.enable ? "enabled" : "disabled");
+      tools::log_line(kProgram, line);
+    }
+    if ((info & ~last_info) != 0) {
+      tools::log_line(kProgram, "fault bits raised: " +
+                                    tools::fault_names(static_cast<std::uint16_t>(info & ~last_info)) +
+                                    " (heartbeat faults " + hex16(info) + ")");
+    }
+    last_state = st.supervisor.state;
+    last_latched = st.supervisor.faults;
+    last_info = info;
+    loop->body_done();
+    if (end_us != 0 && now >= end_us) break;
+  }
+  const bool timer_failed = loop->error_errno() != 0;
+  // Whatever stopped the loop: 0 V and the power stage disabled before the process goes.
+  task.enter_safe_state(bus);
+  tools::log_line(kProgram, "stopping: motor command 0 V, power stage disabled");
+  const app::TaskCounters& c = task.counters();
+  const hal::CanCounters bc = bus.counters();
+  char summary[400];
+  std::snprintf(
+      summary, sizeof summary,
+      "ticks %u, overruns reported %llu, saturated ticks %u, rejected frames %u, stale %u, unknown %u, "
+      "commands refused %u, tx dropped %u, bus-off %u; bus tx %u rx %u rx_overruns %u",
+      c.ticks, static_cast<unsigned long long>(overruns_reported), c.saturated_ticks, c.decode.not_ok(),
+      c.stale_frames, c.unknown_frames, c.commands_refused, c.tx_dropped, c.bus_off, bc.tx_frames,
+      bc.rx_frames, bc.rx_overruns);
+  tools::log_line(kProgram, summary);
+  tools::log_line(kProgram, "timing: " + loop->stats().summary());
+  if (timer_failed) {
+    std::fprintf(stderr, "%s: timer failed (errno %d)\n", kProgram, loop->error_errno());
+    return tools::kExitFailure;
+  }
+  return tools::kExitOk;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) { return run(argc, argv); }
