@@ -7,7 +7,7 @@ if(NOT TARGET diffbot_socketcan)
 endif()
 find_package(CLI11 REQUIRED)
 
-add_library(diffbot_bench_nodes STATIC src/node_cli.cpp src/sim_time.cpp)
+add_library(diffbot_bench_nodes STATIC src/node_cli.cpp src/sim_time.cpp src/lockstep.cpp)
 target_include_directories(diffbot_bench_nodes PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(diffbot_bench_nodes PUBLIC diffbot_socketcan diffbot_protocol diffbot_core diffbot_eigen
                                           CLI11::CLI11)

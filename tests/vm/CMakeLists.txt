@@ -1,7 +1,31 @@
-# The SocketCAN backend on a real kernel CAN stack: Debian's stock kernel under QEMU (run_vm_test.sh), with
-# a statically linked GoogleTest program on vcan interfaces and candump -L alongside. Label `vm`.
-# Skipped under the sanitizers (no static link) and where QEMU or busybox-static are missing.
-if(NOT DIFFBOT_BUILD_TESTS OR DIFFBOT_SANITIZE OR NOT TARGET diffbot_socketcan)
+# Tests on a real kernel CAN stack: Debian's stock kernel under QEMU (run_vm_test.sh). Label `vm`.
+#   vm.socketcan  the SocketCAN backend: a statically linked GoogleTest program on vcan interfaces
+#   vm.harness    run_vm_test.sh itself
+#   vm.robot      the robot as three processes (diffbot-drive-emu, diffbot-vision, diffbot-fw) on vcan0
+# Also, without a VM: the host-side parts of the robot's processes (bench_nodes_* unit tests) and their
+# command lines where the host kernel can answer (no CAN support, permission denied).
+# The VM tests are skipped under the sanitizers (no static link) and where QEMU or busybox-static are missing.
+if(NOT DIFFBOT_BUILD_TESTS OR NOT TARGET diffbot_socketcan)
+  return()
+endif()
+
+# socket(PF_CAN) refused by seccomp, as a security policy would: the permission-denied case.
+add_executable(deny_can_socket deny_can_socket.cpp)
+if(NOT DIFFBOT_SANITIZE)
+  target_link_options(deny_can_socket PRIVATE -static)
+endif()
+diffbot_host_warnings(deny_can_socket)
+
+if(TARGET diffbot_bench_nodes)
+  diffbot_add_gtest(bench_nodes_lockstep_test SOURCES lockstep_test.cpp LIBS diffbot_bench_nodes)
+  diffbot_add_gtest(bench_nodes_sim_time_test SOURCES sim_time_test.cpp LIBS diffbot_bench_nodes)
+  diffbot_add_gtest(bench_nodes_node_cli_test SOURCES node_cli_test.cpp LIBS diffbot_bench_nodes)
+  add_test(NAME bench_nodes_cli
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/node_cli_test.sh $<TARGET_FILE_DIR:diffbot-fw>)
+  set_tests_properties(bench_nodes_cli PROPERTIES LABELS "unit;cli" TIMEOUT 60)
+endif()
+
+if(DIFFBOT_SANITIZE)
   return()
 endif()
 find_program(DIFFBOT_QEMU_X86 qemu-system-x86_64)
@@ -25,3 +49,11 @@ set_tests_properties(vm.socketcan PROPERTIES LABELS "vm" TIMEOUT 240 RESOURCE_LO
 add_test(NAME vm.harness COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/harness_selftest.sh)
 set_tests_properties(vm.harness PROPERTIES LABELS "vm" TIMEOUT 240 RESOURCE_LOCK qemu
                      ENVIRONMENT "DIFFBOT_VM_CACHE=${PROJECT_SOURCE_DIR}/build/vm-cache")
+
+# The robot on vcan0 in lock-step (about 2 minutes on the emulated CPU; the guest is stopped at 200 s).
+if(TARGET diffbot-fw AND TARGET diffbot-drive-emu AND TARGET diffbot-vision AND TARGET diffbot-candecode)
+  add_test(NAME vm.robot
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/robot_vm_test.sh $<TARGET_FILE_DIR:diffbot-fw>
+                   --cache ${PROJECT_SOURCE_DIR}/build/vm-cache --timeout 200)
+  set_tests_properties(vm.robot PROPERTIES LABELS "vm" TIMEOUT 300 RESOURCE_LOCK qemu)
+endif()

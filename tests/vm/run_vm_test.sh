@@ -17,6 +17,7 @@
 #   --timeout SEC      limit for the whole VM run (default 150); the script gets SEC-25 inside the guest
 #   --mem SIZE         guest memory (default 512M)
 #   --smp N            guest CPUs (default 1; more than one runs TCG multi-threaded, one host thread each)
+#   --cpu MODEL        QEMU CPU model under TCG (default QEMU's, qemu64)
 #   --keep             keep the work directory
 #
 # Exit status: 0 guest script passed; 1 guest script failed; 2 bad usage; 3 VM set-up failed (kernel
@@ -45,13 +46,14 @@ cache_dir="${DIFFBOT_VM_CACHE:-${repo_dir}/build/vm-cache}"
 timeout_s=150
 mem="512M"
 smp=1
+cpu=""
 keep=0
 
 log() { echo "run_vm_test: $*" >&2; }
 usage_error() {
   log "$*"
   log "usage: run_vm_test.sh --script FILE [--bin FILE]... [--file SRC[=DEST]]... [--module NAME]..."
-  log "       [--vcan NAME]... [--out DIR] [--console FILE] [--cache DIR] [--timeout SEC] [--mem SIZE] [--smp N] [--keep]"
+  log "       [--vcan NAME]... [--out DIR] [--console FILE] [--cache DIR] [--timeout SEC] [--mem SIZE] [--smp N] [--cpu MODEL] [--keep]"
   exit 2
 }
 fail() {
@@ -74,6 +76,7 @@ while [ $# -gt 0 ]; do
     --timeout) [ $# -ge 2 ] || usage_error "--timeout needs seconds"; timeout_s="$2"; shift 2 ;;
     --mem) [ $# -ge 2 ] || usage_error "--mem needs a size"; mem="$2"; shift 2 ;;
     --smp) [ $# -ge 2 ] || usage_error "--smp needs a number"; smp="$2"; shift 2 ;;
+    --cpu) [ $# -ge 2 ] || usage_error "--cpu needs a model"; cpu="$2"; shift 2 ;;
     --keep) keep=1; shift ;;
     -h | --help) sed -n '2,/^set -euo/p' "${BASH_SOURCE[0]}" | sed '$d; s/^# \{0,1\}//'; exit 0 ;;
     *) usage_error "unknown argument '$1'" ;;
@@ -265,6 +268,7 @@ chmod +x "$root/init"
 
 # --- (c) boot -----------------------------------------------------------------------------------------
 accel=(-accel tcg)
+if [ -n "$cpu" ]; then accel+=(-cpu "$cpu"); fi
 if [ -w /dev/kvm ]; then accel=(-accel kvm -cpu host); fi
 log "booting $kernel_pkg ($(du -h "$work/initrd.gz" | cut -f1) initramfs, modules: ${kCanModules[*]}${extra_modules[*]+ ${extra_modules[*]}}, timeout ${timeout_s}s)"
 start_s=$(date +%s)

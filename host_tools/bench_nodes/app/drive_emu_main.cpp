@@ -18,6 +18,7 @@
 #include <string>
 #include <vector>
 
+#include "diffbot/bench/lockstep.hpp"
 #include "diffbot/bench/node_cli.hpp"
 #include "diffbot/bench/sim_time.hpp"
 #include "diffbot/bench/truth_pose.hpp"
@@ -37,6 +38,65 @@ std::string pose_text(const Eigen::Vector3d& p) {
   return b;
 }
 
+/// Follower bookkeeping of the lock-step clock: waited for while present, skipped while absent.
+class Follower {
+ public:
+  explicit Follower(const char* name) : name_(name) {}
+  [[nodiscard]] bool present() const { return present_; }
+  /// The outcome of this step's wait; logs arrivals and departures.
+  void heard(bool yes, std::uint64_t now) {
+    if (yes && !present_) log("in lock-step", now);
+    if (!yes && present_) log("silent: running on without it", now);
+    present_ = yes;
+  }
+
+ private:
+  void log(const char* what, std::uint64_t now) const {
+    tools::log_line(kProgram,
+                    "t=" + std::to_string(static_cast<double>(now) * 1e-6) + " " + name_ + " " + what);
+  }
+  const char* name_;
+  bool present_ = false;
+};
+
+int run_lockstep(tools::PeriodicLoop& loop, Bus& bus, sim::DriveEmulator<Bus>& drive,
+                 tools::TruthPoseSender& truth, tools::LockstepAckReader* acks, std::uint64_t period_us,
+                 std::uint64_t phase_us, int timeout_ms, double duration_s) {
+  Follower controller("controller"), vision("vision");
+  tools::ReleaseStats stats;
+  const auto end_us = static_cast<std::uint64_t>(duration_s * 1e6);
+  const double phase_s = static_cast<double>(phase_us) * 1e-6;
+  const double rest_s = static_cast<double>(period_us - phase_us) * 1e-6;
+  std::uint64_t truth_failed = 0;
+  std::uint64_t now = 0;
+  while (loop.wait()) {
+    const std::uint64_t start = hal::LinuxMonotonicClock{}.now_us();
+    drive.poll(bus, now);  // feedback of this period, sampled at t = now
+    const std::uint8_t counter = truth.next_counter();
+    if (!truth.send(bus, drive.plant().state().segment<3>(0))) ++truth_failed;
+    drive.advance(phase_s);
+    controller.heard(bus.inner().wait_readable(controller.present() ? timeout_ms : 0), now);
+    drive.poll(bus, now + phase_us);  // the command of this tick acts from the controller's phase on
+    if (acks != nullptr) vision.heard(acks->wait(counter, vision.present() ? timeout_ms : 0), now);
+    drive.advance(rest_s);
+    stats.record(0, hal::LinuxMonotonicClock{}.now_us() - start, 0);
+    now += period_us;
+    if (end_us != 0 && now >= end_us) break;
+  }
+  const sim::DriveEmulatorCounters& c = drive.counters();
+  char summary[400];
+  std::snprintf(
+      summary, sizeof summary,
+      "stopping at t=%.2f: 0 V on both motors; commands applied %u, corrupt %u, stale %u, timeouts %u, "
+      "feedback sent %u, tx dropped %u, truth frames failed %llu; final pose %s",
+      static_cast<double>(now) * 1e-6, c.commands_applied, c.commands_corrupt, c.commands_stale, c.timeouts,
+      c.feedback_sent, c.tx_dropped, static_cast<unsigned long long>(truth_failed),
+      pose_text(drive.plant().state().segment<3>(0)).c_str());
+  tools::log_line(kProgram, summary);
+  tools::log_line(kProgram, "timing (lock-step steps, wall clock): " + stats.summary());
+  return loop.error_errno() != 0 ? tools::kExitFailure : tools::kExitOk;
+}
+
 int run(int argc, char** argv) {
   CLI::App app{
       "diffbot-drive-emu: motor driver emulator with the plant of model (1) on a SocketCAN interface"};
@@ -45,7 +105,10 @@ int run(int argc, char** argv) {
   std::string scenario_path;
   std::vector<std::string> overrides;
   std::uint32_t step_us = 1000, feedback_period_us = 10000;
-  double truth_rate = 100.0, time_scale = 1.0;
+  double truth_rate = 100.0, time_scale = 1.0, lockstep_timeout_s = 5.0;
+  bool lockstep = false;
+  std::string lockstep_fifo;
+  std::uint32_t controller_phase_us = 2000;
   app.add_option("--scenario", scenario_path,
                  "scenario YAML: plant.*, start, seed, noise.*, bus.counts_per_rev");
   app.add_option("--set", overrides, "override a scenario key: key=value (repeatable)");
@@ -61,6 +124,21 @@ int run(int argc, char** argv) {
   app.add_option("--time-scale", time_scale,
                  "run in slow motion: simulated time = S x CLOCK_MONOTONIC (0 < S <= 1)")
       ->check(CLI::Range(0.01, 1.0))
+      ->capture_default_str();
+  app.add_flag(
+      "--lockstep", lockstep,
+      "be the clock of a lock-step run (docs/bench.md): one feedback period per step, each step waits for "
+      "the controller's motor command (diffbot-fw --lockstep) and the vision node's acknowledgement");
+  app.add_option(
+      "--lockstep-fifo", lockstep_fifo,
+      "with --lockstep: FIFO on which diffbot-vision --lockstep-fifo acknowledges each step (created if "
+      "missing)");
+  app.add_option("--lockstep-timeout", lockstep_timeout_s,
+                 "with --lockstep: wall-clock seconds to wait for a process before counting it absent")
+      ->check(CLI::Range(0.01, 600.0))
+      ->capture_default_str();
+  app.add_option("--controller-phase-us", controller_phase_us,
+                 "with --lockstep: the controller's tick offset after the feedback (its --phase-us)")
       ->capture_default_str();
   try {
     app.parse(argc, argv);
@@ -127,8 +205,22 @@ int run(int argc, char** argv) {
   if (const std::string err = tools::apply_realtime(bus_options.rt_priority); !err.empty())
     tools::log_line(kProgram, "warning: " + err + "; running with normal scheduling");
   std::string error;
-  // Releases on multiples of the step; the feedback starts on the first multiple of its period.
-  auto loop = tools::PeriodicLoop::create(step_us, 0, time, hal::stop_requested(), error);
+  std::optional<tools::LockstepAckReader> acks;
+  if (lockstep && !lockstep_fifo.empty()) {
+    acks.emplace(lockstep_fifo);
+    if (!acks->error().empty()) {
+      std::fprintf(stderr, "%s: %s\n", kProgram, acks->error().c_str());
+      return tools::kExitUsage;
+    }
+  }
+  if (lockstep && controller_phase_us >= feedback_period_us) {
+    std::fprintf(stderr, "%s: --controller-phase-us must be below --feedback-period-us\n", kProgram);
+    return tools::kExitUsage;
+  }
+  // Releases on multiples of the step; the feedback starts on the first multiple of its period. In lock-step
+  // one release is one whole feedback period (and only paces a run without followers).
+  auto loop = tools::PeriodicLoop::create(lockstep ? feedback_period_us : step_us, 0, time,
+                                          hal::stop_requested(), error);
   if (!loop) {
     std::fprintf(stderr, "%s: timer: %s\n", kProgram, error.c_str());
     return tools::kExitFailure;
@@ -145,6 +237,11 @@ int run(int argc, char** argv) {
   const std::uint64_t end_us = bus_options.duration_s > 0.0
                                    ? time.now_us() + static_cast<std::uint64_t>(bus_options.duration_s * 1e6)
                                    : 0;
+  if (lockstep) {
+    return run_lockstep(*loop, bus, *drive, truth, acks ? &*acks : nullptr, feedback_period_us,
+                        controller_phase_us, static_cast<int>(lockstep_timeout_s * 1000.0),
+                        bus_options.duration_s);
+  }
   std::uint64_t next_truth_us = 0, truth_failed = 0;
   std::uint32_t last_applied = 0, last_timeouts = 0;
   bool started = false;

@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "diffbot/app/control_task.hpp"
+#include "diffbot/bench/lockstep.hpp"
 #include "diffbot/bench/node_cli.hpp"
 #include "diffbot/bench/sim_time.hpp"
 #include "diffbot/core/settings_cast.hpp"
@@ -39,6 +40,96 @@ std::string hex16(std::uint16_t v) {
   return b;
 }
 
+/// One tick of the task with the logging around it: overruns, state changes, newly raised fault bits.
+template <class TaskBus>
+class TaskRunner {
+ public:
+  explicit TaskRunner(app::ControlTask<TaskBus>& task, unsigned overrun_limit)
+      : task_(task), overrun_limit_(overrun_limit) {}
+
+  void tick(TaskBus& bus, std::uint64_t now, std::uint64_t missed) {
+    if (missed > overrun_limit_) {
+      task_.report_overrun();
+      ++overruns_reported_;
+      tools::log_line(kProgram, "tick overrun: " + std::to_string(missed) + " release(s) missed");
+    } else if (missed > 0) {
+      tools::log_line(kProgram, std::to_string(missed) + " release(s) missed (within --overrun-limit)");
+    }
+    task_.tick(bus, now);
+    const app::TaskStatus& st = task_.status();
+    // Saturation is a per-tick fact, not a latched fault: counted, not logged.
+    const auto info = static_cast<std::uint16_t>(st.faults & ~protocol::kFaultSaturation);
+    if (st.supervisor.state != last_state_ || st.supervisor.faults != last_latched_) {
+      char line[320];
+      std::snprintf(
+          line, sizeof line,
+          "t=%.3f state %s -> %s, latched %s (%s), reference age %s, feedback age %s, command u1 %.3f V "
+          "u2 %.3f V %s",
+          static_cast<double>(now) * 1e-6, tools::state_name(last_state_),
+          tools::state_name(st.supervisor.state), tools::fault_names(st.supervisor.faults).c_str(),
+          hex16(st.supervisor.faults).c_str(), ms(st.reference_age_us).c_str(),
+          ms(st.feedback_age_us).c_str(), static_cast<double>(st.command.u1),
+          static_cast<double>(st.command.u2), st.command.enable ? "enabled" : "disabled");
+      tools::log_line(kProgram, line);
+    }
+    if ((info & ~last_info_) != 0) {
+      tools::log_line(kProgram, "t=" + std::to_string(static_cast<double>(now) * 1e-6) +
+                                    " fault bits raised: " +
+                                    tools::fault_names(static_cast<std::uint16_t>(info & ~last_info_)) +
+                                    " (heartbeat faults " + hex16(info) + ")");
+    }
+    last_state_ = st.supervisor.state;
+    last_latched_ = st.supervisor.faults;
+    last_info_ = info;
+  }
+
+  /// 0 V with the power stage disabled, then the counters.
+  void stop(TaskBus& bus) {
+    task_.enter_safe_state(bus);
+    tools::log_line(kProgram, "stopping: motor command 0 V, power stage disabled");
+    const app::TaskCounters& c = task_.counters();
+    const hal::CanCounters bc = bus.counters();
+    char summary[400];
+    std::snprintf(
+        summary, sizeof summary,
+        "ticks %u, overruns reported %llu, saturated ticks %u, rejected frames %u, stale %u, unknown "
+        "%u, commands refused %u, tx dropped %u, bus-off %u; bus tx %u rx %u rx_overruns %u",
+        c.ticks, static_cast<unsigned long long>(overruns_reported_), c.saturated_ticks, c.decode.not_ok(),
+        c.stale_frames, c.unknown_frames, c.commands_refused, c.tx_dropped, c.bus_off, bc.tx_frames,
+        bc.rx_frames, bc.rx_overruns);
+    tools::log_line(kProgram, summary);
+  }
+
+ private:
+  app::ControlTask<TaskBus>& task_;
+  unsigned overrun_limit_;
+  std::uint64_t overruns_reported_ = 0;
+  protocol::NodeState last_state_ = protocol::NodeState::kBoot;
+  std::uint16_t last_latched_ = 0;
+  std::uint16_t last_info_ = 0;
+};
+
+/// Lock-step: one tick per SimTruthPose of the driver emulator (lockstep.hpp), at its time plus the phase.
+int run_lockstep(hal::SocketCanBus& socket, const app::TaskConfig& config, std::uint32_t phase_us,
+                 unsigned overrun_limit, double duration_s) {
+  tools::LockstepFollowerBus bus(socket, config.ids, config.period_us);
+  static app::ControlTask<tools::LockstepFollowerBus> task;
+  if (!task.configure(config)) return tools::kExitUsage;
+  TaskRunner<tools::LockstepFollowerBus> runner(task, overrun_limit);
+  tools::ReleaseStats stats;
+  const auto end_us = static_cast<std::uint64_t>(duration_s * 1e6);
+  while (bus.wait_step(hal::stop_requested())) {
+    const std::uint64_t start = hal::LinuxMonotonicClock{}.now_us();
+    const std::uint64_t now = bus.now_us() + phase_us;
+    runner.tick(bus, now, 0);
+    stats.record(0, hal::LinuxMonotonicClock{}.now_us() - start, 0);
+    if (end_us != 0 && now >= end_us) break;
+  }
+  runner.stop(bus);
+  tools::log_line(kProgram, "timing (lock-step, wall clock): " + stats.summary());
+  return tools::kExitOk;
+}
+
 int run(int argc, char** argv) {
   CLI::App app{"diffbot-fw: the firmware control task on a SocketCAN interface, 100 Hz"};
   tools::BusOptions bus_options;
@@ -48,6 +139,7 @@ int run(int argc, char** argv) {
   std::uint32_t period_us = 10000, phase_us = 2000;
   double reference_timeout_ms = 250.0, feedback_timeout_ms = 100.0, time_scale = 1.0;
   unsigned overrun_limit = 0;
+  bool lockstep = false;
   app.add_option("--scenario", scenario_path,
                  "scenario YAML: controller.*, limits.*, bus.counts_per_rev keys");
   app.add_option("--set", overrides, "override a scenario key: key=value (repeatable)");
@@ -75,6 +167,10 @@ int run(int argc, char** argv) {
                  "run in slow motion: simulated time = S x CLOCK_MONOTONIC (0 < S <= 1)")
       ->check(CLI::Range(0.01, 1.0))
       ->capture_default_str();
+  app.add_flag(
+      "--lockstep", lockstep,
+      "tick once per SimTruthPose of diffbot-drive-emu --lockstep instead of on the timer (simulated time "
+      "advances only when every process is done with the period)");
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -113,87 +209,44 @@ int run(int argc, char** argv) {
 
   std::optional<hal::SocketCanBus> socket = tools::open_bus_or_report(kProgram, bus_options.iface);
   if (!socket) return tools::kExitUsage;
-  const tools::ScaledTime time(time_scale);
-  Bus bus(*socket, time);
-
   if (!hal::install_stop_signal_handlers()) {
     std::fprintf(stderr, "%s: cannot install the SIGINT/SIGTERM handlers\n", kProgram);
     return tools::kExitFailure;
   }
   if (const std::string err = tools::apply_realtime(bus_options.rt_priority); !err.empty())
     tools::log_line(kProgram, "warning: " + err + "; running with normal scheduling");
+  const tools::ScaledTime time(time_scale);
+  char start[240];
+  std::snprintf(
+      start, sizeof start,
+      "controller node %u on %s (driver %u, vision %u), period %u us, phase %u us, %s; waiting for an "
+      "enable command",
+      bus_options.ids.controller, bus_options.iface.c_str(), bus_options.ids.driver, bus_options.ids.vision,
+      period_us, phase_us,
+      lockstep ? "lock-step on SimTruthPose" : ("time scale " + std::to_string(time.scale())).c_str());
+  tools::log_line(kProgram, start);
+  if (lockstep) return run_lockstep(*socket, config, phase_us, overrun_limit, bus_options.duration_s);
+
+  Bus bus(*socket, time);
   std::string error;
   auto loop = tools::PeriodicLoop::create(period_us, phase_us, time, hal::stop_requested(), error);
   if (!loop) {
     std::fprintf(stderr, "%s: timer: %s\n", kProgram, error.c_str());
     return tools::kExitFailure;
   }
-  char start[200];
-  std::snprintf(start, sizeof start,
-                "controller node %u on %s (driver %u, vision %u), period %u us, phase %u us, time scale %g; "
-                "waiting for an enable command",
-                bus_options.ids.controller, bus_options.iface.c_str(), bus_options.ids.driver,
-                bus_options.ids.vision, period_us, phase_us, time.scale());
-  tools::log_line(kProgram, start);
-
+  TaskRunner<Bus> runner(task, overrun_limit);
   const std::uint64_t end_us = bus_options.duration_s > 0.0
                                    ? time.now_us() + static_cast<std::uint64_t>(bus_options.duration_s * 1e6)
                                    : 0;
-  protocol::NodeState last_state = protocol::NodeState::kBoot;
-  std::uint16_t last_latched = 0, last_info = 0;
-  std::uint64_t overruns_reported = 0;
   while (loop->wait()) {
-    if (loop->missed() > overrun_limit) {
-      task.report_overrun();
-      ++overruns_reported;
-      tools::log_line(kProgram, "tick overrun: " + std::to_string(loop->missed()) + " release(s) missed");
-    } else if (loop->missed() > 0) {
-      tools::log_line(kProgram,
-                      std::to_string(loop->missed()) + " release(s) missed (within --overrun-limit)");
-    }
-    const std::uint64_t now = loop->release_us();
-    task.tick(bus, now);
-    const app::TaskStatus& st = task.status();
-    // Saturation is a per-tick fact, not a latched fault: counted, not logged.
-    const auto info = static_cast<std::uint16_t>(st.faults & ~protocol::kFaultSaturation);
-    if (st.supervisor.state != last_state || st.supervisor.faults != last_latched) {
-      std::string line = std::string("t=") + std::to_string(static_cast<double>(now) * 1e-6) + " state " +
-                         tools::state_name(last_state) + " -> " + tools::state_name(st.supervisor.state) +
-                         ", latched " + tools::fault_names(st.supervisor.faults) + " (" +
-                         hex16(st.supervisor.faults) + "), reference age " + ms(st.reference_age_us) +
-                         ", feedback age " + ms(st.feedback_age_us) + ", command u1 " +
-                         std::to_string(st.command.u1) + " V u2 " + std::to_string(st.command.u2) + " V " +
-                         (st.command.enable ? "enabled" : "disabled");
-      tools::log_line(kProgram, line);
-    }
-    if ((info & ~last_info) != 0) {
-      tools::log_line(kProgram, "fault bits raised: " +
-                                    tools::fault_names(static_cast<std::uint16_t>(info & ~last_info)) +
-                                    " (heartbeat faults " + hex16(info) + ")");
-    }
-    last_state = st.supervisor.state;
-    last_latched = st.supervisor.faults;
-    last_info = info;
+    runner.tick(bus, loop->release_us(), loop->missed());
     loop->body_done();
-    if (end_us != 0 && now >= end_us) break;
+    if (end_us != 0 && loop->release_us() >= end_us) break;
   }
-  const bool timer_failed = loop->error_errno() != 0;
   // Whatever stopped the loop: 0 V and the power stage disabled before the process goes.
-  task.enter_safe_state(bus);
-  tools::log_line(kProgram, "stopping: motor command 0 V, power stage disabled");
-  const app::TaskCounters& c = task.counters();
-  const hal::CanCounters bc = bus.counters();
-  char summary[400];
-  std::snprintf(
-      summary, sizeof summary,
-      "ticks %u, overruns reported %llu, saturated ticks %u, rejected frames %u, stale %u, unknown %u, "
-      "commands refused %u, tx dropped %u, bus-off %u; bus tx %u rx %u rx_overruns %u",
-      c.ticks, static_cast<unsigned long long>(overruns_reported), c.saturated_ticks, c.decode.not_ok(),
-      c.stale_frames, c.unknown_frames, c.commands_refused, c.tx_dropped, c.bus_off, bc.tx_frames,
-      bc.rx_frames, bc.rx_overruns);
-  tools::log_line(kProgram, summary);
+  runner.stop(bus);
   tools::log_line(kProgram, "timing: " + loop->stats().summary());
-  if (timer_failed) {
+  if (loop->error_errno() != 0) {
     std::fprintf(stderr, "%s: timer failed (errno %d)\n", kProgram, loop->error_errno());
     return tools::kExitFailure;
   }

@@ -21,9 +21,11 @@
 #include <optional>
 #include <sstream>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "diffbot/bench/can_reference_sink.hpp"
+#include "diffbot/bench/lockstep.hpp"
 #include "diffbot/bench/node_cli.hpp"
 #include "diffbot/bench/sim_time.hpp"
 #include "diffbot/bench/truth_pose.hpp"
@@ -117,59 +119,61 @@ std::vector<FramePair> list_dir(const std::string& dir) {
   return out;
 }
 
-/// The node on a CAN bus: references go out as Reference frames, one per good frame, paced at `fps` (in
-/// simulated time). Frames come from the true pose on the bus (render_from_can) or from the list.
-int run_on_can(const diffbot::tools::BusOptions& bus_options, bool render_from_can, double truth_max_age_ms,
-               double time_scale, double fps, bool json, diffbot::sim::StereoCamera& cam,
-               diffbot::vision::StereoPipeline pipeline,
-               const diffbot::core::PlannerSettings<double>& planner, const std::vector<FramePair>& frames) {
+/// The node on a CAN bus: references go out as Reference frames, one per good frame. Frames come from the
+/// true pose on the bus (render_from_can) or from the list, one per camera period of simulated time: released
+/// by a timer, or in lock-step counted in SimTruthPose steps and acknowledged step by step.
+struct CanRun {
+  diffbot::tools::BusOptions bus;
+  bool render_from_can = false;
+  double truth_max_age_ms = 100.0;
+  double time_scale = 1.0;
+  double fps = 30.0;
+  bool json = false;
+  std::string lockstep_fifo;  ///< non-empty: lock-step follower
+};
+
+template <class Bus, class WaitStep, class StepDone>
+int can_loop(const CanRun& o, Bus& bus, WaitStep wait_step, StepDone step_done,
+             diffbot::sim::StereoCamera& cam, diffbot::vision::StereoPipeline pipeline,
+             const diffbot::core::PlannerSettings<double>& planner, const std::vector<FramePair>& frames) {
   namespace tools = diffbot::tools;
-  std::optional<diffbot::hal::SocketCanBus> socket = tools::open_bus_or_report(kProgram, bus_options.iface);
-  if (!socket) return tools::kExitUsage;
-  const tools::ScaledTime time(time_scale);
-  CanBus bus(*socket, time);
-  const diffbot::hal::CanFilter truth_filter{
-      diffbot::protocol::frame_id(diffbot::protocol::MessageKind::kSimTruthPose, bus_options.ids),
-      diffbot::hal::kCanStandardIdMask};
-  // Nothing but the true pose is read; without --render-from-can the filter keeps the queue empty too.
-  (void)bus.set_filters(&truth_filter, 1);
-  tools::CanReferenceSink<CanBus> sink(bus, bus_options.ids);
+  tools::CanReferenceSink<Bus> sink(bus, o.bus.ids);
   diffbot::vision::VisionNode node(std::move(pipeline), planner, sink);
-  tools::TruthPoseReceiver truth(bus_options.ids);
-
-  if (!diffbot::hal::install_stop_signal_handlers())
-    throw std::runtime_error("cannot install signal handlers");
-  if (const std::string err = tools::apply_realtime(bus_options.rt_priority); !err.empty())
-    tools::log_line(kProgram, "warning: " + err + "; running with normal scheduling");
-  const auto period_us = static_cast<std::uint64_t>(std::llround(1e6 / fps));
-  std::string error;
-  auto loop = tools::PeriodicLoop::create(period_us, 0, time, diffbot::hal::stop_requested(), error);
-  if (!loop) throw std::runtime_error("timer: " + error);
-  char start[240];
-  std::snprintf(start, sizeof start,
-                "vision node %u on %s (controller %u, driver %u), %s, one frame every %llu us, time scale %g",
-                bus_options.ids.vision, bus_options.iface.c_str(), bus_options.ids.controller,
-                bus_options.ids.driver,
-                render_from_can ? "rendering from SimTruthPose" : "frames from the list",
-                static_cast<unsigned long long>(period_us), time.scale());
-  tools::log_line(kProgram, start);
-
-  const std::uint64_t end_us = bus_options.duration_s > 0.0
-                                   ? time.now_us() + static_cast<std::uint64_t>(bus_options.duration_s * 1e6)
-                                   : 0;
-  const auto max_age_us = static_cast<std::uint64_t>(truth_max_age_ms * 1000.0);
+  tools::TruthPoseReceiver truth(o.bus.ids);
+  const auto camera_period_us = static_cast<std::uint64_t>(std::llround(1e6 / o.fps));
+  const auto end_us = static_cast<std::uint64_t>(o.bus.duration_s * 1e6);
+  const auto max_age_us = static_cast<std::uint64_t>(o.truth_max_age_ms * 1000.0);
   std::size_t next = 0, processed = 0, no_truth = 0, no_estimate = 0;
+  std::optional<std::uint64_t> start_us, next_frame_us;
   std::string last_condition = "start";
   Image l, r;
-  while (loop->wait()) {
-    const std::uint64_t now = loop->release_us();
+  // The two eyes render on two threads (the render dominates a frame's cost); the right eye has its own
+  // camera, seeded apart so that the two images keep independent noise.
+  diffbot::sim::StereoCameraConfig right_config = cam.config();
+  right_config.seed = cam.config().seed + 1;
+  diffbot::sim::StereoCamera right_cam(right_config);
+  const auto render_pair = [&](const Eigen::Vector3d& pose, Image& left_image, Image& right_image) {
+    std::thread right([&] { right_cam.render_eye(pose, diffbot::sim::Eye::kRight, right_image); });
+    cam.render_eye(pose, diffbot::sim::Eye::kLeft, left_image);
+    right.join();
+  };
+  tools::ReleaseStats stats;
+  std::uint64_t now = 0;
+  while (wait_step(now)) {
+    if (!start_us) start_us = now;
+    const std::uint64_t wall_start = diffbot::hal::LinuxMonotonicClock{}.now_us();
     diffbot::hal::CanRxFrame rx;
     while (bus.receive(rx)) (void)truth.on_frame(rx);
+    if (next_frame_us && now < *next_frame_us) {  // no camera frame due in this step
+      step_done();
+      continue;
+    }
+    next_frame_us = (next_frame_us ? *next_frame_us : now) + camera_period_us;
     std::string condition;
-    if (render_from_can) {
+    if (o.render_from_can) {
       const auto pose = truth.fresh(now, max_age_us);
       if (pose) {
-        cam.render(*pose, l, r);
+        render_pair(*pose, l, r);
       } else {
         condition = "no SimTruthPose within " + std::to_string(max_age_us / 1000) + " ms: no frame";
         ++no_truth;
@@ -187,7 +191,8 @@ int run_on_can(const diffbot::tools::BusOptions& bus_options, bool render_from_c
     if (condition.empty()) {
       const auto report = node.process(l, r, static_cast<double>(now) * 1e-6);
       ++processed;
-      std::cout << (json ? diffbot::vision::format_json(report, "can") : diffbot::vision::format_text(report))
+      std::cout << (o.json ? diffbot::vision::format_json(report, "can")
+                           : diffbot::vision::format_text(report))
                 << '\n';
       if (report.estimate.ok) {
         condition = "estimates ok, references sent";
@@ -197,22 +202,79 @@ int run_on_can(const diffbot::tools::BusOptions& bus_options, bool render_from_c
         ++no_estimate;
       }
     }
-    if (condition != last_condition) tools::log_line(kProgram, condition);
+    if (condition != last_condition)
+      tools::log_line(kProgram, "t=" + std::to_string(static_cast<double>(now) * 1e-6) + " " + condition);
     last_condition = condition;
-    loop->body_done();
-    if (end_us != 0 && now >= end_us) break;
+    stats.record(0, diffbot::hal::LinuxMonotonicClock{}.now_us() - wall_start, 0);
+    step_done();
+    if (end_us != 0 && now - *start_us >= end_us) break;
   }
   std::cout.flush();
   char summary[300];
   std::snprintf(
       summary, sizeof summary,
       "stopping: frames %zu, references sent %u (refused %u, not queued %u), frames without estimate "
-      "%zu, releases without a true pose %zu, SimTruthPose accepted %u rejected %u",
+      "%zu, frames without a true pose %zu, SimTruthPose accepted %u rejected %u",
       processed, sink.sent(), sink.refused(), sink.dropped(), no_estimate, no_truth, truth.accepted(),
       truth.rejected());
   tools::log_line(kProgram, summary);
-  tools::log_line(kProgram, "timing: " + loop->stats().summary());
+  tools::log_line(kProgram, "frame processing (wall clock): " + stats.summary());
   return tools::kExitOk;
+}
+
+int run_on_can(const CanRun& o, diffbot::sim::StereoCamera& cam, diffbot::vision::StereoPipeline pipeline,
+               const diffbot::core::PlannerSettings<double>& planner, const std::vector<FramePair>& frames) {
+  namespace tools = diffbot::tools;
+  std::optional<diffbot::hal::SocketCanBus> socket = tools::open_bus_or_report(kProgram, o.bus.iface);
+  if (!socket) return tools::kExitUsage;
+  if (!diffbot::hal::install_stop_signal_handlers())
+    throw std::runtime_error("cannot install signal handlers");
+  if (const std::string err = tools::apply_realtime(o.bus.rt_priority); !err.empty())
+    tools::log_line(kProgram, "warning: " + err + "; running with normal scheduling");
+  char start[240];
+  std::snprintf(start, sizeof start, "vision node %u on %s (controller %u, driver %u), %s, %g frames/s, %s",
+                o.bus.ids.vision, o.bus.iface.c_str(), o.bus.ids.controller, o.bus.ids.driver,
+                o.render_from_can ? "rendering from SimTruthPose" : "frames from the list", o.fps,
+                o.lockstep_fifo.empty() ? ("time scale " + std::to_string(o.time_scale)).c_str()
+                                        : "lock-step on SimTruthPose");
+  tools::log_line(kProgram, start);
+
+  if (!o.lockstep_fifo.empty()) {
+    tools::LockstepAckWriter acks(o.lockstep_fifo);
+    if (!acks.error().empty()) throw UsageError(acks.error());
+    // receive() hands out each step's SimTruthPose too, for the node's TruthPoseReceiver.
+    tools::LockstepFollowerBus bus(*socket, o.bus.ids, 10000, true);
+    (void)bus.set_filters(nullptr, 0);  // the true pose only
+    return can_loop(
+        o, bus,
+        [&](std::uint64_t& now) {
+          if (!bus.wait_step(diffbot::hal::stop_requested())) return false;
+          now = bus.now_us();
+          return true;
+        },
+        [&] { acks.ack(bus.truth_counter()); }, cam, std::move(pipeline), planner, frames);
+  }
+  const tools::ScaledTime time(o.time_scale);
+  CanBus bus(*socket, time);
+  const diffbot::hal::CanFilter truth_filter{
+      diffbot::protocol::frame_id(diffbot::protocol::MessageKind::kSimTruthPose, o.bus.ids),
+      diffbot::hal::kCanStandardIdMask};
+  // Nothing but the true pose is read; without --render-from-can the filter keeps the queue empty too.
+  (void)bus.set_filters(&truth_filter, 1);
+  std::string error;
+  auto loop = tools::PeriodicLoop::create(static_cast<std::uint64_t>(std::llround(1e6 / o.fps)), 0, time,
+                                          diffbot::hal::stop_requested(), error);
+  if (!loop) throw std::runtime_error("timer: " + error);
+  const int status = can_loop(
+      o, bus,
+      [&](std::uint64_t& now) {
+        if (!loop->wait()) return false;
+        now = loop->release_us();
+        return true;
+      },
+      [&] { loop->body_done(); }, cam, std::move(pipeline), planner, frames);
+  tools::log_line(kProgram, "timing: " + loop->stats().summary());
+  return status;
 }
 
 int run(int argc, char** argv) {
@@ -272,6 +334,11 @@ int run(int argc, char** argv) {
                  "every process of the bus)")
       ->check(CLI::Range(0.01, 1.0))
       ->capture_default_str();
+  std::string lockstep_fifo;
+  app.add_option(
+      "--lockstep-fifo", lockstep_fifo,
+      "with --can: lock-step follower of diffbot-drive-emu --lockstep (docs/bench.md): frames counted "
+      "in SimTruthPose steps, each step acknowledged on this FIFO");
   o_from_can->excludes(o_left)->excludes(o_dir)->excludes(o_render);
   o_left->needs(o_right);
   o_right->needs(o_left);
@@ -323,8 +390,15 @@ int run(int argc, char** argv) {
   if (!save_dir.empty()) fs::create_directories(save_dir);
 
   if (!bus_options.iface.empty()) {
-    return run_on_can(bus_options, render_from_can, truth_max_age_ms, time_scale, fps, json, cam,
-                      std::move(*pipeline), planner, frames);
+    CanRun o;
+    o.bus = bus_options;
+    o.render_from_can = render_from_can;
+    o.truth_max_age_ms = truth_max_age_ms;
+    o.time_scale = time_scale;
+    o.fps = fps;
+    o.json = json;
+    o.lockstep_fifo = lockstep_fifo;
+    return run_on_can(o, cam, std::move(*pipeline), planner, frames);
   }
 
   unsigned sent = 0;

@@ -21,6 +21,9 @@ class TruthPoseSender {
  public:
   explicit TruthPoseSender(const protocol::NodeIds& ids) : ids_(ids) {}
 
+  /// The alive counter the next send() will use (the lock-step acknowledgement names it).
+  [[nodiscard]] std::uint8_t next_counter() const { return counter_.peek(); }
+
   /// False when the encoder refused the pose (outside +-32.767 m, non-finite) or the bus did not queue it.
   template <hal::CanBus Bus>
   bool send(Bus& bus, const Eigen::Vector3d& pose) {

@@ -1,0 +1,273 @@
+#!/usr/bin/python3
+"""Host-side checks of the robot VM run (robot_vm_test.sh): reads the decoded bus log (diffbot-candecode
+--json), the processes' logs and the guest's notes from the run directory, prints a summary and the fault
+excerpt, and exits 1 with one line per failed check.
+
+Simulated time on the bus is counted in SimTruthPose frames (the driver emulator sends one every 10 ms of
+simulated time, in lock-step as in real time): a frame's time is that of the SimTruthPose before it.
+"""
+import argparse
+import json
+import math
+import re
+import sys
+
+FAULT_REFERENCE_TIMEOUT = 1 << 0
+FAULT_SATURATION = 1 << 5
+FAULT_SEQUENCE = 1 << 11
+STATES = {0: "boot", 1: "idle", 2: "running", 3: "fault", 4: "estop"}
+
+failures = []
+
+
+def fail(text):
+    failures.append(text)
+    print(f"FAILED: {text}")
+
+
+def ok(text):
+    print(f"ok: {text}")
+
+
+def load_frames(path):
+    frames = []
+    with open(path) as f:
+        for line in f:
+            if line.strip():
+                frames.append(json.loads(line))
+    step = -1
+    for fr in frames:
+        if fr.get("message") == "SimTruthPose":
+            step += 1
+        fr["t"] = max(step, 0) * 0.01
+    return frames
+
+
+def raw(fr):
+    return f"({fr['time']}) {fr['interface']} {fr['id']:03X}#{fr['data']}"
+
+
+def describe(fr):
+    s = fr["signals"]
+    m = fr["message"]
+    if m == "Reference":
+        return f"v_r={s['v_r']:+.3f} m/s omega_r={s['omega_r']:+.3f} rad/s"
+    if m == "MotorCommand":
+        return f"u1={s['u1']:+.3f} V u2={s['u2']:+.3f} V enable={int(s['enable'])}"
+    if m == "Heartbeat":
+        return f"state={STATES.get(int(s['state']), '?')} faults=0x{int(s['faults']):04X} invalid_frames={int(s['invalid_frames'])}"
+    if m.startswith("MotorFeedback"):
+        return f"wheel_speed={s['wheel_speed']:+.3f} rad/s current={s['current']:+.4f} A"
+    if m == "SimTruthPose":
+        return f"x={s['x']:.3f} y={s['y']:.3f} theta={s['theta']:+.4f}"
+    return ""
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--run", required=True, help="directory the guest's files came back to")
+    ap.add_argument("--decoded", required=True, help="diffbot-candecode --json output of bus.log")
+    ap.add_argument("--replay-decoded", help="diffbot-candecode --json output of replay.log")
+    ap.add_argument("--goal", default="3.8,-0.8")
+    ap.add_argument("--goal-tolerance", type=float, default=0.05)
+    ap.add_argument("--reference-timeout", type=float, default=0.25)
+    ap.add_argument("--period", type=float, default=0.01)
+    args = ap.parse_args()
+    run = args.run
+    frames = load_frames(args.decoded)
+    gx, gy = (float(v) for v in args.goal.split(","))
+    by = {}
+    for fr in frames:
+        by.setdefault(fr["message"], []).append(fr)
+    counts = {k: len(v) for k, v in sorted(by.items(), key=lambda kv: str(kv[0]))}
+    span = frames[-1]["t"] if frames else 0.0
+    print(f"bus log: {len(frames)} frames over {span:.2f} s of simulated time: {counts}")
+
+    # --- every frame known, CRC intact, counters in sequence ------------------------------------------------
+    unknown = [fr for fr in frames if fr["message"] is None]
+    bad_crc = [fr for fr in frames if fr.get("crc_ok") is False]
+    if unknown:
+        fail(f"{len(unknown)} frames of no DBC message, first: {raw(unknown[0])}")
+    if bad_crc:
+        fail(f"{len(bad_crc)} frames with a bad CRC, first: {raw(bad_crc[0])}")
+    bad_seq = [fr for fr in frames if fr.get("e2e") not in (None, "initial", "ok")]
+    # The restarted vision process starts its alive counter afresh: one step on the Reference stream is
+    # the injected fault's own doing.
+    injected_seq = [fr for fr in bad_seq if fr["message"] == "Reference"][:1]
+    bad_seq = [fr for fr in bad_seq if fr not in injected_seq]
+    if bad_seq:
+        fail(f"{len(bad_seq)} frames out of counter sequence, first: {raw(bad_seq[0])} ({bad_seq[0]['e2e']})")
+    if not unknown and not bad_crc and not bad_seq:
+        ok(f"every frame is a DBC message with a good CRC and its counter in sequence "
+           f"({len(injected_seq)} counter restart on Reference, the restarted vision process)")
+
+    # --- heartbeat at 10 Hz +- 10 % --------------------------------------------------------------------------
+    hb = by.get("Heartbeat", [])
+    if len(hb) < 20:
+        fail(f"only {len(hb)} heartbeats")
+    else:
+        gaps = [b["t"] - a["t"] for a, b in zip(hb, hb[1:])]
+        rate = (len(hb) - 1) / (hb[-1]["t"] - hb[0]["t"])
+        outside = [g for g in gaps if not 0.09 - 1e-9 <= g <= 0.11 + 1e-9]
+        text = (f"heartbeat {len(hb)} frames, {rate:.3f} Hz over {hb[-1]['t'] - hb[0]['t']:.2f} s, intervals "
+                f"{min(gaps) * 1000:.0f}..{max(gaps) * 1000:.0f} ms")
+        if abs(rate - 10.0) > 1.0 or outside:
+            fail(f"{text}; {len(outside)} intervals outside 90..110 ms")
+        else:
+            ok(text)
+
+    # --- the injected fault: last reference, brake, heartbeat with the fault bit -----------------------------
+    refs = by.get("Reference", [])
+    events = open(f"{run}/events.log").read()
+    fw_log = open(f"{run}/fw.log").read()
+    running = [h for h in hb if int(h["signals"]["state"]) == 2]
+    t_running = running[0]["t"] if running else None
+    gap = None
+    for a, b in zip(refs, refs[1:]):
+        if t_running is not None and a["t"] > t_running and b["t"] - a["t"] > args.reference_timeout:
+            gap = (a, b)
+            break
+    window = None
+    if gap is None:
+        fail("no gap in the Reference stream: the vision process was not killed, or not noticed")
+    else:
+        last_ref, first_new = gap
+        t_kill = last_ref["t"]
+        faulted = [h for h in hb if h["t"] > t_kill and int(h["signals"]["state"]) == 3]
+        if not faulted:
+            fail("no heartbeat in state fault after the reference stream stopped")
+        else:
+            h = faulted[0]
+            faults = int(h["signals"]["faults"])
+            delay = h["t"] - t_kill
+            limit = args.reference_timeout + args.period + 0.1 + 1e-9
+            text = (f"heartbeat {describe(h)} {delay * 1000:.0f} ms after the last reference "
+                    f"(timeout {args.reference_timeout * 1000:.0f} ms + one tick + one heartbeat period)")
+            if not faults & FAULT_REFERENCE_TIMEOUT or delay > limit:
+                fail(text)
+            else:
+                ok(text)
+        m = re.search(r"state running -> fault, latched reference-timeout \(0x0001\), reference age ([0-9.]+) ms", fw_log)
+        if not m:
+            fail("diffbot-fw did not log 'running -> fault' with the reference timeout alone")
+        else:
+            age = float(m.group(1)) / 1000
+            text = f"diffbot-fw braked at reference age {age * 1000:.1f} ms (timeout {args.reference_timeout * 1000:.0f} ms, one tick {args.period * 1000:.0f} ms)"
+            if not args.reference_timeout < age <= args.reference_timeout + args.period + 1e-9:
+                fail(text)
+            else:
+                ok(text)
+        # Active brake: the commands stay enabled and the robot comes to rest before the new vision process.
+        t_brake = t_kill + args.reference_timeout
+        cmds = [c for c in by.get("MotorCommand", []) if t_brake <= c["t"] < first_new["t"]]
+        truth = [p for p in by.get("SimTruthPose", []) if t_brake <= p["t"] < first_new["t"]]
+        if not cmds or not truth:
+            fail("no motor commands or true poses between the brake and the new reference")
+        else:
+            enabled = all(int(c["signals"]["enable"]) == 1 for c in cmds)
+            if len(truth) >= 2:
+                a, b = truth[-2], truth[-1]
+                speed = math.hypot(b["signals"]["x"] - a["signals"]["x"], b["signals"]["y"] - a["signals"]["y"]) / max(b["t"] - a["t"], 1e-9)
+            else:
+                speed = float("nan")
+            fb = [f for f in by.get("MotorFeedbackRight", []) + by.get("MotorFeedbackLeft", []) if t_brake <= f["t"] < first_new["t"]]
+            last_fb = sorted(fb, key=lambda f: f["line"])[-2:]
+            wheel = max(abs(f["signals"]["wheel_speed"]) for f in last_fb) if last_fb else float("nan")
+            text = (f"active brake: {len(cmds)} motor commands over {first_new['t'] - t_brake:.2f} s all enabled: {enabled}; "
+                    f"robot speed {speed * 100:.2f} cm/s and wheel speed {wheel:.3f} rad/s before the new reference")
+            if not enabled or not speed < 0.01 or not wheel < 0.1:
+                fail(text)
+            else:
+                ok(text)
+        resumed = [h for h in hb if h["t"] > first_new["t"] and int(h["signals"]["state"]) == 2]
+        window = (t_kill, resumed[0]["t"] if resumed else float("inf"))
+        # The excerpt for the report: last references, commands around the brake, the fault heartbeat.
+        print("--- fault excerpt (candump -L lines with their decoded values; t = simulated time) ---")
+        pick = [fr for fr in refs if t_kill - 0.1 <= fr["t"] <= t_kill]
+        pick += [c for c in by.get("MotorCommand", []) if t_brake - 0.02 <= c["t"] <= t_brake + 0.05]
+        pick += faulted[:1]
+        pick += [c for c in by.get("MotorCommand", []) if abs(c["t"] - (first_new["t"] - 0.01)) < 0.005]
+        pick += [first_new]
+        for fr in sorted(pick, key=lambda f: f["line"]):
+            print(f"  t={fr['t']:7.2f}  {raw(fr)}  {fr['message']:<13} {describe(fr)}")
+        print("--- end of excerpt ---")
+
+    # --- no fault other than those injected ------------------------------------------------------------------
+    stray = []
+    for h in hb:
+        st = int(h["signals"]["state"])
+        faults = int(h["signals"]["faults"]) & ~FAULT_SATURATION
+        inside = window is not None and window[0] <= h["t"] < window[1]
+        allowed = FAULT_REFERENCE_TIMEOUT | FAULT_SEQUENCE if inside else 0
+        if st in (0, 4) or (st == 3 and not inside) or faults & ~allowed:
+            stray.append(h)
+    if stray:
+        fail(f"{len(stray)} heartbeats with an unexpected state or fault, first: t={stray[0]['t']:.2f} {describe(stray[0])}")
+    else:
+        sat = sum(1 for h in hb if int(h["signals"]["faults"]) & FAULT_SATURATION)
+        ok(f"no fault but the injected reference timeout (and the restarted stream's counter step) in {len(hb)} heartbeats; "
+           f"{sat} heartbeats on a saturated tick")
+
+    # --- the goal ------------------------------------------------------------------------------------------
+    truth = by.get("SimTruthPose", [])
+    if not truth:
+        fail("no SimTruthPose frames")
+    else:
+        s = truth[-1]["signals"]
+        err = math.hypot(s["x"] - gx, s["y"] - gy)
+        text = f"final true pose x={s['x']:.3f} y={s['y']:.3f} theta={s['theta']:+.4f} at t={truth[-1]['t']:.2f} s: goal error {err * 1000:.1f} mm"
+        if err > args.goal_tolerance:
+            fail(f"{text} > {args.goal_tolerance * 1000:.0f} mm")
+        else:
+            ok(text)
+
+    # --- diffbot-fw stopped cleanly: exit 0 after 0 V, disabled ------------------------------------------------
+    fw_exit = open(f"{run}/fw.exit").read().strip()
+    cmds = by.get("MotorCommand", [])
+    last = cmds[-1]["signals"] if cmds else None
+    text = f"diffbot-fw exit status {fw_exit} on SIGTERM, last motor command: {describe(cmds[-1]) if cmds else 'none'}"
+    if fw_exit != "0" or last is None or last["u1"] != 0 or last["u2"] != 0 or int(last["enable"]) != 0:
+        fail(text)
+    else:
+        ok(text)
+    for name in ("drive", "vision"):
+        code = open(f"{run}/{name}.exit").read().strip()
+        if code != "0":
+            fail(f"{name} process exit status {code} on SIGTERM")
+
+    # --- open errors ------------------------------------------------------------------------------------------
+    expect = {
+        "missing-interface": "no such CAN interface 'can9'",
+        "interface-down": "CAN interface 'vcandown' is down",
+        "permission-denied": "permission denied opening CAN interface 'vcan0'",
+    }
+    lines = [l for l in open(f"{run}/errors.log").read().splitlines() if l.strip()]
+    bad = []
+    for l in lines:
+        case, prog = l.split()[0], l.split()[1]
+        if "exit=2 lines=1 " not in l or expect[case] not in l or f"stderr={prog}: " not in l:
+            bad.append(l)
+    if len(lines) != 9 or bad:
+        fail(f"open errors: {len(lines)} cases, {len(bad)} wrong: {bad[:2]}")
+    else:
+        ok("missing interface, interface down, permission denied: one line naming the interface and exit 2, for each of the 3 processes")
+
+    # --- replay ---------------------------------------------------------------------------------------------
+    if args.replay_decoded:
+        replay = load_frames(args.replay_decoded)
+        a = [(f["id"], f["data"]) for f in frames]
+        b = [(f["id"], f["data"]) for f in replay]
+        cp = open(f"{run}/canplayer.exit").read().strip()
+        text = f"canplayer replayed {len(b)} of {len(a)} frames onto vcan1 (exit {cp})"
+        if a != b or cp != "0":
+            first = next((i for i, (x, y) in enumerate(zip(a, b)) if x != y), min(len(a), len(b)))
+            fail(f"{text}; first difference at frame {first + 1}")
+        else:
+            ok(f"{text}: identifiers and data identical, decoded again by diffbot-candecode")
+
+    print(f"{len(failures)} check(s) failed" if failures else "all robot checks passed")
+    return 1 if failures else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,36 @@
+#!/usr/bin/env bash
+# The robot processes' command lines where the host can answer without a CAN stack: bad usage and an
+# interface that cannot be opened give one line and exit 2. (The VM test checks missing, down and denied
+# interfaces on a real CAN stack.) Usage: node_cli_test.sh BIN_DIR
+set -uo pipefail
+bin="$1"
+failures=0
+expect() {  # expect CODE PATTERN COMMAND...: exit status CODE, exactly one stderr line matching PATTERN
+  local code="$1" pattern="$2" status lines=1
+  shift 2
+  if [ "$1" = --usage ]; then lines=2; shift; fi  # CLI11 adds "Run with --help for more information."
+  "$@" >/dev/null 2>"$tmp"
+  status=$?
+  if [ "$status" -ne "$code" ] || [ "$(wc -l <"$tmp")" -ne "$lines" ] || ! head -1 "$tmp" | grep -qE "$pattern"; then
+    echo "FAILED: $* -> exit $status, stderr:" >&2
+    sed 's/^/  /' "$tmp" >&2
+    failures=$((failures + 1))
+  else
+    echo "ok: $(basename "$1") ${*:2} -> exit $status: $(head -1 "$tmp")"
+  fi
+}
+tmp="$(mktemp)"
+trap 'rm -f "$tmp"' EXIT
+vision=("$bin/diffbot-vision" --desired-render 3.8,-0.8,0 --render-from-can)
+for prog in "$bin/diffbot-fw" "$bin/diffbot-drive-emu"; do
+  expect 2 "^$(basename "$prog"): .*CAN interface 'diffbotnone0'" "$prog" --can diffbotnone0
+  expect 2 "^$(basename "$prog"): permission denied opening CAN interface 'vcan0'" "$bin/deny_can_socket" "$prog" --can vcan0
+  expect 2 "^--node-id: Value 16 not in range 0 to 15" --usage "$prog" --can vcan0 --node-id 16
+done
+expect 2 "^diffbot-vision: .*CAN interface 'diffbotnone0'" "${vision[@]}" --can diffbotnone0
+expect 2 "^diffbot-vision: permission denied opening CAN interface 'vcan0'" "$bin/deny_can_socket" "${vision[@]}" --can vcan0
+expect 2 "^diffbot-vision: --render-from-can needs --can IFACE" "${vision[@]}"
+expect 2 "^diffbot-fw: --phase-us 10000 must be below --period-us 10000" "$bin/diffbot-fw" --can vcan0 --phase-us 10000
+expect 2 "must be a multiple" "$bin/diffbot-drive-emu" --can vcan0 --feedback-period-us 10000 --step-us 3000
+[ "$failures" -eq 0 ] || { echo "node_cli_test: $failures check(s) failed" >&2; exit 1; }
+echo "node_cli_test: all checks passed"

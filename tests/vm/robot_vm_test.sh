@@ -1,0 +1,111 @@
+#!/usr/bin/env bash
+# The robot as three Linux processes on a real kernel CAN stack: boots Debian's kernel under QEMU
+# (run_vm_test.sh) with diffbot-drive-emu, diffbot-vision --render-from-can and diffbot-fw on vcan0, runs
+# the paper scenario with the vision process killed and restarted on the way (robot_guest.sh), and checks the
+# candump -L log on the host:
+#   - decoded by diffbot-candecode and by candied (npm) with the project's DBC: both agree signal by signal;
+#   - every frame a DBC message with a good CRC and its alive counter in sequence; heartbeat at 10 Hz +- 10 %;
+#   - the goal reached within 5 cm (from the SimTruthPose frames); no fault but the injected one;
+#   - the killed vision: diffbot-fw brakes within one tick after the reference timeout and its heartbeat
+#     carries the fault; the open errors of every process; the canplayer replay of the log.
+#
+# Usage: robot_vm_test.sh BIN_DIR [--mode lockstep|realtime] [--scale S] [--keep-out DIR] [harness options...]
+#   BIN_DIR holds diffbot-fw, diffbot-drive-emu, diffbot-vision, diffbot-candecode, diffbot-canframe and
+#   deny_can_socket. Default mode lockstep (simulated time advances when every process is done; the emulated
+#   CPU renders a camera frame 10-60 times slower than the host). realtime runs the processes on their timers
+#   at --scale S of real time (default 0.4) and reports the tick overruns.
+# Exit status: 0 every check passed; 1 a check or the VM run failed; 2 bad usage.
+set -euo pipefail
+here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
+repo="$(cd "$here/../.." && pwd)"
+[ $# -ge 1 ] && [ -d "$1" ] || { echo "usage: robot_vm_test.sh BIN_DIR [--mode lockstep|realtime] [--scale S] [--keep-out DIR] [harness options]" >&2; exit 2; }
+bin="$(cd "$1" && pwd)"
+shift
+mode=lockstep
+scale=0.4
+keep_out=""
+harness=()
+while [ $# -gt 0 ]; do
+  case "$1" in
+    --mode) mode="$2"; shift 2 ;;
+    --scale) scale="$2"; shift 2 ;;
+    --keep-out) keep_out="$2"; shift 2 ;;
+    *) harness+=("$1"); shift ;;
+  esac
+done
+case "$mode" in lockstep | realtime) ;; *) echo "robot_vm_test: --mode must be lockstep or realtime" >&2; exit 2 ;; esac
+for b in diffbot-fw diffbot-drive-emu diffbot-vision diffbot-candecode diffbot-canframe deny_can_socket; do
+  [ -x "$bin/$b" ] || { echo "robot_vm_test: $bin/$b not built" >&2; exit 2; }
+done
+say() { echo "robot_vm_test: $*"; }
+die() { echo "robot_vm_test: FAILED: $*" >&2; exit 1; }
+
+work="$(mktemp -d "${TMPDIR:-/tmp}/diffbot-robot-vm.XXXXXX")"
+trap 'rm -rf "$work"' EXIT
+out="${keep_out:-$work/out}"
+mkdir -p "$out"
+dbc="$repo/firmware/protocol/diffbot.dbc"
+
+# The guest's settings. Camera: 320 x 240 (f = 200 px, the same field of view as the default 640 x 480),
+# supersampling 4: the emulated CPU renders and processes it in about 50-120 ms.
+camera="--width 320 --height 240 --focal 200 --cx 160 --cy 120 --supersampling 4"
+{
+  if [ "$mode" = lockstep ]; then
+    echo "SCALE=1"
+    echo 'DRIVE_ARGS="--lockstep --lockstep-fifo /tmp/lockstep.fifo --lockstep-timeout 2"'
+    echo 'FW_ARGS="--lockstep"'
+    echo "VISION_ARGS=\"--lockstep-fifo /tmp/lockstep.fifo $camera\""
+  else
+    echo "SCALE=$scale"
+    echo 'DRIVE_ARGS="--rt-priority 60 --step-us 2000"'
+    echo 'FW_ARGS="--rt-priority 70 --overrun-limit 3"'
+    echo "VISION_ARGS=\"$camera\""
+  fi
+  # Simulated seconds after enable: kill the vision process, start a new one, stop.
+  echo "KILL_AT=10"
+  echo "RESTART_AT=10.5"
+  echo "END_AT=29"
+  # The command frames, by alive counter (cansend lines; docs/bench.md lists them).
+  for c in $(seq 0 15); do
+    echo "ENABLE_$c=$("$bin/diffbot-canframe" command enable --counter "$c")"
+    echo "CLEAR_$c=$("$bin/diffbot-canframe" command clear-faults --counter "$c")"
+  done
+} >"$work/robot_vm.conf"
+
+start_s=$(date +%s)
+status=0
+"$here/run_vm_test.sh" --script "$here/robot_guest.sh" \
+  --bin "$bin/diffbot-fw" --bin "$bin/diffbot-drive-emu" --bin "$bin/diffbot-vision" --bin "$bin/deny_can_socket" \
+  --file "$work/robot_vm.conf" --file "$repo/sim/scenarios/paper.yaml" --vcan vcan0 --vcan vcan1 \
+  --smp 2 --out "$out" --console "$work/console.log" "${harness[@]+"${harness[@]}"}" || status=$?
+vm_s=$(($(date +%s) - start_s))
+[ -f "$out/events.log" ] && sed 's/^/  guest: /' "$out/events.log"
+for f in fw drive vision1 vision2; do
+  if [ -f "$out/$f.log" ]; then
+    grep -E "timing|frame processing|stopping|overrun|missed" "$out/$f.log" | sed "s/^/  $f: /" | cut -c1-260 || true
+  fi
+done
+[ "$status" -eq 0 ] || die "VM run failed with status $status after ${vm_s}s"
+say "VM run ${vm_s}s ($mode)"
+
+[ -s "$out/bus.log" ] || die "no candump log came back"
+# 1. The project's decoder (DBC alone, CRC and counters per identifier).
+"$bin/diffbot-candecode" --dbc "$dbc" --json "$out/bus.log" >"$work/bus.jsonl" ||
+  die "diffbot-candecode could not decode every line of the log"
+"$bin/diffbot-candecode" --dbc "$dbc" --json "$out/replay.log" >"$work/replay.jsonl" ||
+  die "diffbot-candecode could not decode every line of the replayed log"
+# 2. The third-party reader with the same DBC, compared signal by signal.
+modules="${DIFFBOT_NPM_DIR:-$HOME/.cache/diffbot-npm}/node_modules"
+[ -f "$modules/candied/package.json" ] || die "candied is not installed in $modules (run cmake/setup.sh)"
+command -v node >/dev/null || die "node is not installed (run cmake/setup.sh)"
+if NODE_PATH="$modules" node "$repo/host_tools/canbench/candied_crosscheck.cjs" "$dbc" "$out/bus.log" "$work/bus.jsonl" \
+  >"$work/candied.txt" 2>&1; then
+  say "ok: $(tail -1 "$work/candied.txt")"
+else
+  head -5 "$work/candied.txt" >&2
+  die "candied and diffbot-candecode disagree: $(tail -1 "$work/candied.txt")"
+fi
+# 3. The rest, from the decoded frames.
+/usr/bin/python3 "$here/check_robot_run.py" --run "$out" --decoded "$work/bus.jsonl" \
+  --replay-decoded "$work/replay.jsonl" || die "robot checks failed"
+say "all checks passed in $(($(date +%s) - start_s))s"
