@@ -52,9 +52,7 @@ class TaskRunner {
       task_.report_overrun();
       ++overruns_reported_;
       tools::log_line(kProgram, "tick overrun: " + std::to_string(missed) + " release(s) missed");
-    } else if (missed > 0) {
-      tools::log_line(kProgram, std::to_string(missed) + " release(s) missed (within --overrun-limit)");
-    }
+    }  // fewer missed releases are only counted (the timing line at exit)
     task_.tick(bus, now);
     const app::TaskStatus& st = task_.status();
     // Saturation is a per-tick fact, not a latched fault: counted, not logged.
