@@ -35,11 +35,18 @@ def load_frames(path):
         for line in f:
             if line.strip():
                 frames.append(json.loads(line))
+    # The controller's other frames of a tick (heartbeat, telemetry) follow its motor command and may reach the
+    # log after the next SimTruthPose: they take the time of the tick's motor command.
     step = -1
+    tick_t = 0.0
     for fr in frames:
         if fr.get("message") == "SimTruthPose":
             step += 1
         fr["t"] = max(step, 0) * 0.01
+        if fr.get("message") == "MotorCommand":
+            tick_t = fr["t"]
+        elif (fr.get("message") or "").startswith(("Heartbeat", "Telemetry")):
+            fr["t"] = tick_t
     return frames
 
 

@@ -122,12 +122,12 @@ TEST(LockstepAck, ReaderSeesTheAcknowledgedCounterAndSkipsOlderOnes) {
     ASSERT_TRUE(reader.error().empty()) << reader.error();
     LockstepAckWriter writer(path);
     ASSERT_TRUE(writer.error().empty()) << writer.error();
-    EXPECT_FALSE(reader.wait(3, 0));  // nothing yet
+    EXPECT_FALSE(reader.wait(3, 1000, false));  // absent and nothing there: no wait
     writer.ack(1);
     writer.ack(2);
     writer.ack(3);
-    EXPECT_TRUE(reader.wait(3, 100));
-    EXPECT_FALSE(reader.wait(4, 20));  // times out
+    EXPECT_TRUE(reader.wait(3, 100, false));  // any acknowledgement makes the writer present
+    EXPECT_FALSE(reader.wait(4, 20, true));   // silent for 20 ms
   }
   std::filesystem::remove(path);
 }

@@ -64,7 +64,7 @@ camera="--width 320 --height 240 --focal 200 --cx 160 --cy 120 --supersampling 4
   # Simulated seconds after enable: kill the vision process, start a new one, stop.
   echo "KILL_AT=10"
   echo "RESTART_AT=10.5"
-  echo "END_AT=29"
+  echo "END_AT=27"
   # The command frames, by alive counter (cansend lines; docs/bench.md lists them).
   for c in $(seq 0 15); do
     echo "ENABLE_$c=$("$bin/diffbot-canframe" command enable --counter "$c")"

@@ -77,7 +77,7 @@ int run_lockstep(tools::PeriodicLoop& loop, Bus& bus, sim::DriveEmulator<Bus>& d
     drive.advance(phase_s);
     controller.heard(bus.inner().wait_readable(controller.present() ? timeout_ms : 0), now);
     drive.poll(bus, now + phase_us);  // the command of this tick acts from the controller's phase on
-    if (acks != nullptr) vision.heard(acks->wait(counter, vision.present() ? timeout_ms : 0), now);
+    if (acks != nullptr) vision.heard(acks->wait(counter, timeout_ms, vision.present()), now);
     drive.advance(rest_s);
     stats.record(0, hal::LinuxMonotonicClock{}.now_us() - start, 0);
     now += period_us;

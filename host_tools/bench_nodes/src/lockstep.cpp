@@ -98,20 +98,21 @@ LockstepAckReader::~LockstepAckReader() {
   if (fd_ >= 0) ::close(fd_);
 }
 
-bool LockstepAckReader::wait(std::uint8_t counter, int timeout_ms) {
+bool LockstepAckReader::wait(std::uint8_t counter, int silence_ms, bool present) {
   if (fd_ < 0) return false;
-  const std::uint64_t deadline =
-      hal::LinuxMonotonicClock{}.now_us() + static_cast<std::uint64_t>(timeout_ms) * 1000u;
+  const auto silence_us = static_cast<std::uint64_t>(silence_ms) * 1000u;
+  std::uint64_t deadline = hal::LinuxMonotonicClock{}.now_us() + (present ? silence_us : 0);
   for (;;) {
     std::uint8_t buf[64];
     const ssize_t n = ::read(fd_, buf, sizeof buf);
-    for (ssize_t i = 0; i < n; ++i) {
-      if (buf[i] == counter) {
-        // Anything after it belongs to no step yet (cannot happen in order); drop it.
-        return true;
+    if (n > 0) {
+      for (ssize_t i = 0; i < n; ++i) {
+        if (buf[i] == counter) return true;
       }
+      // The writer is alive (acknowledging earlier steps): give it the full silence again.
+      deadline = hal::LinuxMonotonicClock{}.now_us() + silence_us;
+      continue;
     }
-    if (n > 0) continue;
     const std::uint64_t now = hal::LinuxMonotonicClock{}.now_us();
     if (now >= deadline) return false;
     pollfd p{fd_, POLLIN, 0};

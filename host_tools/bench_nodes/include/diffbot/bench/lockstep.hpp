@@ -99,8 +99,10 @@ class LockstepAckReader {
   LockstepAckReader(const LockstepAckReader&) = delete;
   LockstepAckReader& operator=(const LockstepAckReader&) = delete;
   [[nodiscard]] const std::string& error() const { return error_; }
-  /// Waits up to timeout_ms for the acknowledgement of `counter` (older ones are skipped). True when it came.
-  bool wait(std::uint8_t counter, int timeout_ms);
+  /// Waits for the acknowledgement of `counter`, skipping older ones, until the writer has been silent for
+  /// `silence_ms`. `present` false: returns at once unless an acknowledgement is already there (a writer that
+  /// is catching up makes itself present again with any acknowledgement). True when `counter` came.
+  bool wait(std::uint8_t counter, int silence_ms, bool present);
 
  private:
   int fd_ = -1;
