@@ -79,6 +79,8 @@ def main():
     ap.add_argument("--goal-tolerance", type=float, default=0.05)
     ap.add_argument("--reference-timeout", type=float, default=0.25)
     ap.add_argument("--period", type=float, default=0.01)
+    ap.add_argument("--mode", choices=("lockstep", "realtime"), default="lockstep")
+    ap.add_argument("--scale", type=float, default=1.0, help="realtime: the processes' --time-scale")
     args = ap.parse_args()
     run = args.run
     frames = load_frames(args.decoded)
@@ -109,14 +111,26 @@ def main():
            f"({len(injected_seq)} counter restart on Reference, the restarted vision process)")
 
     # --- heartbeat at 10 Hz +- 10 % --------------------------------------------------------------------------
+    # In lock-step a tick is exactly one period of simulated time and the controller sends one motor command
+    # per tick: a heartbeat's time is its tick's. In real time it is the wall clock times the time scale.
     hb = by.get("Heartbeat", [])
+    if args.mode == "lockstep":
+        ticks = 0
+        for fr in frames:
+            if fr["message"] == "MotorCommand":
+                ticks += 1
+            elif fr["message"] == "Heartbeat":
+                fr["tick_t"] = (ticks - 1) * args.period
+    else:
+        for fr in hb:
+            fr["tick_t"] = float(fr["time"]) * args.scale
     if len(hb) < 20:
         fail(f"only {len(hb)} heartbeats")
     else:
-        gaps = [b["t"] - a["t"] for a, b in zip(hb, hb[1:])]
-        rate = (len(hb) - 1) / (hb[-1]["t"] - hb[0]["t"])
+        gaps = [b["tick_t"] - a["tick_t"] for a, b in zip(hb, hb[1:])]
+        rate = (len(hb) - 1) / (hb[-1]["tick_t"] - hb[0]["tick_t"])
         outside = [g for g in gaps if not 0.09 - 1e-9 <= g <= 0.11 + 1e-9]
-        text = (f"heartbeat {len(hb)} frames, {rate:.3f} Hz over {hb[-1]['t'] - hb[0]['t']:.2f} s, intervals "
+        text = (f"heartbeat {len(hb)} frames, {rate:.3f} Hz over {hb[-1]['tick_t'] - hb[0]['tick_t']:.2f} s, intervals "
                 f"{min(gaps) * 1000:.0f}..{max(gaps) * 1000:.0f} ms")
         if abs(rate - 10.0) > 1.0 or outside:
             fail(f"{text}; {len(outside)} intervals outside 90..110 ms")

@@ -106,6 +106,8 @@ else
   die "candied and diffbot-candecode disagree: $(tail -1 "$work/candied.txt")"
 fi
 # 3. The rest, from the decoded frames.
+real_scale=1
+[ "$mode" = realtime ] && real_scale="$scale"
 /usr/bin/python3 "$here/check_robot_run.py" --run "$out" --decoded "$work/bus.jsonl" \
-  --replay-decoded "$work/replay.jsonl" || die "robot checks failed"
+  --replay-decoded "$work/replay.jsonl" --mode "$mode" --scale "$real_scale" || die "robot checks failed"
 say "all checks passed in $(($(date +%s) - start_s))s"
