@@ -52,7 +52,9 @@ camera="--width 320 --height 240 --focal 200 --cx 160 --cy 120 --supersampling 4
 {
   if [ "$mode" = lockstep ]; then
     echo "SCALE=1"
-    echo 'DRIVE_ARGS="--lockstep --lockstep-fifo /tmp/lockstep.fifo --lockstep-timeout 2"'
+    # While a follower is absent the emulator paces itself at a quarter of real time: a restarting vision
+    # process then costs less simulated time.
+    echo 'DRIVE_ARGS="--lockstep --lockstep-fifo /tmp/lockstep.fifo --lockstep-timeout 2 --time-scale 0.25"'
     echo 'FW_ARGS="--lockstep"'
     echo "VISION_ARGS=\"--lockstep-fifo /tmp/lockstep.fifo $camera\""
   else

@@ -69,7 +69,11 @@ int run_lockstep(tools::PeriodicLoop& loop, Bus& bus, sim::DriveEmulator<Bus>& d
   const double rest_s = static_cast<double>(period_us - phase_us) * 1e-6;
   std::uint64_t truth_failed = 0;
   std::uint64_t now = 0;
-  while (loop.wait()) {
+  for (;;) {
+    // With every follower present the run goes as fast as they allow; the timer only paces a run that is
+    // waiting for one to appear (at --time-scale of real time).
+    const bool all_present = controller.present() && (acks == nullptr || vision.present());
+    if (hal::stop_requested().load() || (!all_present && !loop.wait())) break;
     const std::uint64_t start = hal::LinuxMonotonicClock{}.now_us();
     drive.poll(bus, now);  // feedback of this period, sampled at t = now
     const std::uint8_t counter = truth.next_counter();

@@ -222,11 +222,10 @@ int can_loop(const CanRun& o, Bus& bus, WaitStep wait_step, StepDone step_done,
   return tools::kExitOk;
 }
 
-int run_on_can(const CanRun& o, diffbot::sim::StereoCamera& cam, diffbot::vision::StereoPipeline pipeline,
+int run_on_can(const CanRun& o, diffbot::hal::SocketCanBus& socket, diffbot::sim::StereoCamera& cam,
+               diffbot::vision::StereoPipeline pipeline,
                const diffbot::core::PlannerSettings<double>& planner, const std::vector<FramePair>& frames) {
   namespace tools = diffbot::tools;
-  std::optional<diffbot::hal::SocketCanBus> socket = tools::open_bus_or_report(kProgram, o.bus.iface);
-  if (!socket) return tools::kExitUsage;
   if (!diffbot::hal::install_stop_signal_handlers())
     throw std::runtime_error("cannot install signal handlers");
   if (const std::string err = tools::apply_realtime(o.bus.rt_priority); !err.empty())
@@ -243,7 +242,7 @@ int run_on_can(const CanRun& o, diffbot::sim::StereoCamera& cam, diffbot::vision
     tools::LockstepAckWriter acks(o.lockstep_fifo);
     if (!acks.error().empty()) throw UsageError(acks.error());
     // receive() hands out each step's SimTruthPose too, for the node's TruthPoseReceiver.
-    tools::LockstepFollowerBus bus(*socket, o.bus.ids, 10000, true);
+    tools::LockstepFollowerBus bus(socket, o.bus.ids, 10000, true);
     (void)bus.set_filters(nullptr, 0);  // the true pose only
     return can_loop(
         o, bus,
@@ -255,7 +254,7 @@ int run_on_can(const CanRun& o, diffbot::sim::StereoCamera& cam, diffbot::vision
         [&] { acks.ack(bus.truth_counter()); }, cam, std::move(pipeline), planner, frames);
   }
   const tools::ScaledTime time(o.time_scale);
-  CanBus bus(*socket, time);
+  CanBus bus(socket, time);
   const diffbot::hal::CanFilter truth_filter{
       diffbot::protocol::frame_id(diffbot::protocol::MessageKind::kSimTruthPose, o.bus.ids),
       diffbot::hal::kCanStandardIdMask};
@@ -361,6 +360,13 @@ int run(int argc, char** argv) {
   }
   if (const std::string err = camera.validate(); !err.empty()) throw UsageError("camera: " + err);
 
+  // An interface that cannot be opened is reported before any image work.
+  std::optional<diffbot::hal::SocketCanBus> socket;
+  if (!bus_options.iface.empty()) {
+    socket = diffbot::tools::open_bus_or_report(kProgram, bus_options.iface);
+    if (!socket) return diffbot::tools::kExitUsage;
+  }
+
   diffbot::sim::StereoCamera cam(camera);
   diffbot::vision::PipelineConfig config = diffbot::vision::pipeline_config_for(camera);
   if (!colour_patch.empty()) {
@@ -398,7 +404,7 @@ int run(int argc, char** argv) {
     o.fps = fps;
     o.json = json;
     o.lockstep_fifo = lockstep_fifo;
-    return run_on_can(o, cam, std::move(*pipeline), planner, frames);
+    return run_on_can(o, *socket, cam, std::move(*pipeline), planner, frames);
   }
 
   unsigned sent = 0;
