@@ -14,7 +14,10 @@ status=0
 note() { echo "robot_guest: $*"; echo "$*" >>events.log; }
 # sleep_sim SECONDS: waits that many simulated seconds, counted in SimTruthPose frames (100 per second): the
 # emulator's clock, in lock-step as in (scaled) real time.
-sleep_sim() { candump -n "$(awk -v s="$1" 'BEGIN { printf "%d", s * 100 + 0.5 }')" vcan0,7D2:7FF >/dev/null 2>&1; }
+# Gives up after 10 s of wall time without one (the emulator is gone).
+sleep_sim() {
+  candump -n "$(awk -v s="$1" 'BEGIN { printf "%d", s * 100 + 0.5 }')" -T 10000 vcan0,7D2:7FF >/dev/null 2>&1
+}
 uptime_s() { cut -d' ' -f1 /proc/uptime; }
 # wait_listener IFACE: until a socket receives on IFACE (a receiver line in rcvlist_all, not "(IFACE: no entry)").
 wait_listener() {
@@ -51,7 +54,7 @@ cat errors.log
 candump -L vcan0 >bus.log 2>candump.err &
 dump=$!
 wait_listener vcan0 || { note "candump did not start"; exit 3; }
-common="--can vcan0 --time-scale $SCALE"
+common="--can vcan0"
 mkfifo /tmp/lockstep.fifo
 note "start $(uptime_s)"
 # shellcheck disable=SC2086

@@ -51,17 +51,15 @@ dbc="$repo/firmware/protocol/diffbot.dbc"
 camera="--width 320 --height 240 --focal 200 --cx 160 --cy 120 --supersampling 4"
 {
   if [ "$mode" = lockstep ]; then
-    echo "SCALE=1"
     # While a follower is absent the emulator paces itself at a quarter of real time: a restarting vision
     # process then costs less simulated time.
     echo 'DRIVE_ARGS="--lockstep --lockstep-fifo /tmp/lockstep.fifo --lockstep-timeout 2 --time-scale 0.25"'
     echo 'FW_ARGS="--lockstep"'
     echo "VISION_ARGS=\"--lockstep-fifo /tmp/lockstep.fifo $camera\""
   else
-    echo "SCALE=$scale"
-    echo 'DRIVE_ARGS="--rt-priority 60 --step-us 2000"'
-    echo 'FW_ARGS="--rt-priority 70 --overrun-limit 3"'
-    echo "VISION_ARGS=\"$camera\""
+    echo "DRIVE_ARGS=\"--time-scale $scale --rt-priority 60 --step-us 2000\""
+    echo "FW_ARGS=\"--time-scale $scale --rt-priority 70 --overrun-limit 3\""
+    echo "VISION_ARGS=\"--time-scale $scale $camera\""
   fi
   # Simulated seconds after enable: kill the vision process, start a new one, stop.
   echo "KILL_AT=10"

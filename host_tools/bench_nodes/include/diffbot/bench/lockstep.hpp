@@ -12,9 +12,10 @@
 /// clock is the SimTruthPose stream and the controller's acknowledgement is its motor command, which it
 /// sends every tick anyway.
 ///
-/// A process that stops acknowledging (killed, not started yet) is waited for once, up to the timeout, then
-/// counted absent until it is heard from again; meanwhile the emulator paces itself at --time-scale real
-/// time, so that a bus without followers does not fill with frames. Host only (Linux).
+/// A process that stops acknowledging (killed, not started yet) is waited for until it has been silent for
+/// the timeout, then counted absent until it is heard from again; meanwhile the emulator paces itself at
+/// --time-scale of real time, so that a bus without followers does not fill with frames. With every follower
+/// present it runs as fast as they allow. Host only (Linux).
 
 #include <atomic>
 #include <cstdint>
