@@ -5,6 +5,7 @@
 
 #include <linux/can.h>
 #include <sys/socket.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <atomic>
@@ -128,6 +129,21 @@ TEST(LockstepAck, ReaderSeesTheAcknowledgedCounterAndSkipsOlderOnes) {
     writer.ack(3);
     EXPECT_TRUE(reader.wait(3, 100, false));  // any acknowledgement makes the writer present
     EXPECT_FALSE(reader.wait(4, 20, true));   // silent for 20 ms
+  }
+  std::filesystem::remove(path);
+}
+
+TEST(LockstepAck, WriterMayOpenBeforeTheReader) {
+  const std::string path =
+      (std::filesystem::temp_directory_path() / ("diffbot-lockstep-w-" + std::to_string(::getpid())))
+          .string();
+  ASSERT_EQ(::mkfifo(path.c_str(), 0600), 0);
+  {
+    LockstepAckWriter writer(path);  // no reader yet: a plain O_WRONLY open would fail with ENXIO
+    ASSERT_TRUE(writer.error().empty()) << writer.error();
+    LockstepAckReader reader(path);
+    writer.ack(7);
+    EXPECT_TRUE(reader.wait(7, 100, true));
   }
   std::filesystem::remove(path);
 }

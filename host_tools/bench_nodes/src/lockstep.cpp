@@ -72,7 +72,9 @@ bool LockstepFollowerBus::set_filters(const hal::CanFilter* filters, std::size_t
 }
 
 LockstepAckWriter::LockstepAckWriter(const std::string& path) {
-  fd_ = ::open(path.c_str(), O_WRONLY | O_NONBLOCK | O_CLOEXEC);
+  // Read-write: opening never fails for want of a reader (the emulator may open its end later); this
+  // process never reads, so the acknowledgements still go to the emulator.
+  fd_ = ::open(path.c_str(), O_RDWR | O_NONBLOCK | O_CLOEXEC);
   if (fd_ < 0) error_ = "cannot open lock-step FIFO '" + path + "' for writing: " + std::strerror(errno);
 }
 

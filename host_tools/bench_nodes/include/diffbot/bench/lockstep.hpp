@@ -78,7 +78,8 @@ static_assert(hal::CanBus<LockstepFollowerBus>);
 /// The vision node's acknowledgement channel (a FIFO): the writer side.
 class LockstepAckWriter {
  public:
-  /// Opens an existing FIFO for writing without blocking; empty error on success.
+  /// Opens an existing FIFO without blocking, whether or not the emulator has opened it yet; empty error on
+  /// success.
   explicit LockstepAckWriter(const std::string& path);
   ~LockstepAckWriter();
   LockstepAckWriter(const LockstepAckWriter&) = delete;
