@@ -35,7 +35,8 @@ int main(int argc, char** argv) {
   CLI::App app{
       "diffbot-sim: the paper's closed loop (plant (1), RHONN + EKF identifier, inverse optimal block "
       "controller) on the host"};
-  std::string scenario_path, goal, csv_path, json_path, bus_mode = "none", canlog_path, figures_dir, references;
+  std::string scenario_path, goal, csv_path, json_path, bus_mode = "none", canlog_path, figures_dir,
+                                                        references;
   double duration = 0.0;
   std::uint64_t seed = 0;
   std::vector<std::string> overrides;
@@ -53,12 +54,14 @@ int main(int argc, char** argv) {
          "the reference source over the virtual CAN bus (bus.* keys set its faults)")
       ->check(CLI::IsMember({"none", "virtual"}));
   app.add_option("--canlog", canlog_path, "with --bus virtual: write every frame in candump -L format");
-  app.add_option("--references", references,
-                 "vision: the stereo pipeline on rendered images at the camera rate (default); truth: the planner "
-                 "fed by the true pose every tick")
+  app.add_option(
+         "--references", references,
+         "vision: the stereo pipeline on rendered images at the camera rate (default); truth: the planner "
+         "fed by the true pose every tick")
       ->check(CLI::IsMember({"vision", "truth"}));
-  app.add_option("--figures", figures_dir,
-                 "write the paper's figures 7-14 (PNG) and the run's CSV into this folder (needs python3-matplotlib)");
+  app.add_option(
+      "--figures", figures_dir,
+      "write the paper's figures 7-14 (PNG) and the run's CSV into this folder (needs python3-matplotlib)");
   std::string controller_type, campaign_path;
   bool table1 = false;
   unsigned runs = 0, threads = 2;
@@ -135,10 +138,11 @@ int main(int argc, char** argv) {
       const std::string script = script_env ? script_env : DIFFBOT_PLOT_DIR "/paper_figures.py";
       char goal_arg[96];
       std::snprintf(goal_arg, sizeof goal_arg, "%.17g,%.17g,%.17g", s.goal(0), s.goal(1), s.goal(2));
-      const std::string cmd = "/usr/bin/python3 '" + script + "' '" + run_csv + "' '" + figures_dir + "' --goal " +
-                              goal_arg + (quiet ? " > /dev/null" : "");
+      const std::string cmd = "/usr/bin/python3 '" + script + "' '" + run_csv + "' '" + figures_dir +
+                              "' --goal " + goal_arg + (quiet ? " > /dev/null" : "");
       if (std::system(cmd.c_str()) != 0) {
-        std::cerr << "diffbot-sim: plotting failed (" << script << "); the run's CSV is in " << run_csv << '\n';
+        std::cerr << "diffbot-sim: plotting failed (" << script << "); the run's CSV is in " << run_csv
+                  << '\n';
         return 1;
       }
     }

@@ -93,6 +93,12 @@ void print_table1(std::ostream& out, const std::vector<Table1Entry>& entries) {
   out << "  x, y [m], theta [rad]; sat: saturated ticks after 0.5 s; du: mean |u_k - u_k-1| [V]; paper: "
          "the\n";
   out << "  published mean / std (signal unspecified)\n";
+  if (!entries.empty()) {
+    out << (entries.front().scenario.references == ReferenceMode::kTruth
+                ? "  references: the planner fed by the true pose (--references vision: the stereo "
+                  "pipeline)\n"
+                : "  references: the stereo pipeline on rendered images\n");
+  }
   std::string current_row;
   for (const Table1Entry& e : entries) {
     if (e.row != current_row) {

@@ -18,6 +18,9 @@ campaign:
 
 scenario:               # applied to every run before the draws
   duration: 30
+  # The planner fed by the true pose: the controllers see the same references, and 800 runs fit in minutes
+  # (with the rendered camera, references: vision, a run takes about 2.5 s instead of 0.03 s).
+  references: truth
   # The bench node enables the controller once the reference stream runs. Enabled before the first
   # reference frame arrived (0.05 s, the default: two frames at 30 Hz, both lost with probability loss^2)
   # the task faults at once with a reference timeout, which latches; no controller is to blame for that.

@@ -24,6 +24,7 @@ core::IoncInput<S> input_at_rest() {
 
 inline Scenario scenario(const std::string& controller, const std::vector<std::string>& overrides = {}) {
   Scenario s;
+  s.references = ReferenceMode::kTruth;  // the controllers' own tracking, as Table 1 runs it
   set_scenario_key(s, "controller.type", controller);
   for (const auto& o : overrides) apply_override(s, o);
   return s;

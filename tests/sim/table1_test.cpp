@@ -11,9 +11,16 @@
 namespace diffbot::sim {
 namespace {
 
+// As diffbot-sim --table1 runs it: the planner fed by the true pose.
+Scenario truth_fed() {
+  Scenario s;
+  s.references = ReferenceMode::kTruth;
+  return s;
+}
+
 const std::vector<Table1Entry>& full_table() {
   static const std::vector<Table1Entry> t =
-      run_table1(Scenario{}, default_table1_rows(), all_controllers(), 2);
+      run_table1(truth_fed(), default_table1_rows(), all_controllers(), 2);
   return t;
 }
 
@@ -78,7 +85,7 @@ TEST(Table1, EveryControllerMeetsTheSmoothnessBarsInTheNominalRow) {
 }
 
 TEST(Table1, ResultsDoNotDependOnTheThreadCount) {
-  Scenario base;
+  Scenario base = truth_fed();
   base.duration = 3.0;
   const auto one = run_table1(base, default_table1_rows(), all_controllers(), 1);
   const auto two = run_table1(base, default_table1_rows(), all_controllers(), 2);
