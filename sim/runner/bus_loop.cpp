@@ -27,22 +27,6 @@ Eigen::Vector3d to_world(const Eigen::Vector3d& origin, const Eigen::Vector3d& p
   return {origin(0) + c * p(0) - s * p(1), origin(1) + s * p(0) + c * p(1), origin(2) + p(2)};
 }
 
-const char* state_name(protocol::NodeState s) {
-  switch (s) {
-    case protocol::NodeState::kBoot:
-      return "boot";
-    case protocol::NodeState::kIdle:
-      return "idle";
-    case protocol::NodeState::kRunning:
-      return "running";
-    case protocol::NodeState::kFault:
-      return "fault";
-    case protocol::NodeState::kEstop:
-      return "estop";
-  }
-  return "?";
-}
-
 void add_can_counters(NodeCounters& n, const hal::CanCounters& c) {
   n.counters.push_back({"tx_frames", c.tx_frames});
   n.counters.push_back({"tx_dropped", c.tx_dropped});
@@ -193,7 +177,7 @@ RunLog run_bus_typed(const Scenario& s, std::ostream* canlog, const typename Con
       r.tau_d = tau;
       log.ticks.push_back(r);
       if (st.supervisor.state != last_state || st.supervisor.faults != last_faults) {
-        std::string e = state_name(st.supervisor.state);
+        std::string e = protocol::node_state_name(st.supervisor.state);
         if (st.supervisor.faults != 0) {
           char bits[16];
           std::snprintf(bits, sizeof bits, " 0x%04X", static_cast<unsigned>(st.supervisor.faults));

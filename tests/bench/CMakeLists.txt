@@ -1,5 +1,6 @@
 if(DIFFBOT_BUILD_BENCHMARKS)
   add_executable(bench_core bench_core.cpp)
   target_link_libraries(bench_core PRIVATE diffbot_sim benchmark::benchmark benchmark::benchmark_main)
+  target_include_directories(bench_core PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
   diffbot_host_warnings(bench_core)
 endif()

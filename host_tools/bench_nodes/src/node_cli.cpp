@@ -90,20 +90,6 @@ std::string fault_names(std::uint16_t faults) {
   return out.empty() ? "none" : out;
 }
 
-const char* state_name(protocol::NodeState s) {
-  switch (s) {
-    case protocol::NodeState::kBoot:
-      return "boot";
-    case protocol::NodeState::kIdle:
-      return "idle";
-    case protocol::NodeState::kRunning:
-      return "running";
-    case protocol::NodeState::kFault:
-      return "fault";
-    case protocol::NodeState::kEstop:
-      return "estop";
-  }
-  return "unknown";
-}
+const char* state_name(protocol::NodeState s) { return protocol::node_state_name(s); }
 
 }  // namespace diffbot::tools

@@ -308,6 +308,23 @@ struct ReferencePose {
 
 enum class NodeState : std::uint8_t { kBoot = 0, kIdle = 1, kRunning = 2, kFault = 3, kEstop = 4 };
 
+/// "boot", "idle", "running", "fault", "estop" (for logs and tools); "unknown" for any other value.
+constexpr const char* node_state_name(NodeState s) {
+  switch (s) {
+    case NodeState::kBoot:
+      return "boot";
+    case NodeState::kIdle:
+      return "idle";
+    case NodeState::kRunning:
+      return "running";
+    case NodeState::kFault:
+      return "fault";
+    case NodeState::kEstop:
+      return "estop";
+  }
+  return "unknown";
+}
+
 /// Fault bits of the heartbeat (latched by the controller until cleared, except where noted).
 enum FaultBit : std::uint16_t {
   kFaultReferenceTimeout = 1u << 0,  ///< no usable reference within the timeout: active brake
