@@ -33,7 +33,8 @@ set(_decoders
     telemetry_tracking:TelemetryTracking:kTelemetryTracking
     telemetry_ident_pose:TelemetryIdentPose:kTelemetryIdentPose
     telemetry_ident_drive:TelemetryIdentDrive:kTelemetryIdentDrive
-    telemetry_clf:TelemetryClf:kTelemetryClf)
+    telemetry_clf:TelemetryClf:kTelemetryClf
+    sim_truth_pose:SimTruthPose:kSimTruthPose)
 foreach(entry ${_decoders})
   string(REPLACE ":" ";" parts ${entry})
   list(GET parts 0 name)

@@ -58,6 +58,7 @@ bool valid_pose(const Pose& m) {
 }
 [[maybe_unused]] bool valid_values(const ReferencePose& m) { return valid_pose(m); }
 [[maybe_unused]] bool valid_values(const TelemetryPose& m) { return valid_pose(m); }
+[[maybe_unused]] bool valid_values(const SimTruthPose& m) { return valid_pose(m); }
 [[maybe_unused]] bool valid_values(const Heartbeat& m) {
   return static_cast<unsigned>(m.state) <= static_cast<unsigned>(NodeState::kEstop);
 }

@@ -48,6 +48,8 @@ const char* target_of(protocol::MessageKind k) {
       return "fuzz_decode_telemetry_ident_drive";
     case protocol::MessageKind::kTelemetryClf:
       return "fuzz_decode_telemetry_clf";
+    case protocol::MessageKind::kSimTruthPose:
+      return "fuzz_decode_sim_truth_pose";
     case protocol::MessageKind::kUnknown:
       break;
   }
