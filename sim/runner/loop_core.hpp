@@ -81,7 +81,8 @@ class LoopCore {
   /// `probe(stage)` is called at the start, around the controller step and at the end.
   template <typename Probe = NoStageProbe>
   LoopTick<S> step(const core::BlockState<double>& measured, const core::Vec2<double>& tau_d,
-                   const std::optional<core::Twist<double>>& command = std::nullopt, Probe&& probe = Probe{}) {
+                   const std::optional<core::Twist<double>>& command = std::nullopt,
+                   Probe&& probe = Probe{}) {
     probe(LoopStage::kStart);
     LoopTick<S> out;
     core::Twist<S> wanted;
@@ -101,6 +102,8 @@ class LoopCore {
     in.chi = measured.template cast<S>();
     in.reference = reference_.window();
     in.reference_twist = reference_.twist();
+    in.twist_ahead = reference_.twist_ahead();
+    in.has_twist_ahead = true;
     probe(LoopStage::kControllerStart);
     out.control = controller_.step(in);
     probe(LoopStage::kControllerEnd);

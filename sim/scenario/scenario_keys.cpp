@@ -233,6 +233,11 @@ Registry build_registry() {
                      s.ionc.feedforward = parse_bool(k, v);
                    },
                    [](const Scenario& s) { return std::string(s.ionc.feedforward ? "true" : "false"); }}});
+  r.push_back({"controller.twist_ahead",
+               Key{[](Scenario& s, const std::string& k, const std::string& v) {
+                     s.ionc.twist_ahead = parse_bool(k, v);
+                   },
+                   [](const Scenario& s) { return std::string(s.ionc.twist_ahead ? "true" : "false"); }}});
   add_enum<core::LookAhead>(r, "controller.look_ahead",
                             [](Scenario& s) -> core::LookAhead& { return s.ionc.look_ahead; },
                             {{"predict", core::LookAhead::kPredict}, {"hold", core::LookAhead::kHold}});

@@ -320,6 +320,8 @@ class ControlTask {
       ci.chi = chi;
       ci.reference = reference_.window();
       ci.reference_twist = reference_.twist();
+      ci.twist_ahead = reference_.twist_ahead();
+      ci.has_twist_ahead = true;
       ci.measured = feedback_[0].fresh_this_tick && feedback_[1].fresh_this_tick;
       status_.control = controller_.step(ci);
       controller_valid_ = status_.control.valid;

@@ -9,6 +9,15 @@
 /// the current at k+1 taken as chi_3delta,k (the value the current loop drives to); LookAhead::kHold instead
 /// uses chi_3delta,k+1 = chi_3delta,k.
 ///
+/// Reference look-ahead. The generator's window integrates chi_1delta,k+2 and k+3 with the limited twist
+/// held. While the limiter ramps the twist (the start: up to 20 rad/s^2 per wheel) the twists of k+1 and k+2
+/// are not the twist of k, so chi_2delta,k+2 and with it chi_3delta,k+1 lag by one tick of reference
+/// acceleration: at the start of the paper scenario chi_3delta,k+1 came out 0.3 A below the chi_3delta,k+1 of
+/// the next tick, and the feedforward withheld about 1.4 V every tick of the ramp. With `twist_ahead`
+/// (default) and when the input carries them, chi_1delta,k+2 and k+3 are integrated from chi_1delta,k+1 with
+/// the generator's predicted twists of k+1 and k+2 (the limiter applied to the command held), which are exact
+/// as long as the command does not change. chi_1delta,k and k+1 are the window's.
+///
 /// Tracking form of (33). Model (2) assumes f(0) = 0. The current block's drift does not vanish at zero
 /// tracking error: holding a current takes a voltage. With `feedforward` (default) the law is applied to the
 /// shifted input u = u_eq + u_bar, where u_eq cancels the neural drift so that z_3,k+1 = z_3,k + g u_bar, and
@@ -41,6 +50,7 @@ struct IoncSettings {
   S u_max = S(24);                 ///< supply voltage: |u_j| <= u_max [V]
   bool feedforward = true;         ///< tracking form of (33), see above
   LookAhead look_ahead = LookAhead::kPredict;
+  bool twist_ahead = true;  ///< reference look-ahead from IoncInput::twist_ahead, see above
   InputGainModel input_gains = InputGainModel::kEuler;  // see rhonn.hpp: the ZOH gains chattered
 };
 
@@ -49,6 +59,10 @@ struct IoncInput {
   BlockState<S> chi{};                                ///< measured plant state chi_k
   std::array<Vec3<S>, kReferenceWindow> reference{};  ///< chi_1delta,k .. chi_1delta,k+3
   Twist<S> reference_twist{};                         ///< (v_r, omega_r) the window was integrated with
+  /// The reference twists of k+1 and k+2 for the planner's command held (ReferenceGenerator::twist_ahead);
+  /// read only when has_twist_ahead. Without them the look-ahead holds reference_twist.
+  std::array<Twist<S>, 2> twist_ahead{};
+  bool has_twist_ahead = false;
   /// false: no new measurement this tick (feedback frames lost). The identifier's one-step prediction then
   /// stands in for the state and nothing is trained, instead of acting on stale values.
   bool measured = true;
@@ -113,8 +127,8 @@ class Ionc {
     }
     const bool substitute = !in.measured && rhonn_.has_prediction();
     const BlockState<S> chi = substitute ? rhonn_.prediction() : in.chi;
-    const auto& ref = in.reference;
     const S T = settings_.T;
+    const std::array<Vec3<S>, kReferenceWindow> ref = reference_ahead(in, T);
     const BlockGains<S>& k = settings_.gains;
     const InputGains<S>& g = rhonn_.gains();
 
@@ -202,10 +216,26 @@ class Ionc {
   [[nodiscard]] const IoncSettings<S>& settings() const { return settings_; }
 
  private:
+  /// The reference window chi_1delta,k..k+3, with k+2 and k+3 integrated from the predicted twists of k+1 and
+  /// k+2 when the input has them and twist_ahead is on (see the file comment).
+  std::array<Vec3<S>, kReferenceWindow> reference_ahead(const IoncInput<S>& in, S T) const {
+    std::array<Vec3<S>, kReferenceWindow> ref = in.reference;
+    if (settings_.twist_ahead && in.has_twist_ahead) {
+      for (std::size_t i = 2; i < kReferenceWindow; ++i)
+        ref[i] = unicycle_step(ref[i - 1], in.twist_ahead[i - 2], T);
+    }
+    return ref;
+  }
+
   static bool input_finite(const IoncInput<S>& in) {
     if (!in.chi.pose.allFinite() || !in.chi.wheel.allFinite() || !in.chi.current.allFinite()) return false;
     for (const auto& p : in.reference) {
       if (!p.allFinite()) return false;
+    }
+    if (in.has_twist_ahead) {
+      for (const auto& t : in.twist_ahead) {
+        if (!std::isfinite(t.v) || !std::isfinite(t.omega)) return false;
+      }
     }
     return std::isfinite(in.reference_twist.v) && std::isfinite(in.reference_twist.omega);
   }

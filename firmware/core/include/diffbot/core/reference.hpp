@@ -74,14 +74,18 @@ class ReferenceGenerator {
   void reset(const Vec3<S>& pose) {
     pose_ = pose;
     twist_ = Twist<S>{};
+    twist_ahead_ = {};
   }
 
   /// Limits the command, then fills the window chi_1delta,k .. k+3 holding the limited twist. Call once per
-  /// tick before the controller; advance() then moves the reference to k+1.
+  /// tick before the controller; advance() then moves the reference to k+1. Also predicts the limited twists
+  /// of k+1 and k+2 for the command held (twist_ahead()).
   void update(const Twist<S>& command, const TwistLimits<S>& limits, S T) {
     twist_ = limit_twist(command, twist_, limits, T);
     window_[0] = pose_;
     for (unsigned i = 1; i < kReferenceWindow; ++i) window_[i] = unicycle_step(window_[i - 1], twist_, T);
+    twist_ahead_[0] = limit_twist(command, twist_, limits, T);
+    twist_ahead_[1] = limit_twist(command, twist_ahead_[0], limits, T);
   }
 
   void advance() { pose_ = window_[1]; }
@@ -89,10 +93,15 @@ class ReferenceGenerator {
   [[nodiscard]] const std::array<Vec3<S>, kReferenceWindow>& window() const { return window_; }
   [[nodiscard]] const Vec3<S>& pose() const { return pose_; }
   [[nodiscard]] const Twist<S>& twist() const { return twist_; }
+  /// The limited twists of k+1 and k+2 if the command is held: while the limiter ramps the twist (the start)
+  /// they differ from twist(), which the window holds. chi_1delta,k+1 .. k+3 follow from them exactly as long
+  /// as the command does not change.
+  [[nodiscard]] const std::array<Twist<S>, 2>& twist_ahead() const { return twist_ahead_; }
 
  private:
   Vec3<S> pose_ = Vec3<S>::Zero();
   Twist<S> twist_{};
+  std::array<Twist<S>, 2> twist_ahead_{};
   std::array<Vec3<S>, kReferenceWindow> window_{};
 };
 

@@ -34,6 +34,7 @@ template <typename T, typename S>
   o.u_max = T(s.u_max);
   o.feedforward = s.feedforward;
   o.look_ahead = s.look_ahead;
+  o.twist_ahead = s.twist_ahead;
   o.input_gains = s.input_gains;
   return o;
 }
