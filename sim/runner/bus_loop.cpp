@@ -13,6 +13,7 @@
 #include "nodes/reference_source.hpp"
 #include "nodes/vision_reference_node.hpp"
 #include "runner/controller_dispatch.hpp"
+#include "scenario/odometry_settings.hpp"
 
 namespace diffbot::sim {
 namespace {
@@ -70,8 +71,7 @@ RunLog run_bus_typed(const Scenario& s, std::ostream* canlog, const typename Con
   task_config.period_us = static_cast<std::uint32_t>(period);
   task_config.controller = core::cast_settings<float>(s.ionc);
   task_config.limits = core::cast_settings<float>(s.limits);
-  task_config.odometry = {static_cast<float>(s.bus.counts_per_rev), static_cast<float>(s.ionc.nominal.r),
-                          static_cast<float>(s.ionc.nominal.R)};
+  task_config.odometry = odometry_settings(s);
   app::ControlTask<Port, Controller> task;
   if (!task.configure(task_config, settings)) throw std::invalid_argument("invalid controller settings");
 

@@ -287,5 +287,13 @@ TEST(ControlTask, InvalidConfigurationKeepsTheTaskIdle) {
   EXPECT_FALSE(task.healthy());
 }
 
+TEST(ControlTask, OdometryThatCannotResolveTheWheelSpeedIsAnInvalidConfiguration) {
+  TaskConfig c;
+  c.odometry.counts_per_wheel_rev = 1e9f;
+  ControlTask<hal::VirtualCanPort> task;
+  EXPECT_FALSE(task.configure(c));
+  EXPECT_FALSE(task.healthy());
+}
+
 }  // namespace
 }  // namespace diffbot::app

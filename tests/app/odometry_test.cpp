@@ -13,6 +13,28 @@ TEST(Odometry, CountDeltaHandlesTheWrap) {
   EXPECT_EQ(count_delta(100, 100), 0);
 }
 
+TEST(Odometry, SettingsMustResolveTheWheelSpeedLimitInOnePeriod) {
+  OdometrySettings<float> s;  // 256 205 counts/rev: 4 893 counts per 10 ms at 12 rad/s
+  EXPECT_TRUE(odometry_settings_valid(s, 12.0f, 0.01f));
+  s.counts_per_wheel_rev = 1e9f;  // millions of counts per period: the 16-bit count wraps many times
+  EXPECT_FALSE(odometry_settings_valid(s, 12.0f, 0.01f));
+  s.counts_per_wheel_rev = 2.0f * 3.14159265f * 16384.0f / 0.12f;  // exactly at the bound
+  EXPECT_FALSE(odometry_settings_valid(s, 12.0f, 0.01f));
+  s.counts_per_wheel_rev = 0.99f * 2.0f * 3.14159265f * 16384.0f / 0.12f;
+  EXPECT_TRUE(odometry_settings_valid(s, 12.0f, 0.01f));
+  for (float bad : {0.0f, -1.0f, NAN, INFINITY}) {
+    OdometrySettings<float> b;
+    b.counts_per_wheel_rev = bad;
+    EXPECT_FALSE(odometry_settings_valid(b, 12.0f, 0.01f)) << bad;
+    b = OdometrySettings<float>{};
+    b.r = bad;
+    EXPECT_FALSE(odometry_settings_valid(b, 12.0f, 0.01f)) << bad;
+    b = OdometrySettings<float>{};
+    b.R = bad;
+    EXPECT_FALSE(odometry_settings_valid(b, 12.0f, 0.01f)) << bad;
+  }
+}
+
 TEST(Odometry, EqualCountsDriveStraightByTheArcLength) {
   OdometrySettings<double> s;
   Odometry<double> odo;

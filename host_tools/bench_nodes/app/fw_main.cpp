@@ -20,6 +20,7 @@
 #include "diffbot/bench/sim_time.hpp"
 #include "diffbot/core/settings_cast.hpp"
 #include "diffbot/hal/stop_signal.hpp"
+#include "scenario/odometry_settings.hpp"
 #include "scenario/scenario_keys.hpp"
 
 namespace {
@@ -183,9 +184,12 @@ int run(int argc, char** argv) {
   }
 
   sim::Scenario s;
+  app::OdometrySettings<float> odometry;
   try {
     if (!scenario_path.empty()) sim::load_scenario_file(s, scenario_path);
     for (const auto& o : overrides) sim::apply_override(s, o);
+    s.T = static_cast<double>(period_us) * 1e-6;  // the task's period, for the odometry check
+    odometry = sim::odometry_settings(s);
   } catch (const sim::ScenarioError& e) {
     std::fprintf(stderr, "%s: %s\n", kProgram, e.what());
     return tools::kExitUsage;
@@ -197,8 +201,7 @@ int run(int argc, char** argv) {
   config.feedback_timeout_us = static_cast<std::uint32_t>(feedback_timeout_ms * 1000.0);
   config.controller = core::cast_settings<float>(s.ionc);
   config.limits = core::cast_settings<float>(s.limits);
-  config.odometry = {static_cast<float>(s.bus.counts_per_rev), static_cast<float>(s.ionc.nominal.r),
-                     static_cast<float>(s.ionc.nominal.R)};
+  config.odometry = odometry;
   static app::ControlTask<Bus> task;  // large (the identifier's covariances): not on the stack
   if (!task.configure(config)) {
     std::fprintf(stderr, "%s: invalid controller configuration (scenario controller.* keys)\n", kProgram);

@@ -96,7 +96,9 @@ class ControlTask {
   [[nodiscard]] bool configure(const TaskConfig& c, const ControllerSettings& controller_settings) {
     config_ok_ = protocol::node_ids_valid(c.ids) && c.period_us > 0 && c.reference_timeout_us > 0 &&
                  c.feedback_timeout_us > 0 && c.heartbeat_every_ticks > 0 && c.telemetry_every_ticks > 0 &&
-                 c.current_limit > 0.0f && protocol::e2e_config_valid(c.e2e);
+                 c.current_limit > 0.0f && protocol::e2e_config_valid(c.e2e) &&
+                 odometry_settings_valid(c.odometry, c.limits.wheel_speed_max,
+                                         static_cast<float>(c.period_us) * 1e-6f);
     ControllerSettings cs = controller_settings;
     cs.T = static_cast<float>(c.period_us) * 1e-6f;
     config_ok_ = config_ok_ && controller_.configure(cs);

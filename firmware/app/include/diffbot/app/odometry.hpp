@@ -17,6 +17,19 @@ struct OdometrySettings {
   S R = S(0.75);                                ///< nominal half width [m]
 };
 
+/// Settings the odometry can resolve: positive geometry, and fewer than 2^15 counts per feedback period at
+/// the wheel-speed limit, or the wrapping 16-bit count is ambiguous (kept to half of that for margin:
+/// the wheels may overshoot the reference limit).
+template <typename S>
+[[nodiscard]] bool odometry_settings_valid(const OdometrySettings<S>& s, S wheel_speed_max, S period) {
+  const auto positive = [](S v) { return v > S(0) && std::isfinite(v); };
+  if (!positive(s.counts_per_wheel_rev) || !positive(s.r) || !positive(s.R) || !positive(wheel_speed_max) ||
+      !positive(period))
+    return false;
+  const S counts_per_period = s.counts_per_wheel_rev * wheel_speed_max * period / (S(2) * core::kPi<S>);
+  return std::isfinite(counts_per_period) && counts_per_period < S(16384);
+}
+
 /// Signed difference of two wrapping 16-bit counter readings.
 [[nodiscard]] constexpr std::int32_t count_delta(std::uint16_t now, std::uint16_t before) {
   return static_cast<std::int16_t>(static_cast<std::uint16_t>(now - before));
