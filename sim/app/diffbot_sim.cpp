@@ -140,6 +140,7 @@ int main(int argc, char** argv) {
       std::snprintf(goal_arg, sizeof goal_arg, "%.17g,%.17g,%.17g", s.goal(0), s.goal(1), s.goal(2));
       const std::string cmd = "/usr/bin/python3 '" + script + "' '" + run_csv + "' '" + figures_dir +
                               "' --goal " + goal_arg + (quiet ? " > /dev/null" : "");
+      std::cout.flush();  // the summary before the plot script's lines
       if (std::system(cmd.c_str()) != 0) {
         std::cerr << "diffbot-sim: plotting failed (" << script << "); the run's CSV is in " << run_csv
                   << '\n';
