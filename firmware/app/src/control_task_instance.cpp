@@ -1,7 +1,9 @@
-// Instantiates the control task against a minimal backend with the firmware's warning set, so every host
-// build proves the task compiles under the rules the MCU build enforces.
+// Instantiates the control task, around IONC and around each baseline of Table 1, against a minimal backend
+// with the firmware's warning set, so every host build proves the task compiles under the rules the MCU
+// build enforces.
 
 #include "diffbot/app/control_task.hpp"
+#include "diffbot/core/baseline_defaults.hpp"
 
 namespace diffbot::app {
 namespace {
@@ -20,5 +22,8 @@ static_assert(hal::CanBus<NullBus>);
 }  // namespace
 
 template class ControlTask<NullBus>;
+template class ControlTask<NullBus, core::Nbc<float>>;
+template class ControlTask<NullBus, core::Hosm<float>>;
+template class ControlTask<NullBus, core::PiKanayama<float>>;
 
 }  // namespace diffbot::app
