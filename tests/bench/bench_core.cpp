@@ -6,30 +6,16 @@
 #include <vector>
 
 #include "plant/plant.hpp"
-#include "recorded_inputs.hpp"
 #include "runner/loop_core.hpp"
+#include "tick_benchmark.hpp"
 
 namespace {
 
 using namespace diffbot;
 
-using test::recorded_inputs;
-
 template <typename S>
 void BM_ControlTick(benchmark::State& state) {
-  const auto inputs = recorded_inputs<S>();
-  core::Ionc<S> controller;
-  if (!controller.configure(core::default_ionc_settings<S>())) state.SkipWithError("configure failed");
-  std::size_t k = 0;
-  for (auto _ : state) {
-    auto out = controller.step(inputs[k]);
-    benchmark::DoNotOptimize(out);
-    if (++k == inputs.size()) {
-      k = 0;
-      controller.reset();
-    }
-  }
-  state.SetItemsProcessed(state.iterations());
+  test::tick_benchmark<core::Ionc<S>>(state, core::default_ionc_settings<S>());
 }
 BENCHMARK_TEMPLATE(BM_ControlTick, float);
 BENCHMARK_TEMPLATE(BM_ControlTick, double);

@@ -6,47 +6,30 @@
 #include <vector>
 
 #include "diffbot/core/baseline_defaults.hpp"
-#include "recorded_inputs.hpp"
 #include "runner/loop_core.hpp"
+#include "tick_benchmark.hpp"
 
 namespace {
 
 using namespace diffbot;
 
-using test::recorded_inputs;
-
-template <typename C>
-void BM_Tick(benchmark::State& state, const typename C::Settings& settings) {
-  const auto inputs = recorded_inputs<typename C::Scalar>();
-  C controller;
-  if (!controller.configure(settings)) state.SkipWithError("configure failed");
-  std::size_t k = 0;
-  for (auto _ : state) {
-    auto out = controller.step(inputs[k]);
-    benchmark::DoNotOptimize(out);
-    if (++k == inputs.size()) {
-      k = 0;
-      controller.reset();
-    }
-  }
-  state.SetItemsProcessed(state.iterations());
-}
+using test::tick_benchmark;
 
 template <typename S>
 void BM_NbcTick(benchmark::State& state) {
-  BM_Tick<core::Nbc<S>>(state, core::default_nbc_settings<S>());
+  tick_benchmark<core::Nbc<S>>(state, core::default_nbc_settings<S>());
 }
 template <typename S>
 void BM_HosmTick(benchmark::State& state) {
-  BM_Tick<core::Hosm<S>>(state, core::default_hosm_settings<S>());
+  tick_benchmark<core::Hosm<S>>(state, core::default_hosm_settings<S>());
 }
 template <typename S>
 void BM_PiKanayamaTick(benchmark::State& state) {
-  BM_Tick<core::PiKanayama<S>>(state, core::default_pi_settings<S>());
+  tick_benchmark<core::PiKanayama<S>>(state, core::default_pi_settings<S>());
 }
 template <typename S>
 void BM_IoncTick(benchmark::State& state) {
-  BM_Tick<core::Ionc<S>>(state, core::default_ionc_settings<S>());
+  tick_benchmark<core::Ionc<S>>(state, core::default_ionc_settings<S>());
 }
 
 BENCHMARK_TEMPLATE(BM_IoncTick, float);

@@ -1,6 +1,8 @@
 #pragma once
-// Controller inputs recorded from the paper scenario (the true state, the planner's reference window), so
-// that benchmarks see the real branches and magnitudes.
+// The tick benchmark of a controller, on inputs recorded from the paper scenario (the true state, the
+// planner's reference window), so that it sees the real branches and magnitudes.
+
+#include <benchmark/benchmark.h>
 
 #include <vector>
 
@@ -33,6 +35,24 @@ std::vector<core::IoncInput<S>> recorded_inputs() {
     ref.advance();
   }
   return inputs;
+}
+
+/// One controller step per iteration over the recorded run; the controller restarts when the run wraps.
+template <typename C>
+void tick_benchmark(benchmark::State& state, const typename C::Settings& settings) {
+  const auto inputs = recorded_inputs<typename C::Scalar>();
+  C controller;
+  if (!controller.configure(settings)) state.SkipWithError("configure failed");
+  std::size_t k = 0;
+  for (auto _ : state) {
+    auto out = controller.step(inputs[k]);
+    benchmark::DoNotOptimize(out);
+    if (++k == inputs.size()) {
+      k = 0;
+      controller.reset();
+    }
+  }
+  state.SetItemsProcessed(state.iterations());
 }
 
 }  // namespace diffbot::test
