@@ -26,5 +26,3 @@ target_link_libraries(diffbot-sim PRIVATE diffbot_sim CLI11::CLI11)
 target_compile_definitions(diffbot-sim PRIVATE DIFFBOT_PLOT_DIR="${PROJECT_SOURCE_DIR}/host_tools/plot")
 diffbot_host_warnings(diffbot-sim)
 
-add_executable(diffbot-tune app/tune_main.cpp)
-target_link_libraries(diffbot-tune PRIVATE diffbot_sim)
