@@ -25,4 +25,3 @@ add_executable(diffbot-sim app/diffbot_sim.cpp)
 target_link_libraries(diffbot-sim PRIVATE diffbot_sim CLI11::CLI11)
 target_compile_definitions(diffbot-sim PRIVATE DIFFBOT_PLOT_DIR="${PROJECT_SOURCE_DIR}/host_tools/plot")
 diffbot_host_warnings(diffbot-sim)
-
