@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <sstream>
 
 #include "runner/metrics.hpp"
@@ -62,7 +63,11 @@ TEST(ClosedLoop, Float32CoreTracksWithinFivePercentOfDouble) {
   for (unsigned a = 0; a < 3; ++a) {
     EXPECT_NEAR(f.tracking[a].std, d.tracking[a].std, 0.05 * d.tracking[a].std) << "axis " << a;
     EXPECT_NEAR(f.tracking[a].rmse, d.tracking[a].rmse, 0.05 * d.tracking[a].rmse) << "axis " << a;
-    EXPECT_NEAR(f.tracking[a].mean, d.tracking[a].mean, 0.05 * std::abs(d.tracking[a].mean)) << "axis " << a;
+    // A mean below 5 % of the RMSE is zero at the scale of the figure (y: 3e-8 m of 3e-6 m): 5 % of it
+    // would ask float32 to reproduce nanometres, so such a mean is compared on the RMSE's scale.
+    const double mean = std::abs(d.tracking[a].mean);
+    const double mean_scale = mean >= 0.05 * d.tracking[a].rmse ? mean : d.tracking[a].rmse;
+    EXPECT_NEAR(f.tracking[a].mean, d.tracking[a].mean, 0.05 * mean_scale) << "axis " << a;
   }
   expect_tracking_bars(f, "float");
 }

@@ -11,11 +11,12 @@ namespace diffbot::core {
 template <typename S>
 [[nodiscard]] IoncSettings<S> default_ionc_settings() {
   IoncSettings<S> s;
-  s.gains.k1 = Vec3<S>(S(0.9), S(0.9), S(0.9));
-  s.gains.k2 = Vec2<S>(S(0.5), S(0.5));
-  s.gains.k_lateral = S(400);
+  // The baselines' tuning procedure applied to IONC (docs/controllers.md, "Tuning").
+  s.gains.k1 = Vec3<S>(S(0.7), S(0.7), S(0.7));
+  s.gains.k2 = Vec2<S>(S(0.604), S(0.604));
+  s.gains.k_lateral = S(3200);
   s.law.P = Mat2<S>::Identity();
-  s.law.R = Mat2<S>::Identity() * S(0.005);
+  s.law.R = Mat2<S>::Identity() * S(0.0141);
   return s;
 }
 
