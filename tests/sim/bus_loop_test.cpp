@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cmath>
 #include <sstream>
 
 #include "diffbot/protocol/messages.hpp"
@@ -63,6 +64,21 @@ TEST(BusLoop, PaperScenarioTracksAsTheInProcessLoopDoesWithinTheMeasuredGap) {
   EXPECT_EQ(counter(*log.bus, "controller", "rejected_wrong_crc"), 0u);
   EXPECT_EQ(counter(*log.bus, "controller", "stale_frames"), 0u);
   EXPECT_LT(log.bus->load_500k, 0.2);
+}
+
+TEST(BusLoop, IoncToleratesThreeMillisecondsFromSampleToActuation) {
+  // The task runs 3 ms after the driver's sample instead of 0.5 ms. IONC meets the bars up to 3 ms and
+  // chatters at the rails from 4-5 ms on (docs/controllers.md, "Sample-to-actuation delay"); this pins the
+  // margin a board integration has to respect.
+  const Scenario s = scenario({"bus.controller_phase_us=3000"});
+  const RunSummary m = summarize(run_virtual_bus(s), s.goal);
+  for (unsigned a = 0; a < 3; ++a) {
+    EXPECT_LE(m.tracking[a].std, 0.004) << "axis " << a;
+    EXPECT_LE(std::abs(m.tracking[a].mean), 0.001) << "axis " << a;
+  }
+  EXPECT_LT(m.saturation_fraction, 0.01);
+  EXPECT_LE(m.mean_abs_du, 0.5);
+  EXPECT_LE(m.goal_error, 0.02);
 }
 
 TEST(BusLoop, TenPercentLossAndOnePercentCorruptionStillMeetTheBarsWithinTwiceAndEveryCorruptionIsCaught) {
