@@ -39,8 +39,8 @@ TEST(BusLoop, PaperScenarioTracksAsTheInProcessLoopDoesWithinTheMeasuredGap) {
   const RunSummary direct = summarize(run_closed_loop(s), s.goal);
   const RunLog log = run_virtual_bus(s);
   const RunSummary bus = summarize(log, s.goal);
-  // Issue #3 asks for 10 % on every figure. Measured: theta is within it (+6 %); x is 11 % better over the bus
-  // than in-process; sigma_y is 85 % above the in-process loop (5.5e-6 against 3.0e-6 m), and the y means
+  // Issue #3 asks for 10 % on every figure. Measured: theta is within it (+6 %); x is 11 % better over the
+  // bus than in-process; sigma_y is 85 % above the in-process loop (5.5e-6 against 3.0e-6 m), and the y means
   // (micrometres) differ by 1.2 um. The in-process loop feeds the controller the true pose at once; over the
   // bus it reads odometry from encoder counts, 0.5 ms after the sample (bus.latency_us,
   // bus.controller_phase_us), with references at 30 Hz. Each costs micrometres: with no latency, 100 Hz
