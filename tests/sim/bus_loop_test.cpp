@@ -13,6 +13,7 @@
 #include "diffbot/protocol/messages.hpp"
 #include "runner/metrics.hpp"
 #include "scenario/scenario_keys.hpp"
+#include "tracking_bars.hpp"
 
 namespace diffbot::sim {
 namespace {
@@ -72,12 +73,7 @@ TEST(BusLoop, IoncToleratesThreeMillisecondsFromSampleToActuation) {
   // margin a board integration has to respect.
   const Scenario s = scenario({"bus.controller_phase_us=3000"});
   const RunSummary m = summarize(run_virtual_bus(s), s.goal);
-  for (unsigned a = 0; a < 3; ++a) {
-    EXPECT_LE(m.tracking[a].std, 0.004) << "axis " << a;
-    EXPECT_LE(std::abs(m.tracking[a].mean), 0.001) << "axis " << a;
-  }
-  EXPECT_LT(m.saturation_fraction, 0.01);
-  EXPECT_LE(m.mean_abs_du, 0.5);
+  expect_tracking_bars(m, "phase 3 ms");
   EXPECT_LE(m.goal_error, 0.02);
 }
 

@@ -11,6 +11,7 @@
 #include "runner/metrics.hpp"
 #include "runner/report.hpp"
 #include "scenario/scenario_keys.hpp"
+#include "tracking_bars.hpp"
 
 namespace diffbot::sim {
 namespace {
@@ -22,19 +23,14 @@ RunSummary run(const std::vector<std::string>& overrides = {}) {
   return summarize(run_closed_loop(s), s.goal);
 }
 
-void expect_tracking_bars(const RunSummary& m, const char* what) {
-  for (unsigned a = 0; a < 3; ++a) {
-    EXPECT_LE(m.tracking[a].std, 0.004) << what << " axis " << a;
-    EXPECT_LE(std::abs(m.tracking[a].mean), 0.001) << what << " axis " << a;
-  }
-  EXPECT_LT(m.saturation_fraction, 0.01) << what;
-  EXPECT_LE(m.mean_abs_du, 0.5) << what;
+void expect_bars_without_resets(const RunSummary& m, const char* what) {
+  expect_tracking_bars(m, what);
   EXPECT_EQ(m.covariance_resets, 0u) << what;
 }
 
 TEST(ClosedLoop, PaperScenarioMeetsTheTrackingAndSmoothnessBars) {
   const RunSummary m = run();
-  expect_tracking_bars(m, "nominal");
+  expect_bars_without_resets(m, "nominal");
   EXPECT_LE(m.goal_error, 0.02);
   EXPECT_EQ(m.ticks, 3000u);
 }
@@ -42,7 +38,7 @@ TEST(ClosedLoop, PaperScenarioMeetsTheTrackingAndSmoothnessBars) {
 TEST(ClosedLoop, UnknownPayloadKeepsSigmaWithinTwiceNominal) {
   const RunSummary nominal = run();
   const RunSummary m = run({"plant.payload=30"});
-  expect_tracking_bars(m, "payload +30 kg");
+  expect_bars_without_resets(m, "payload +30 kg");
   for (unsigned a = 0; a < 3; ++a)
     EXPECT_LE(m.tracking[a].std, 2.0 * nominal.tracking[a].std) << "axis " << a;
   EXPECT_LE(m.goal_error, 0.02);
@@ -51,7 +47,7 @@ TEST(ClosedLoop, UnknownPayloadKeepsSigmaWithinTwiceNominal) {
 TEST(ClosedLoop, UnknownMotorParametersKeepSigmaWithinTwiceNominal) {
   const RunSummary nominal = run();
   const RunSummary m = run({"plant.Ra=3.25", "plant.KT=0.209"});
-  expect_tracking_bars(m, "Ra +30 %, KT -20 %");
+  expect_bars_without_resets(m, "Ra +30 %, KT -20 %");
   for (unsigned a = 0; a < 3; ++a)
     EXPECT_LE(m.tracking[a].std, 2.0 * nominal.tracking[a].std) << "axis " << a;
   EXPECT_LE(m.goal_error, 0.02);
@@ -69,7 +65,7 @@ TEST(ClosedLoop, Float32CoreTracksWithinFivePercentOfDouble) {
     const double mean_scale = mean >= 0.05 * d.tracking[a].rmse ? mean : d.tracking[a].rmse;
     EXPECT_NEAR(f.tracking[a].mean, d.tracking[a].mean, 0.05 * mean_scale) << "axis " << a;
   }
-  expect_tracking_bars(f, "float");
+  expect_bars_without_resets(f, "float");
 }
 
 std::string csv_of(const std::vector<std::string>& overrides) {
@@ -95,13 +91,13 @@ TEST(ClosedLoop, SameSeedGivesAByteIdenticalCsv) {
 }
 
 TEST(ClosedLoop, EulerPlantOptionRunsAndStillTracks) {
-  expect_tracking_bars(run({"plant.integrator=euler", "plant.substeps=1"}), "euler plant");
+  expect_bars_without_resets(run({"plant.integrator=euler", "plant.substeps=1"}), "euler plant");
 }
 
 TEST(ClosedLoop, TorquePulseIsRejected) {
   const RunSummary m =
       run({"disturbance.pulse_start=8", "disturbance.pulse_duration=0.5", "disturbance.pulse_torque=2,-2"});
-  expect_tracking_bars(m, "torque pulse");
+  expect_bars_without_resets(m, "torque pulse");
   EXPECT_LE(m.goal_error, 0.02);
 }
 

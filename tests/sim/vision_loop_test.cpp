@@ -6,6 +6,7 @@
 #include "runner/closed_loop.hpp"
 #include "runner/metrics.hpp"
 #include "scenario/scenario_keys.hpp"
+#include "tracking_bars.hpp"
 
 namespace diffbot::sim {
 namespace {
@@ -17,12 +18,7 @@ Scenario scenario(const std::vector<std::string>& overrides = {}) {
 }
 
 void expect_bars(const RunSummary& m) {
-  for (unsigned a = 0; a < 3; ++a) {
-    EXPECT_LE(m.tracking[a].std, 0.004) << "axis " << a;
-    EXPECT_LE(std::abs(m.tracking[a].mean), 0.001) << "axis " << a;
-  }
-  EXPECT_LT(m.saturation_fraction, 0.01);
-  EXPECT_LE(m.mean_abs_du, 0.5);
+  expect_tracking_bars(m, "vision");
   EXPECT_LE(m.goal_error, 0.05);
 }
 

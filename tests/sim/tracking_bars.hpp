@@ -1,0 +1,23 @@
+#pragma once
+// The tracking and smoothness bars of SPEC section 8 (issue #2), shared by the closed-loop test suites.
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <string>
+
+#include "runner/metrics.hpp"
+
+namespace diffbot::sim {
+
+/// sigma <= 0.004 and |mean| <= 0.001 on x, y and theta; saturation < 1 %; mean |du| <= 0.5 V.
+inline void expect_tracking_bars(const RunSummary& m, const std::string& what) {
+  for (unsigned a = 0; a < 3; ++a) {
+    EXPECT_LE(m.tracking[a].std, 0.004) << what << " axis " << a;
+    EXPECT_LE(std::abs(m.tracking[a].mean), 0.001) << what << " axis " << a;
+  }
+  EXPECT_LT(m.saturation_fraction, 0.01) << what;
+  EXPECT_LE(m.mean_abs_du, 0.5) << what;
+}
+
+}  // namespace diffbot::sim
