@@ -40,16 +40,15 @@ TEST(BusLoop, PaperScenarioTracksAsTheInProcessLoopDoesWithinTheMeasuredGap) {
   const RunSummary direct = summarize(run_closed_loop(s), s.goal);
   const RunLog log = run_virtual_bus(s);
   const RunSummary bus = summarize(log, s.goal);
-  // Issue #3 asks for 10 % on every figure. Measured: theta is within it (+6 %); x is 11 % better over the
-  // bus than in-process; sigma_y is 85 % above the in-process loop (5.5e-6 against 3.0e-6 m), and the y means
-  // (micrometres) differ by 1.2 um. The in-process loop feeds the controller the true pose at once; over the
-  // bus it reads odometry from encoder counts, 0.5 ms after the sample (bus.latency_us,
-  // bus.controller_phase_us), with references at 30 Hz. Each costs micrometres: with no latency, 100 Hz
-  // references and finer counts sigma_y is 24 % above; the latency alone puts it back to 80 %. Checked here
-  // as measured, so that a regression shows: the bus no more than 10 % worse on x and theta and 100 % on y,
-  // and not 20 % better (that would hint at a broken comparison); the means within the worse-side share of
-  // the in-process RMSE.
-  const std::array<double, 3> worse_by{0.10, 1.00, 0.10};
+  // Issue #3 asks for 10 % on every figure. Measured: x (-9 %) and theta (+5 %) are within it; sigma_y is
+  // 59 % above the in-process loop (6.8e-6 against 4.3e-6 m), and the y means (micrometres) differ by
+  // 0.6 um. The in-process loop feeds the controller the true pose at once; over the bus it reads odometry
+  // from encoder counts, 0.5 ms after the sample (bus.latency_us, bus.controller_phase_us), with references
+  // at 30 Hz. Each costs micrometres: with no latency, 100 Hz references and finer counts sigma_y is 17 %
+  // above; the latency alone puts it back to 51 %. Checked here as measured, so that a regression shows:
+  // the bus no more than 10 % worse on x and theta and 75 % on y, and not 20 % better (that would hint at
+  // a broken comparison); the means within the worse-side share of the in-process RMSE.
+  const std::array<double, 3> worse_by{0.10, 0.75, 0.10};
   for (unsigned a = 0; a < 3; ++a) {
     EXPECT_LE(bus.tracking[a].std, (1 + worse_by[a]) * direct.tracking[a].std) << "axis " << a;
     EXPECT_GE(bus.tracking[a].std, 0.8 * direct.tracking[a].std) << "axis " << a;

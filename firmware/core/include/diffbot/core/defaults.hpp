@@ -13,10 +13,10 @@ template <typename S>
   IoncSettings<S> s;
   // The baselines' tuning procedure applied to IONC (docs/controllers.md, "Tuning").
   s.gains.k1 = Vec3<S>(S(0.7), S(0.7), S(0.7));
-  s.gains.k2 = Vec2<S>(S(0.604), S(0.604));
+  s.gains.k2 = Vec2<S>(S(0.7), S(0.7));
   s.gains.k_lateral = S(3200);
   s.law.P = Mat2<S>::Identity();
-  s.law.R = Mat2<S>::Identity() * S(0.0141);
+  s.law.R = Mat2<S>::Identity() * S(0.01);
   return s;
 }
 
