@@ -80,12 +80,7 @@ TEST(BusLoop, TenPercentLossAndOnePercentCorruptionStillMeetTheBarsWithinTwiceAn
   const Scenario s = scenario({"bus.loss=0.1", "bus.corruption=0.01"});
   const RunLog log = run_virtual_bus(s);
   const RunSummary m = summarize(log, s.goal);
-  for (unsigned a = 0; a < 3; ++a) {
-    EXPECT_LE(m.tracking[a].std, 2 * 0.004) << "axis " << a;
-    EXPECT_LE(std::abs(m.tracking[a].mean), 2 * 0.001) << "axis " << a;
-  }
-  EXPECT_LT(m.saturation_fraction, 0.01);
-  EXPECT_LE(m.mean_abs_du, 0.5);
+  expect_tracking_bars(m, "10 % loss, 1 % corruption", 2.0);
   EXPECT_LE(m.goal_error, 0.02);
   ASSERT_TRUE(log.bus);
   const BusReport& b = *log.bus;
