@@ -2,7 +2,9 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <array>
 #include <cerrno>
+#include <charconv>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -50,11 +52,20 @@ bool parse_bool(const std::string& key, const std::string& text) {
   throw ScenarioError("scenario key '" + key + "': '" + text + "' is not a boolean (true/false)");
 }
 
+/// The shortest text that reads back to the same double. to_chars gives it; its exponent ("1e+06") is
+/// written without the sign and the leading zeros ("1e6"), which reads back the same and is shorter.
 std::string fmt_number(double v) {
-  std::ostringstream o;
-  o.precision(17);
-  o << v;
-  return o.str();
+  std::array<char, 64> buf{};
+  const auto res = std::to_chars(buf.data(), buf.data() + buf.size(), v);
+  std::string s(buf.data(), res.ptr);
+  const auto e = s.find('e');
+  if (e == std::string::npos) return s;
+  std::string exp = s.substr(e + 1);
+  const bool negative = !exp.empty() && exp.front() == '-';
+  if (!exp.empty() && (exp.front() == '+' || exp.front() == '-')) exp.erase(0, 1);
+  const auto nz = exp.find_first_not_of('0');
+  exp = nz == std::string::npos ? "0" : exp.substr(nz);
+  return s.substr(0, e + 1) + (negative ? "-" : "") + exp;
 }
 
 template <typename V>

@@ -26,7 +26,8 @@ void load_scenario_file(Scenario& s, const std::string& path);
 /// Applies one `key=value` override.
 void apply_override(Scenario& s, const std::string& assignment);
 
-/// Every key with its current value, in a stable order (for --dump-scenario and the docs).
+/// Every key with its current value, in a stable order (for --list-keys and the docs). Numbers are printed as
+/// the shortest text that reads back to the same double.
 [[nodiscard]] std::vector<std::pair<std::string, std::string>> scenario_keys(const Scenario& s);
 
 /// Parses "x,y,theta" (or "[x, y, theta]") into three numbers; throws ScenarioError naming `what`.

@@ -2,11 +2,26 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <bit>
+#include <cmath>
+#include <cstdint>
 #include <cstdio>
+#include <cstdlib>
 #include <fstream>
+#include <string>
+#include <vector>
 
 namespace diffbot::sim {
 namespace {
+
+// A key's default text is a number, a list of numbers, or something else (a name, an enum, a boolean).
+bool is_number(const std::string& text) {
+  char* end = nullptr;
+  (void)std::strtod(text.c_str(), &end);
+  return !text.empty() && end == text.c_str() + text.size();
+}
+bool is_list(const std::string& text) { return !text.empty() && text.front() == '['; }
 
 TEST(ScenarioKeys, PlantKeysChangeOnlyTheTruePlant) {
   Scenario s;
@@ -102,6 +117,86 @@ TEST(ScenarioKeys, ThePaperScenarioFileIsTheBuiltInDefault) {
   Scenario file;
   load_scenario_file(file, DIFFBOT_SOURCE_DIR "/sim/scenarios/paper.yaml");
   EXPECT_EQ(scenario_keys(file), scenario_keys(Scenario{}));
+}
+
+// ---- printing ----
+
+TEST(ScenarioPrinting, NumbersAreTheShortestTextThatReadsBack) {
+  const auto keys = scenario_keys(Scenario{});
+  auto value_of = [&keys](const std::string& key) {
+    for (const auto& [k, v] : keys)
+      if (k == key) return v;
+    return std::string("?");
+  };
+  EXPECT_EQ(value_of("goal"), "[3.8, -0.8, 0]");
+  EXPECT_EQ(value_of("T"), "0.01");
+  EXPECT_EQ(value_of("plant.KT"), "0.2613");
+  EXPECT_EQ(value_of("bus.counts_per_rev"), "256204.8");
+  EXPECT_EQ(value_of("controller.ekf1.p0"), "1e8");
+  Scenario s;
+  s.plant.robot.KT = 0.1 + 0.2;
+  s.disturbance.pulse_torque = Eigen::Vector2d(1.0 / 3.0, -2.5e-7);
+  const auto printed = scenario_keys(s);
+  for (const auto& [k, v] : printed) {
+    if (k == "plant.KT") {
+      EXPECT_EQ(v, "0.30000000000000004");
+    }
+    if (k == "disturbance.pulse_torque") {
+      EXPECT_EQ(v, "[0.3333333333333333, -2.5e-7]");
+    }
+  }
+}
+
+// Every numeric key, nudged to its neighbouring double: the printed text sets exactly that double again.
+TEST(ScenarioPrinting, EveryNumberRoundTripsBitForBit) {
+  auto components = [](const std::string& text) {
+    std::string t = text;
+    if (is_list(t)) t = t.substr(1, t.size() - 2);
+    std::vector<double> out;
+    std::size_t at = 0;
+    while (at <= t.size()) {
+      const std::size_t comma = std::min(t.find(',', at), t.size());
+      out.push_back(std::strtod(t.substr(at, comma - at).c_str(), nullptr));
+      at = comma + 1;
+    }
+    return out;
+  };
+  unsigned checked = 0;
+  for (const auto& [key, value] : scenario_keys(Scenario{})) {
+    if (!is_number(value) && !is_list(value)) continue;
+    if (key == "seed" || key == "plant.substeps" || key == "bus.micro_step_us" ||
+        key == "bus.controller_phase_us")
+      continue;  // integers: no neighbouring double to take
+    std::vector<double> nudged = components(value);
+    std::string text;
+    char buf[64];
+    for (std::size_t i = 0; i < nudged.size(); ++i) {
+      // Towards zero stays inside every range whose bound the default is not; a zero default moves up.
+      nudged[i] = nudged[i] == 0.0 ? std::nextafter(0.0, 1.0) : std::nextafter(nudged[i], 0.0);
+      std::snprintf(buf, sizeof buf, "%.17g", nudged[i]);
+      if (i) text += ',';
+      text += buf;
+    }
+    Scenario a;
+    try {
+      set_scenario_key(a, key, text);
+    } catch (const ScenarioError&) {
+      continue;  // a lower bound of 0 excluded, or a denormal below a bound
+    }
+    std::string printed;
+    for (const auto& [k, v] : scenario_keys(a))
+      if (k == key) printed = v;
+    const std::vector<double> read = components(printed);
+    ASSERT_EQ(read.size(), nudged.size()) << key;
+    for (std::size_t i = 0; i < read.size(); ++i)
+      EXPECT_EQ(std::bit_cast<std::uint64_t>(read[i]), std::bit_cast<std::uint64_t>(nudged[i]))
+          << key << " printed " << printed;
+    Scenario b;
+    set_scenario_key(b, key, printed);
+    EXPECT_EQ(scenario_keys(b), scenario_keys(a)) << key;
+    ++checked;
+  }
+  EXPECT_GT(checked, 100u);
 }
 
 }  // namespace
