@@ -9,6 +9,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <functional>
+#include <limits>
 #include <map>
 #include <sstream>
 
@@ -20,6 +21,21 @@ std::string trim(const std::string& s) {
   if (b == std::string::npos) return "";
   const auto e = s.find_last_not_of(" \t\r\n");
   return s.substr(b, e - b + 1);
+}
+
+/// The value as the user wrote it, for messages; an empty one stays visible.
+std::string shown(const std::string& text) {
+  const std::string t = trim(text);
+  return t.empty() ? "''" : t;
+}
+
+[[noreturn]] void bad_value(const std::string& key, const std::string& text, const std::string& problem,
+                            const std::string& range) {
+  throw ScenarioError(key + " = " + shown(text) + " " + problem + ": " + range);
+}
+
+std::string seed_range() {
+  return "an integer in [0, " + std::to_string(std::numeric_limits<std::uint64_t>::max()) + "]";
 }
 
 double parse_number(const std::string& key, const std::string& text) {
@@ -197,14 +213,9 @@ Registry build_registry() {
                            [](const Scenario& s) { return s.name; }}});
   add_number(r, "T", [](Scenario& s) -> double& { return s.T; });
   add_number(r, "duration", [](Scenario& s) -> double& { return s.duration; });
-  r.push_back({"seed", Key{[](Scenario& s, const std::string& k, const std::string& v) {
-                             const double d = parse_number(k, v);
-                             if (d < 0 || d != std::floor(d) || d > 9.007199254740992e15)
-                               throw ScenarioError("scenario key '" + k + "': '" + v +
-                                                   "' is not a non-negative integer");
-                             s.seed = static_cast<std::uint64_t>(d);
-                           },
-                           [](const Scenario& s) { return std::to_string(s.seed); }}});
+  r.push_back(
+      {"seed", Key{[](Scenario& s, const std::string& k, const std::string& v) { s.seed = parse_seed(k, v); },
+                   [](const Scenario& s) { return std::to_string(s.seed); }}});
   add_vector<3>(r, "start", [](Scenario& s) -> Eigen::Vector3d& { return s.start; });
   add_vector<3>(r, "goal", [](Scenario& s) -> Eigen::Vector3d& { return s.goal; });
 
@@ -405,6 +416,22 @@ std::vector<std::pair<std::string, std::string>> scenario_keys(const Scenario& s
 Eigen::Vector3d parse_vector3(const std::string& what, const std::string& text) {
   const auto l = parse_list(what, text, 3);
   return {l[0], l[1], l[2]};
+}
+
+std::uint64_t parse_seed(const std::string& what, const std::string& text) {
+  const std::string range = seed_range();
+  const std::string t = trim(text);
+  const bool digits = !t.empty() && t.find_first_not_of("0123456789") == std::string::npos;
+  const bool negative =
+      t.size() > 1 && t.front() == '-' && t.find_first_not_of("0123456789", 1) == std::string::npos;
+  if (negative) bad_value(what, text, "is out of range", range);
+  if (!digits) bad_value(what, text, "is not a decimal integer", range);
+  std::uint64_t v = 0;
+  const auto res = std::from_chars(t.data(), t.data() + t.size(), v);
+  if (res.ec == std::errc::result_out_of_range) bad_value(what, text, "is out of range", range);
+  if (res.ec != std::errc{} || res.ptr != t.data() + t.size())
+    bad_value(what, text, "is not a decimal integer", range);
+  return v;
 }
 
 }  // namespace diffbot::sim

@@ -2,6 +2,7 @@
 /// The scenario as a flat set of dotted keys ("plant.Ra", "controller.k1", ...): how YAML files and
 /// `--set key=value` reach the Scenario struct, with errors that name the key and the bad value.
 
+#include <cstdint>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -32,5 +33,9 @@ void apply_override(Scenario& s, const std::string& assignment);
 
 /// Parses "x,y,theta" (or "[x, y, theta]") into three numbers; throws ScenarioError naming `what`.
 [[nodiscard]] Eigen::Vector3d parse_vector3(const std::string& what, const std::string& text);
+
+/// Parses a random seed: a decimal integer in [0, 2^64 - 1], surrounding blanks allowed. Negative numbers,
+/// a sign, fractions, exponents, other text and overflow throw ScenarioError naming `what` and the range.
+[[nodiscard]] std::uint64_t parse_seed(const std::string& what, const std::string& text);
 
 }  // namespace diffbot::sim

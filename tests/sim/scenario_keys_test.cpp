@@ -9,11 +9,33 @@
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
+#include <limits>
 #include <string>
 #include <vector>
 
 namespace diffbot::sim {
 namespace {
+
+/// The message of the ScenarioError f throws; a failure (and "") when it throws nothing.
+template <typename F>
+std::string error_of(F&& f) {
+  try {
+    f();
+  } catch (const ScenarioError& e) {
+    return e.what();
+  }
+  ADD_FAILURE() << "no ScenarioError";
+  return "";
+}
+
+std::string set_error(const std::string& key, const std::string& value) {
+  Scenario s;
+  return error_of([&] { set_scenario_key(s, key, value); });
+}
+
+bool contains(const std::string& text, const std::string& part) {
+  return text.find(part) != std::string::npos;
+}
 
 // A key's default text is a number, a list of numbers, or something else (a name, an enum, a boolean).
 bool is_number(const std::string& text) {
@@ -197,6 +219,33 @@ TEST(ScenarioPrinting, EveryNumberRoundTripsBitForBit) {
     ++checked;
   }
   EXPECT_GT(checked, 100u);
+}
+
+// ---- seeds ----
+
+TEST(ParseSeed, AcceptsTheWholeUnsignedRange) {
+  EXPECT_EQ(parse_seed("--seed", "0"), 0u);
+  EXPECT_EQ(parse_seed("--seed", " 42 "), 42u);
+  EXPECT_EQ(parse_seed("--seed", "18446744073709551615"), std::numeric_limits<std::uint64_t>::max());
+  Scenario s;
+  set_scenario_key(s, "seed", "18446744073709551615");
+  EXPECT_EQ(s.seed, std::numeric_limits<std::uint64_t>::max());
+  for (const auto& [k, v] : scenario_keys(s))
+    if (k == "seed") {
+      EXPECT_EQ(v, "18446744073709551615");
+    }
+}
+
+TEST(ParseSeed, RefusesNegativesFractionsGarbageAndOverflowNamingTheRange) {
+  const std::string range = "an integer in [0, 18446744073709551615]";
+  EXPECT_EQ(error_of([] { (void)parse_seed("--seed", "-1"); }), "--seed = -1 is out of range: " + range);
+  EXPECT_EQ(error_of([] { (void)parse_seed("--seed", "18446744073709551616"); }),
+            "--seed = 18446744073709551616 is out of range: " + range);
+  for (const char* bad : {"1.5", "1e3", "abc", "", "+1", "0x10", "12 34", "1.0"}) {
+    const std::string e = error_of([bad] { (void)parse_seed("--seed", bad); });
+    EXPECT_TRUE(contains(e, "--seed = ") && contains(e, range)) << bad << ": " << e;
+  }
+  EXPECT_TRUE(contains(set_error("seed", "-1"), "seed = -1 is out of range: " + range));
 }
 
 }  // namespace
