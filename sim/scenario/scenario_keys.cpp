@@ -3,15 +3,15 @@
 #include <yaml-cpp/yaml.h>
 
 #include <array>
-#include <cerrno>
 #include <charconv>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <functional>
 #include <limits>
-#include <map>
+#include <numbers>
 #include <sstream>
+#include <stdexcept>
 
 namespace diffbot::sim {
 namespace {
@@ -27,45 +27,6 @@ std::string trim(const std::string& s) {
 std::string shown(const std::string& text) {
   const std::string t = trim(text);
   return t.empty() ? "''" : t;
-}
-
-[[noreturn]] void bad_value(const std::string& key, const std::string& text, const std::string& problem,
-                            const std::string& range) {
-  throw ScenarioError(key + " = " + shown(text) + " " + problem + ": " + range);
-}
-
-std::string seed_range() {
-  return "an integer in [0, " + std::to_string(std::numeric_limits<std::uint64_t>::max()) + "]";
-}
-
-double parse_number(const std::string& key, const std::string& text) {
-  const std::string t = trim(text);
-  char* end = nullptr;
-  errno = 0;
-  const double v = std::strtod(t.c_str(), &end);
-  if (t.empty() || end != t.c_str() + t.size() || errno == ERANGE || !std::isfinite(v))
-    throw ScenarioError("scenario key '" + key + "': '" + text + "' is not a finite number");
-  return v;
-}
-
-std::vector<double> parse_list(const std::string& key, const std::string& text, std::size_t n) {
-  std::string t = trim(text);
-  if (!t.empty() && t.front() == '[' && t.back() == ']') t = t.substr(1, t.size() - 2);
-  std::vector<double> out;
-  std::stringstream ss(t);
-  std::string item;
-  while (std::getline(ss, item, ',')) out.push_back(parse_number(key, item));
-  if (out.size() != n)
-    throw ScenarioError("scenario key '" + key + "': expected " + std::to_string(n) +
-                        " comma-separated numbers, got '" + text + "'");
-  return out;
-}
-
-bool parse_bool(const std::string& key, const std::string& text) {
-  const std::string t = trim(text);
-  if (t == "true" || t == "1" || t == "yes" || t == "on") return true;
-  if (t == "false" || t == "0" || t == "no" || t == "off") return false;
-  throw ScenarioError("scenario key '" + key + "': '" + text + "' is not a boolean (true/false)");
 }
 
 /// The shortest text that reads back to the same double. to_chars gives it; its exponent ("1e+06") is
@@ -94,185 +55,384 @@ std::string fmt_list(const V& v) {
   return s + "]";
 }
 
+/// The values one number accepts, stated with its unit.
+struct Range {
+  double lo = 0.0;
+  double hi = 0.0;
+  bool lo_open = false;
+  bool hi_open = false;
+  bool whole = false;    ///< only integers
+  std::string what;      ///< "a probability"
+  std::string unit;      ///< "s"; empty for pure numbers
+  std::string interval;  ///< replaces the printed bounds where they read better in words
+  std::string note;      ///< what a special value means ("0: never")
+
+  [[nodiscard]] bool contains(double v) const {
+    if (!std::isfinite(v)) return false;
+    if (whole && v != std::floor(v)) return false;
+    return (lo_open ? v > lo : v >= lo) && (hi_open ? v < hi : v <= hi);
+  }
+
+  [[nodiscard]] std::string text() const {
+    std::string bounds = interval;
+    if (bounds.empty())
+      bounds =
+          std::string(lo_open ? "(" : "[") + fmt_number(lo) + ", " + fmt_number(hi) + (hi_open ? ")" : "]");
+    return what + " in " + bounds + (unit.empty() ? "" : " " + unit) +
+           (note.empty() ? "" : " (" + note + ")");
+  }
+};
+
+Range closed(double lo, double hi, std::string what, std::string unit = "") {
+  return {lo, hi, false, false, false, std::move(what), std::move(unit), {}, {}};
+}
+/// (lo, hi]: a quantity that must be positive.
+Range positive(double hi, std::string what, std::string unit = "") {
+  return {0.0, hi, true, false, false, std::move(what), std::move(unit), {}, {}};
+}
+Range non_negative(double hi, std::string what, std::string unit = "") {
+  return closed(0.0, hi, std::move(what), std::move(unit));
+}
+Range whole(double lo, double hi, std::string what, std::string unit = "") {
+  return {lo, hi, false, false, true, std::move(what), std::move(unit), {}, {}};
+}
+Range with_note(Range r, std::string note) {
+  r.note = std::move(note);
+  return r;
+}
+
+/// The longest run (a little over 11 days); every time instant of a run lies inside it.
+constexpr double kMaxTime = 1e6;
+
+Range probability() { return closed(0.0, 1.0, "a probability"); }
+Range time_of_run(std::string what = "a time") { return non_negative(kMaxTime, std::move(what), "s"); }
+/// K1, K2 (and NBC's K3) are per-tick contraction factors: the block transform needs |k| < 1.
+Range contraction() { return {-1.0, 1.0, true, true, false, "a contraction factor per tick", "", {}, {}}; }
+Range ekf_p0() { return positive(1e15, "an initial weight covariance"); }
+Range ekf_r() { return positive(1e15, "a measurement noise covariance"); }
+Range ekf_q() { return non_negative(1e15, "a process noise covariance"); }
+Range ekf_eta() { return positive(100.0, "a learning rate"); }
+
+/// "plant.KT = abc is not a number: a torque constant in (0, 1000] N m/A".
+[[noreturn]] void bad_value(const std::string& key, const std::string& text, const std::string& problem,
+                            const std::string& range) {
+  throw ScenarioError(key + " = " + shown(text) + " " + problem + ": " + range);
+}
+
+/// One finite double from `item`; the message names the key, the whole value `text` and what the key accepts.
+double parse_double(const std::string& key, const std::string& item, const std::string& text,
+                    const std::string& range) {
+  const std::string t = trim(item);
+  char* end = nullptr;
+  const double v = std::strtod(t.c_str(), &end);
+  if (t.empty() || end != t.c_str() + t.size()) bad_value(key, text, "is not a number", range);
+  // Overflow gives an infinity; an underflow is read as the nearest double (a subnormal or zero), so every
+  // printed value reads back.
+  if (!std::isfinite(v)) bad_value(key, text, "is not a finite number", range);
+  return v;
+}
+
+double parse_number(const std::string& key, const std::string& text, const Range& range) {
+  const double v = parse_double(key, text, text, range.text());
+  if (range.whole && v != std::floor(v)) bad_value(key, text, "is not a whole number", range.text());
+  if (!range.contains(v)) bad_value(key, text, "is out of range", range.text());
+  return v;
+}
+
+std::vector<double> parse_list(const std::string& key, const std::string& text, std::size_t n,
+                               const std::string& range) {
+  std::string t = trim(text);
+  if (!t.empty() && t.front() == '[' && t.back() == ']') t = t.substr(1, t.size() - 2);
+  std::vector<double> out;
+  std::stringstream ss(t);
+  std::string item;
+  while (std::getline(ss, item, ',')) {
+    if (trim(item).empty()) bad_value(key, text, "has an empty component", range);
+    out.push_back(parse_double(key, item, text, range));
+  }
+  if (!t.empty() && t.back() == ',') bad_value(key, text, "has an empty component", range);
+  if (out.size() != n)
+    bad_value(key, text, "is not " + std::to_string(n) + " comma-separated numbers", range);
+  return out;
+}
+
+std::string seed_range() {
+  return "an integer in [0, " + std::to_string(std::numeric_limits<std::uint64_t>::max()) + "]";
+}
+
+constexpr const char* kBoolRange = "true or false (also yes/no, on/off, 1/0)";
+
+bool parse_bool(const std::string& key, const std::string& text) {
+  const std::string t = trim(text);
+  if (t == "true" || t == "1" || t == "yes" || t == "on") return true;
+  if (t == "false" || t == "0" || t == "no" || t == "off") return false;
+  bad_value(key, text, "is not a boolean", kBoolRange);
+}
+
 struct Key {
   std::function<void(Scenario&, const std::string& key, const std::string& value)> set;
   std::function<std::string(const Scenario&)> get;
+  std::string range;  ///< what set() accepts, as its messages state it
 };
 
 using Registry = std::vector<std::pair<std::string, Key>>;
 
-void add_number(Registry& r, const std::string& name, std::function<double&(Scenario&)> ref) {
-  r.push_back({name, Key{[ref](Scenario& s, const std::string& k, const std::string& v) {
-                           ref(s) = parse_number(k, v);
-                         },
-                         [ref](const Scenario& s) {
-                           Scenario copy = s;
-                           return fmt_number(ref(copy));
-                         }}});
+/// Each key's accessor is written once, for set() and get(); get() only reads through it, so it can take the
+/// scenario by const reference without a copy per key.
+Scenario& for_reading(const Scenario& s) { return const_cast<Scenario&>(s); }
+
+// Every key is registered with its range: one table, so a key cannot exist without one.
+
+void add_number(Registry& r, const std::string& name, const Range& range,
+                std::function<double&(Scenario&)> ref) {
+  r.push_back(
+      {name, Key{[ref, range](Scenario& s, const std::string& k, const std::string& v) {
+                   ref(s) = parse_number(k, v, range);
+                 },
+                 [ref](const Scenario& s) { return fmt_number(ref(for_reading(s))); }, range.text()}});
 }
 
+/// A vector whose components share one range.
 template <int N>
-void add_vector(Registry& r, const std::string& name,
+void add_vector(Registry& r, const std::string& name, const Range& range,
                 std::function<Eigen::Matrix<double, N, 1>&(Scenario&)> ref) {
-  r.push_back({name, Key{[ref](Scenario& s, const std::string& k, const std::string& v) {
-                           const auto l = parse_list(k, v, N);
+  const std::string text = "each component " + range.text();
+  r.push_back({name, Key{[ref, range, text](Scenario& s, const std::string& k, const std::string& v) {
+                           const auto l = parse_list(k, v, N, text);
+                           for (double x : l)
+                             if (!range.contains(x)) bad_value(k, v, "is out of range", text);
                            for (int i = 0; i < N; ++i) ref(s)(i) = l[static_cast<std::size_t>(i)];
                          },
-                         [ref](const Scenario& s) {
-                           Scenario copy = s;
-                           return fmt_list(ref(copy));
-                         }}});
+                         [ref](const Scenario& s) { return fmt_list(ref(for_reading(s))); }, text}});
+}
+
+/// A pose [x, y, theta]: positions within a generous workspace, the heading within one turn either way.
+void add_pose(Registry& r, const std::string& name, std::function<Eigen::Vector3d&(Scenario&)> ref) {
+  const std::array<Range, 3> ranges = {closed(-1e6, 1e6, "x", "m"), closed(-1e6, 1e6, "y", "m"),
+                                       Range{-2.0 * std::numbers::pi,
+                                             2.0 * std::numbers::pi,
+                                             false,
+                                             false,
+                                             false,
+                                             "theta",
+                                             "rad",
+                                             "[-2 pi, 2 pi]",
+                                             {}}};
+  const std::string text =
+      "a pose [x, y, theta] with " + ranges[0].text() + ", " + ranges[1].text() + ", " + ranges[2].text();
+  r.push_back({name, Key{[ref, ranges, text](Scenario& s, const std::string& k, const std::string& v) {
+                           const auto l = parse_list(k, v, 3, text);
+                           for (std::size_t i = 0; i < 3; ++i)
+                             if (!ranges[i].contains(l[i])) bad_value(k, v, "is out of range", text);
+                           ref(s) = Eigen::Vector3d(l[0], l[1], l[2]);
+                         },
+                         [ref](const Scenario& s) { return fmt_list(ref(for_reading(s))); }, text}});
 }
 
 template <typename E>
 void add_enum(Registry& r, const std::string& name, std::function<E&(Scenario&)> ref,
               std::vector<std::pair<std::string, E>> names) {
-  r.push_back({name, Key{[ref, names](Scenario& s, const std::string& k, const std::string& v) {
+  std::string options;
+  for (const auto& [n, e] : names) options += (options.empty() ? "" : "|") + n;
+  const std::string text = "one of " + options;
+  r.push_back({name, Key{[ref, names, text](Scenario& s, const std::string& k, const std::string& v) {
                            const std::string t = trim(v);
-                           std::string options;
                            for (const auto& [n, e] : names) {
                              if (n == t) {
                                ref(s) = e;
                                return;
                              }
-                             if (!options.empty()) options += '|';
-                             options += n;
                            }
-                           throw ScenarioError("scenario key '" + k + "': '" + v + "' is not one of " +
-                                               options);
+                           throw ScenarioError(k + " = " + shown(v) + " is not " + text);
                          },
                          [ref, names](const Scenario& s) {
-                           Scenario copy = s;
                            for (const auto& [n, e] : names)
-                             if (ref(copy) == e) return n;
+                             if (ref(for_reading(s)) == e) return n;
                            return std::string("?");
-                         }}});
+                         },
+                         text}});
 }
 
+void add_bool(Registry& r, const std::string& name, std::function<bool&(Scenario&)> ref) {
+  r.push_back(
+      {name,
+       Key{[ref](Scenario& s, const std::string& k, const std::string& v) { ref(s) = parse_bool(k, v); },
+           [ref](const Scenario& s) { return std::string(ref(for_reading(s)) ? "true" : "false"); },
+           kBoolRange}});
+}
+
+/// The robot's parameters, for the true plant and for the controllers' nominal model alike. The lower bounds
+/// are what the plant model and every controller's configure() need: mc, Ic > 0 keep the inertia matrix
+/// positive definite whatever the rest, Ra > 0 for PI's wheel model, La > 0 for the current dynamics, and
+/// R, r of at least a millimetre keep that matrix from cancelling to a zero determinant in float32. The upper
+/// bounds are generous for a wheeled robot and keep the float32 firmware build finite.
 void add_params(Registry& r, const std::string& prefix,
                 std::function<core::RobotParams<double>&(Scenario&)> p) {
-  add_number(r, prefix + "R", [p](Scenario& s) -> double& { return p(s).R; });
-  add_number(r, prefix + "d", [p](Scenario& s) -> double& { return p(s).d; });
-  add_number(r, prefix + "r", [p](Scenario& s) -> double& { return p(s).r; });
-  add_number(r, prefix + "mc", [p](Scenario& s) -> double& { return p(s).mc; });
-  add_number(r, prefix + "mw", [p](Scenario& s) -> double& { return p(s).mw; });
-  add_number(r, prefix + "Ic", [p](Scenario& s) -> double& { return p(s).Ic; });
-  add_number(r, prefix + "Iw", [p](Scenario& s) -> double& { return p(s).Iw; });
-  add_number(r, prefix + "Im", [p](Scenario& s) -> double& { return p(s).Im; });
-  add_number(r, prefix + "Ra", [p](Scenario& s) -> double& { return p(s).Ra; });
-  add_number(r, prefix + "La", [p](Scenario& s) -> double& { return p(s).La; });
-  add_number(r, prefix + "KE", [p](Scenario& s) -> double& { return p(s).KE; });
-  add_number(r, prefix + "N", [p](Scenario& s) -> double& { return p(s).N; });
-  add_number(r, prefix + "KT", [p](Scenario& s) -> double& { return p(s).KT; });
-  add_number(r, prefix + "d11", [p](Scenario& s) -> double& { return p(s).d11; });
-  add_number(r, prefix + "d22", [p](Scenario& s) -> double& { return p(s).d22; });
+  add_number(r, prefix + "R", closed(1e-3, 10.0, "a half width", "m"),
+             [p](Scenario& s) -> double& { return p(s).R; });
+  add_number(r, prefix + "d", non_negative(10.0, "a centre-of-mass to axle distance", "m"),
+             [p](Scenario& s) -> double& { return p(s).d; });
+  add_number(r, prefix + "r", closed(1e-3, 10.0, "a wheel radius", "m"),
+             [p](Scenario& s) -> double& { return p(s).r; });
+  add_number(r, prefix + "mc", positive(1e5, "a body mass", "kg"),
+             [p](Scenario& s) -> double& { return p(s).mc; });
+  add_number(r, prefix + "mw", non_negative(1e5, "a wheel mass", "kg"),
+             [p](Scenario& s) -> double& { return p(s).mw; });
+  add_number(r, prefix + "Ic", positive(1e6, "a body inertia", "kg m^2"),
+             [p](Scenario& s) -> double& { return p(s).Ic; });
+  add_number(r, prefix + "Iw", non_negative(1e6, "a wheel inertia", "kg m^2"),
+             [p](Scenario& s) -> double& { return p(s).Iw; });
+  add_number(r, prefix + "Im", non_negative(1e6, "a wheel inertia", "kg m^2"),
+             [p](Scenario& s) -> double& { return p(s).Im; });
+  add_number(r, prefix + "Ra", positive(1e4, "an armature resistance", "Ohm"),
+             [p](Scenario& s) -> double& { return p(s).Ra; });
+  add_number(r, prefix + "La", positive(100.0, "an armature inductance", "H"),
+             [p](Scenario& s) -> double& { return p(s).La; });
+  add_number(r, prefix + "KE", positive(1e3, "a back-EMF constant", "V s/rad"),
+             [p](Scenario& s) -> double& { return p(s).KE; });
+  add_number(r, prefix + "N", positive(1e5, "a gear ratio"), [p](Scenario& s) -> double& { return p(s).N; });
+  add_number(r, prefix + "KT", positive(1e3, "a torque constant", "N m/A"),
+             [p](Scenario& s) -> double& { return p(s).KT; });
+  add_number(r, prefix + "d11", non_negative(1e6, "a wheel damping", "N m s/rad"),
+             [p](Scenario& s) -> double& { return p(s).d11; });
+  add_number(r, prefix + "d22", non_negative(1e6, "a wheel damping", "N m s/rad"),
+             [p](Scenario& s) -> double& { return p(s).d22; });
 }
 
+/// One EKF's tuning, the ranges its configure() accepts (P0, R, eta > 0, Q >= 0).
 void add_ekf(Registry& r, const std::string& prefix, std::function<core::EkfSettings<double>&(Scenario&)> e) {
-  add_number(r, prefix + "p0", [e](Scenario& s) -> double& { return e(s).p0; });
-  add_number(r, prefix + "r", [e](Scenario& s) -> double& { return e(s).r; });
-  add_number(r, prefix + "q", [e](Scenario& s) -> double& { return e(s).q; });
-  add_number(r, prefix + "eta", [e](Scenario& s) -> double& { return e(s).eta; });
+  add_number(r, prefix + "p0", ekf_p0(), [e](Scenario& s) -> double& { return e(s).p0; });
+  add_number(r, prefix + "r", ekf_r(), [e](Scenario& s) -> double& { return e(s).r; });
+  add_number(r, prefix + "q", ekf_q(), [e](Scenario& s) -> double& { return e(s).q; });
+  add_number(r, prefix + "eta", ekf_eta(), [e](Scenario& s) -> double& { return e(s).eta; });
 }
 
-/// The baselines' own tuning (docs/controllers.md); T, u_max and the nominal parameters are shared.
+/// The baselines' own tuning (docs/controllers.md); T, u_max and the nominal parameters are shared. The
+/// ranges are those of each controller's configure(); negative steering or PI gains would push the robot
+/// away from the reference, so they are refused there and here.
 void add_baseline_keys(Registry& r) {
-  add_vector<3>(r, "nbc.k1", [](Scenario& s) -> Eigen::Vector3d& { return s.nbc.k1; });
-  add_vector<2>(r, "nbc.k2", [](Scenario& s) -> Eigen::Vector2d& { return s.nbc.k2; });
-  add_vector<2>(r, "nbc.k3", [](Scenario& s) -> Eigen::Vector2d& { return s.nbc.k3; });
-  add_number(r, "nbc.k_lateral", [](Scenario& s) -> double& { return s.nbc.k_lateral; });
-  add_number(r, "nbc.prior_pose", [](Scenario& s) -> double& { return s.nbc.prior_pose; });
-  add_number(r, "nbc.prior_wheel", [](Scenario& s) -> double& { return s.nbc.prior_wheel; });
-  add_number(r, "nbc.prior_current", [](Scenario& s) -> double& { return s.nbc.prior_current; });
+  add_vector<3>(r, "nbc.k1", contraction(), [](Scenario& s) -> Eigen::Vector3d& { return s.nbc.k1; });
+  add_vector<2>(r, "nbc.k2", contraction(), [](Scenario& s) -> Eigen::Vector2d& { return s.nbc.k2; });
+  add_vector<2>(r, "nbc.k3", contraction(), [](Scenario& s) -> Eigen::Vector2d& { return s.nbc.k3; });
+  add_number(r, "nbc.k_lateral", non_negative(1e6, "a lateral steering gain", "1/m^2"),
+             [](Scenario& s) -> double& { return s.nbc.k_lateral; });
+  add_number(r, "nbc.prior_pose", positive(1e6, "a prior demand weight", "rad/s per m/s"),
+             [](Scenario& s) -> double& { return s.nbc.prior_pose; });
+  add_number(r, "nbc.prior_wheel", positive(1e6, "a prior demand weight", "A per rad/s^2"),
+             [](Scenario& s) -> double& { return s.nbc.prior_wheel; });
+  add_number(r, "nbc.prior_current", positive(1e6, "a prior demand weight", "V per A/s"),
+             [](Scenario& s) -> double& { return s.nbc.prior_current; });
   add_ekf(r, "nbc.ekf_pose.", [](Scenario& s) -> core::EkfSettings<double>& { return s.nbc.ekf_pose; });
   add_ekf(r, "nbc.ekf_wheel.", [](Scenario& s) -> core::EkfSettings<double>& { return s.nbc.ekf_wheel; });
   add_ekf(r, "nbc.ekf_current.", [](Scenario& s) -> core::EkfSettings<double>& { return s.nbc.ekf_current; });
 
-  add_number(r, "hosm.lambda", [](Scenario& s) -> double& { return s.hosm.lambda; });
-  add_number(r, "hosm.k_lateral", [](Scenario& s) -> double& { return s.hosm.k_lateral; });
-  add_number(r, "hosm.wheel_bound", [](Scenario& s) -> double& { return s.hosm.wheel_bound; });
-  add_number(r, "hosm.current_bound", [](Scenario& s) -> double& { return s.hosm.current_bound; });
-  add_number(r, "hosm.wheel_v_max", [](Scenario& s) -> double& { return s.hosm.wheel_v_max; });
-  add_number(r, "hosm.current_v_max", [](Scenario& s) -> double& { return s.hosm.current_v_max; });
+  add_number(r, "hosm.lambda", positive(1e6, "a sliding-surface slope", "1/s"),
+             [](Scenario& s) -> double& { return s.hosm.lambda; });
+  add_number(r, "hosm.k_lateral", non_negative(1e6, "a lateral steering gain", "s/m^2"),
+             [](Scenario& s) -> double& { return s.hosm.k_lateral; });
+  add_number(r, "hosm.wheel_bound", non_negative(1e6, "a perturbation-derivative bound", "rad/s^3"),
+             [](Scenario& s) -> double& { return s.hosm.wheel_bound; });
+  add_number(r, "hosm.current_bound", non_negative(1e6, "a perturbation-derivative bound", "A/s^3"),
+             [](Scenario& s) -> double& { return s.hosm.current_bound; });
+  add_number(r, "hosm.wheel_v_max", non_negative(1e6, "an integral-term bound", "rad/s^2"),
+             [](Scenario& s) -> double& { return s.hosm.wheel_v_max; });
+  add_number(r, "hosm.current_v_max", non_negative(1e6, "an integral-term bound", "A/s"),
+             [](Scenario& s) -> double& { return s.hosm.current_v_max; });
 
-  add_number(r, "pi.k_x", [](Scenario& s) -> double& { return s.pi.k_x; });
-  add_number(r, "pi.k_y", [](Scenario& s) -> double& { return s.pi.k_y; });
-  add_number(r, "pi.k_theta", [](Scenario& s) -> double& { return s.pi.k_theta; });
-  add_number(r, "pi.lambda", [](Scenario& s) -> double& { return s.pi.lambda; });
-  add_number(r, "pi.tracking_time", [](Scenario& s) -> double& { return s.pi.tracking_time; });
-  r.push_back({"pi.feedforward",
-               Key{[](Scenario& s, const std::string& k, const std::string& v) {
-                     s.pi.feedforward = parse_bool(k, v);
-                   },
-                   [](const Scenario& s) { return std::string(s.pi.feedforward ? "true" : "false"); }}});
+  add_number(r, "pi.k_x", non_negative(1e6, "a Kanayama gain", "1/s"),
+             [](Scenario& s) -> double& { return s.pi.k_x; });
+  add_number(r, "pi.k_y", non_negative(1e6, "a Kanayama gain", "1/m^2"),
+             [](Scenario& s) -> double& { return s.pi.k_y; });
+  add_number(r, "pi.k_theta", non_negative(1e6, "a Kanayama gain", "1/m"),
+             [](Scenario& s) -> double& { return s.pi.k_theta; });
+  add_number(r, "pi.lambda", positive(100.0, "a closed-loop time constant", "s"),
+             [](Scenario& s) -> double& { return s.pi.lambda; });
+  add_number(r, "pi.tracking_time", non_negative(100.0, "a back-calculation time constant", "s"),
+             [](Scenario& s) -> double& { return s.pi.tracking_time; });
+  add_bool(r, "pi.feedforward", [](Scenario& s) -> bool& { return s.pi.feedforward; });
 }
 
 Registry build_registry() {
   Registry r;
-  r.push_back({"name", Key{[](Scenario& s, const std::string&, const std::string& v) { s.name = trim(v); },
-                           [](const Scenario& s) { return s.name; }}});
-  add_number(r, "T", [](Scenario& s) -> double& { return s.T; });
-  add_number(r, "duration", [](Scenario& s) -> double& { return s.duration; });
+  // The name ends up in one-line summaries and file headers.
+  r.push_back({"name", Key{[](Scenario& s, const std::string& k, const std::string& v) {
+                             const std::string t = trim(v);
+                             bool printable = !t.empty();
+                             for (unsigned char c : t) printable = printable && c >= 0x20 && c != 0x7f;
+                             if (!printable)
+                               throw ScenarioError(k + " = " + shown(v) +
+                                                   " is not valid: a non-empty name on one line");
+                             s.name = t;
+                           },
+                           [](const Scenario& s) { return s.name; }, "a non-empty name on one line"}});
+  add_number(r, "T", positive(1.0, "a sampling time", "s"), [](Scenario& s) -> double& { return s.T; });
+  add_number(r, "duration", positive(kMaxTime, "a run duration", "s"),
+             [](Scenario& s) -> double& { return s.duration; });
   r.push_back(
       {"seed", Key{[](Scenario& s, const std::string& k, const std::string& v) { s.seed = parse_seed(k, v); },
-                   [](const Scenario& s) { return std::to_string(s.seed); }}});
-  add_vector<3>(r, "start", [](Scenario& s) -> Eigen::Vector3d& { return s.start; });
-  add_vector<3>(r, "goal", [](Scenario& s) -> Eigen::Vector3d& { return s.goal; });
+                   [](const Scenario& s) { return std::to_string(s.seed); }, seed_range()}});
+  add_pose(r, "start", [](Scenario& s) -> Eigen::Vector3d& { return s.start; });
+  add_pose(r, "goal", [](Scenario& s) -> Eigen::Vector3d& { return s.goal; });
 
   add_params(r, "plant.", [](Scenario& s) -> core::RobotParams<double>& { return s.plant.robot; });
-  add_number(r, "plant.payload", [](Scenario& s) -> double& { return s.plant.payload; });
-  add_number(r, "plant.u_max", [](Scenario& s) -> double& { return s.plant.u_max; });
+  add_number(r, "plant.payload", non_negative(1e5, "a payload mass", "kg"),
+             [](Scenario& s) -> double& { return s.plant.payload; });
+  add_number(r, "plant.u_max", positive(1e4, "a supply voltage", "V"),
+             [](Scenario& s) -> double& { return s.plant.u_max; });
   add_enum<Integrator>(r, "plant.integrator", [](Scenario& s) -> Integrator& { return s.plant.integrator; },
                        {{"rk4", Integrator::kRk4}, {"euler", Integrator::kEuler}});
-  r.push_back({"plant.substeps", Key{[](Scenario& s, const std::string& k, const std::string& v) {
-                                       const double d = parse_number(k, v);
-                                       if (d < 1 || d != std::floor(d) || d > 1e6)
-                                         throw ScenarioError("scenario key '" + k + "': '" + v +
-                                                             "' is not an integer >= 1");
-                                       s.plant.substeps = static_cast<int>(d);
-                                     },
-                                     [](const Scenario& s) { return std::to_string(s.plant.substeps); }}});
+  {
+    const Range substeps = whole(1.0, 1e4, "a whole number of integration steps per control period");
+    r.push_back({"plant.substeps",
+                 Key{[substeps](Scenario& s, const std::string& k, const std::string& v) {
+                       s.plant.substeps = static_cast<int>(parse_number(k, v, substeps));
+                     },
+                     [](const Scenario& s) { return std::to_string(s.plant.substeps); }, substeps.text()}});
+  }
 
   add_enum<Scalar>(r, "controller.scalar", [](Scenario& s) -> Scalar& { return s.scalar; },
                    {{"double", Scalar::kDouble}, {"float", Scalar::kFloat}});
   add_params(r, "controller.nominal.",
              [](Scenario& s) -> core::RobotParams<double>& { return s.ionc.nominal; });
-  add_vector<3>(r, "controller.k1", [](Scenario& s) -> Eigen::Vector3d& { return s.ionc.gains.k1; });
-  add_vector<2>(r, "controller.k2", [](Scenario& s) -> Eigen::Vector2d& { return s.ionc.gains.k2; });
-  add_number(r, "controller.k_lateral", [](Scenario& s) -> double& { return s.ionc.gains.k_lateral; });
-  // P and R of (33) are kept diagonal and equal for both wheels, as the robot is symmetric.
-  r.push_back({"controller.P", Key{[](Scenario& s, const std::string& k, const std::string& v) {
-                                     s.ionc.law.P = Eigen::Matrix2d::Identity() * parse_number(k, v);
-                                   },
-                                   [](const Scenario& s) { return fmt_number(s.ionc.law.P(0, 0)); }}});
-  r.push_back({"controller.R", Key{[](Scenario& s, const std::string& k, const std::string& v) {
-                                     s.ionc.law.R = Eigen::Matrix2d::Identity() * parse_number(k, v);
-                                   },
-                                   [](const Scenario& s) { return fmt_number(s.ionc.law.R(0, 0)); }}});
-  add_number(r, "controller.u_max", [](Scenario& s) -> double& { return s.ionc.u_max; });
-  r.push_back({"controller.feedforward",
-               Key{[](Scenario& s, const std::string& k, const std::string& v) {
-                     s.ionc.feedforward = parse_bool(k, v);
-                   },
-                   [](const Scenario& s) { return std::string(s.ionc.feedforward ? "true" : "false"); }}});
-  r.push_back({"controller.twist_ahead",
-               Key{[](Scenario& s, const std::string& k, const std::string& v) {
-                     s.ionc.twist_ahead = parse_bool(k, v);
-                   },
-                   [](const Scenario& s) { return std::string(s.ionc.twist_ahead ? "true" : "false"); }}});
+  add_vector<3>(r, "controller.k1", contraction(),
+                [](Scenario& s) -> Eigen::Vector3d& { return s.ionc.gains.k1; });
+  add_vector<2>(r, "controller.k2", contraction(),
+                [](Scenario& s) -> Eigen::Vector2d& { return s.ionc.gains.k2; });
+  // IONC's configure() does not check it, but a negative steering gain turns the robot away from the
+  // reference; NBC and HOSM refuse it too.
+  add_number(r, "controller.k_lateral", non_negative(1e6, "a lateral steering gain", "1/m^2"),
+             [](Scenario& s) -> double& { return s.ionc.gains.k_lateral; });
+  // P and R of (33) are kept diagonal and equal for both wheels, as the robot is symmetric; configure() needs
+  // both positive definite.
+  {
+    const Range weight_p = positive(1e9, "a CLF weight");
+    const Range weight_r = positive(1e9, "an input weight");
+    r.push_back({"controller.P",
+                 Key{[weight_p](Scenario& s, const std::string& k, const std::string& v) {
+                       s.ionc.law.P = Eigen::Matrix2d::Identity() * parse_number(k, v, weight_p);
+                     },
+                     [](const Scenario& s) { return fmt_number(s.ionc.law.P(0, 0)); }, weight_p.text()}});
+    r.push_back({"controller.R",
+                 Key{[weight_r](Scenario& s, const std::string& k, const std::string& v) {
+                       s.ionc.law.R = Eigen::Matrix2d::Identity() * parse_number(k, v, weight_r);
+                     },
+                     [](const Scenario& s) { return fmt_number(s.ionc.law.R(0, 0)); }, weight_r.text()}});
+  }
+  add_number(r, "controller.u_max", positive(1e4, "a supply voltage", "V"),
+             [](Scenario& s) -> double& { return s.ionc.u_max; });
+  add_bool(r, "controller.feedforward", [](Scenario& s) -> bool& { return s.ionc.feedforward; });
+  add_bool(r, "controller.twist_ahead", [](Scenario& s) -> bool& { return s.ionc.twist_ahead; });
   add_enum<core::LookAhead>(r, "controller.look_ahead",
                             [](Scenario& s) -> core::LookAhead& { return s.ionc.look_ahead; },
                             {{"predict", core::LookAhead::kPredict}, {"hold", core::LookAhead::kHold}});
   add_enum<core::InputGainModel>(
       r, "controller.input_gains", [](Scenario& s) -> core::InputGainModel& { return s.ionc.input_gains; },
       {{"euler", core::InputGainModel::kEuler}, {"zoh", core::InputGainModel::kZeroOrderHold}});
-  add_number(r, "controller.beta", [](Scenario& s) -> double& { return s.ionc.rhonn.beta; });
+  add_number(r, "controller.beta", positive(1e3, "a sigmoid slope"),
+             [](Scenario& s) -> double& { return s.ionc.rhonn.beta; });
   for (unsigned i = 0; i < core::kNeurons; ++i) {
     const std::string p = "controller.ekf" + std::to_string(i + 1) + ".";
-    add_number(r, p + "p0", [i](Scenario& s) -> double& { return s.ionc.rhonn.ekf[i].p0; });
-    add_number(r, p + "r", [i](Scenario& s) -> double& { return s.ionc.rhonn.ekf[i].r; });
-    add_number(r, p + "q", [i](Scenario& s) -> double& { return s.ionc.rhonn.ekf[i].q; });
-    add_number(r, p + "eta", [i](Scenario& s) -> double& { return s.ionc.rhonn.ekf[i].eta; });
+    add_ekf(r, p, [i](Scenario& s) -> core::EkfSettings<double>& { return s.ionc.rhonn.ekf[i]; });
   }
 
   add_enum<ControllerType>(r, "controller.type", [](Scenario& s) -> ControllerType& { return s.controller; },
@@ -282,68 +442,114 @@ Registry build_registry() {
                             {"pi", ControllerType::kPi}});
   add_baseline_keys(r);
 
-  add_number(r, "planner.k_d", [](Scenario& s) -> double& { return s.planner.k_d; });
-  add_number(r, "planner.k_o", [](Scenario& s) -> double& { return s.planner.k_o; });
-  add_number(r, "planner.v_nominal", [](Scenario& s) -> double& { return s.planner.v_nominal; });
-  add_number(r, "planner.kappa_v", [](Scenario& s) -> double& { return s.planner.kappa_v; });
-  add_number(r, "planner.omega_max", [](Scenario& s) -> double& { return s.planner.omega_max; });
-  add_number(r, "planner.goal_tolerance", [](Scenario& s) -> double& { return s.planner.goal_tolerance; });
+  // Negative planner gains steer away from the line and the goal; a zero speed never gets there.
+  add_number(r, "planner.k_d", non_negative(1e6, "a line-distance gain", "rad/(m s)"),
+             [](Scenario& s) -> double& { return s.planner.k_d; });
+  add_number(r, "planner.k_o", non_negative(1e6, "a heading gain", "1/s"),
+             [](Scenario& s) -> double& { return s.planner.k_o; });
+  add_number(r, "planner.v_nominal", positive(100.0, "a cruise speed", "m/s"),
+             [](Scenario& s) -> double& { return s.planner.v_nominal; });
+  add_number(r, "planner.kappa_v", positive(1e6, "an approach gain", "1/s"),
+             [](Scenario& s) -> double& { return s.planner.kappa_v; });
+  add_number(r, "planner.omega_max", positive(1e3, "a turn-rate bound", "rad/s"),
+             [](Scenario& s) -> double& { return s.planner.omega_max; });
+  add_number(r, "planner.goal_tolerance", non_negative(1e3, "an arrival radius", "m"),
+             [](Scenario& s) -> double& { return s.planner.goal_tolerance; });
 
-  add_number(r, "reference.v_max", [](Scenario& s) -> double& { return s.limits.v_max; });
-  add_number(r, "reference.omega_max", [](Scenario& s) -> double& { return s.limits.omega_max; });
-  add_number(r, "reference.wheel_speed_max", [](Scenario& s) -> double& { return s.limits.wheel_speed_max; });
-  add_number(r, "reference.wheel_accel_max", [](Scenario& s) -> double& { return s.limits.wheel_accel_max; });
+  add_number(r, "reference.v_max", positive(100.0, "a speed limit", "m/s"),
+             [](Scenario& s) -> double& { return s.limits.v_max; });
+  add_number(r, "reference.omega_max", positive(1e3, "a turn-rate limit", "rad/s"),
+             [](Scenario& s) -> double& { return s.limits.omega_max; });
+  add_number(r, "reference.wheel_speed_max", positive(1e4, "a wheel-speed limit", "rad/s"),
+             [](Scenario& s) -> double& { return s.limits.wheel_speed_max; });
+  add_number(r, "reference.wheel_accel_max", positive(1e6, "a wheel-acceleration limit", "rad/s^2"),
+             [](Scenario& s) -> double& { return s.limits.wheel_accel_max; });
 
-  add_number(r, "noise.pose", [](Scenario& s) -> double& { return s.noise.pose; });
-  add_number(r, "noise.wheel_speed", [](Scenario& s) -> double& { return s.noise.wheel_speed; });
-  add_number(r, "noise.current", [](Scenario& s) -> double& { return s.noise.current; });
+  add_number(r, "noise.pose", non_negative(100.0, "a standard deviation", "m (x, y) and rad (theta)"),
+             [](Scenario& s) -> double& { return s.noise.pose; });
+  add_number(r, "noise.wheel_speed", non_negative(1e4, "a standard deviation", "rad/s"),
+             [](Scenario& s) -> double& { return s.noise.wheel_speed; });
+  add_number(r, "noise.current", non_negative(1e4, "a standard deviation", "A"),
+             [](Scenario& s) -> double& { return s.noise.current; });
 
-  add_number(r, "disturbance.pulse_start", [](Scenario& s) -> double& { return s.disturbance.pulse_start; });
-  add_number(r, "disturbance.pulse_duration",
+  add_number(r, "disturbance.pulse_start", time_of_run(),
+             [](Scenario& s) -> double& { return s.disturbance.pulse_start; });
+  add_number(r, "disturbance.pulse_duration", with_note(time_of_run("a duration"), "0: no pulse"),
              [](Scenario& s) -> double& { return s.disturbance.pulse_duration; });
-  add_vector<2>(r, "disturbance.pulse_torque",
+  add_vector<2>(r, "disturbance.pulse_torque", closed(-1e6, 1e6, "a torque", "N m"),
                 [](Scenario& s) -> Eigen::Vector2d& { return s.disturbance.pulse_torque; });
-  add_number(r, "disturbance.noise", [](Scenario& s) -> double& { return s.disturbance.noise; });
+  add_number(r, "disturbance.noise", non_negative(1e6, "a standard deviation", "N m"),
+             [](Scenario& s) -> double& { return s.disturbance.noise; });
 
   add_enum<ReferenceMode>(r, "references", [](Scenario& s) -> ReferenceMode& { return s.references; },
                           {{"vision", ReferenceMode::kVision}, {"truth", ReferenceMode::kTruth}});
-  add_number(r, "vision.rate", [](Scenario& s) -> double& { return s.vision.rate; });
-  add_number(r, "vision.noise", [](Scenario& s) -> double& { return s.vision.noise; });
-  add_number(r, "vision.gain", [](Scenario& s) -> double& { return s.vision.gain; });
-  add_number(r, "vision.focal_px", [](Scenario& s) -> double& { return s.vision.focal_px; });
-  add_number(r, "vision.baseline", [](Scenario& s) -> double& { return s.vision.baseline; });
-  add_number(r, "vision.lost_start", [](Scenario& s) -> double& { return s.vision.lost_start; });
-  add_number(r, "vision.lost_duration", [](Scenario& s) -> double& { return s.vision.lost_duration; });
-  add_number(r, "vision.reference_timeout",
+  add_number(r, "vision.rate", closed(0.01, 1e4, "a frame rate", "frames/s"),
+             [](Scenario& s) -> double& { return s.vision.rate; });
+  // 8-bit images: a larger standard deviation saturates every pixel.
+  add_number(r, "vision.noise", non_negative(255.0, "a standard deviation", "grey levels"),
+             [](Scenario& s) -> double& { return s.vision.noise; });
+  add_number(r, "vision.gain", positive(100.0, "a relative brightness"),
+             [](Scenario& s) -> double& { return s.vision.gain; });
+  add_number(r, "vision.focal_px", positive(1e5, "a focal length", "px"),
+             [](Scenario& s) -> double& { return s.vision.focal_px; });
+  add_number(r, "vision.baseline", positive(100.0, "a stereo baseline", "m"),
+             [](Scenario& s) -> double& { return s.vision.baseline; });
+  add_number(r, "vision.lost_start", time_of_run(),
+             [](Scenario& s) -> double& { return s.vision.lost_start; });
+  add_number(r, "vision.lost_duration", with_note(time_of_run("a duration"), "0: never"),
+             [](Scenario& s) -> double& { return s.vision.lost_duration; });
+  // 0 would brake between any two camera frames.
+  add_number(r, "vision.reference_timeout", positive(kMaxTime, "a timeout", "s"),
              [](Scenario& s) -> double& { return s.vision.reference_timeout; });
-  r.push_back(
-      {"vision.rearm",
-       Key{[](Scenario& s, const std::string& k, const std::string& v) { s.vision.rearm = parse_bool(k, v); },
-           [](const Scenario& s) { return std::string(s.vision.rearm ? "true" : "false"); }}});
+  add_bool(r, "vision.rearm", [](Scenario& s) -> bool& { return s.vision.rearm; });
 
-  add_number(r, "bus.loss", [](Scenario& s) -> double& { return s.bus.loss; });
-  add_number(r, "bus.corruption", [](Scenario& s) -> double& { return s.bus.corruption; });
-  add_number(r, "bus.duplication", [](Scenario& s) -> double& { return s.bus.duplication; });
-  add_number(r, "bus.reorder", [](Scenario& s) -> double& { return s.bus.reorder; });
-  add_number(r, "bus.latency_us", [](Scenario& s) -> double& { return s.bus.latency_us; });
-  add_number(r, "bus.jitter_us", [](Scenario& s) -> double& { return s.bus.jitter_us; });
-  add_number(r, "bus.bus_off_start", [](Scenario& s) -> double& { return s.bus.bus_off_start; });
-  add_number(r, "bus.bus_off_duration", [](Scenario& s) -> double& { return s.bus.bus_off_duration; });
-  add_number(r, "bus.reference_rate", [](Scenario& s) -> double& { return s.bus.reference_rate; });
-  add_number(r, "bus.reference_stop_at", [](Scenario& s) -> double& { return s.bus.reference_stop_at; });
-  add_number(r, "bus.reference_resume_at", [](Scenario& s) -> double& { return s.bus.reference_resume_at; });
-  add_number(r, "bus.enable_at", [](Scenario& s) -> double& { return s.bus.enable_at; });
-  add_number(r, "bus.clear_at", [](Scenario& s) -> double& { return s.bus.clear_at; });
-  add_number(r, "bus.estop_at", [](Scenario& s) -> double& { return s.bus.estop_at; });
-  add_number(r, "bus.counts_per_rev", [](Scenario& s) -> double& { return s.bus.counts_per_rev; });
-  add_number(r, "bus.micro_step_us", [](Scenario& s) -> double& { return s.bus.micro_step_us; });
-  add_number(r, "bus.controller_phase_us", [](Scenario& s) -> double& { return s.bus.controller_phase_us; });
+  add_number(r, "bus.loss", probability(), [](Scenario& s) -> double& { return s.bus.loss; });
+  add_number(r, "bus.corruption", probability(), [](Scenario& s) -> double& { return s.bus.corruption; });
+  add_number(r, "bus.duplication", probability(), [](Scenario& s) -> double& { return s.bus.duplication; });
+  add_number(r, "bus.reorder", probability(), [](Scenario& s) -> double& { return s.bus.reorder; });
+  add_number(r, "bus.latency_us", non_negative(1e6, "a latency", "us"),
+             [](Scenario& s) -> double& { return s.bus.latency_us; });
+  add_number(r, "bus.jitter_us", non_negative(1e6, "a delay spread", "us"),
+             [](Scenario& s) -> double& { return s.bus.jitter_us; });
+  add_number(r, "bus.bus_off_start", time_of_run(),
+             [](Scenario& s) -> double& { return s.bus.bus_off_start; });
+  add_number(r, "bus.bus_off_duration", with_note(time_of_run("a duration"), "0: never"),
+             [](Scenario& s) -> double& { return s.bus.bus_off_duration; });
+  // The sender's period is a 32-bit count of microseconds.
+  add_number(r, "bus.reference_rate", closed(0.01, 1e4, "a frame rate", "frames/s"),
+             [](Scenario& s) -> double& { return s.bus.reference_rate; });
+  add_number(r, "bus.reference_stop_at", with_note(time_of_run(), "0: never"),
+             [](Scenario& s) -> double& { return s.bus.reference_stop_at; });
+  add_number(r, "bus.reference_resume_at", with_note(time_of_run(), "0: never"),
+             [](Scenario& s) -> double& { return s.bus.reference_resume_at; });
+  add_number(r, "bus.enable_at", time_of_run(), [](Scenario& s) -> double& { return s.bus.enable_at; });
+  add_number(r, "bus.clear_at", with_note(time_of_run(), "0: never"),
+             [](Scenario& s) -> double& { return s.bus.clear_at; });
+  add_number(r, "bus.estop_at", with_note(time_of_run(), "0: never"),
+             [](Scenario& s) -> double& { return s.bus.estop_at; });
+  add_number(r, "bus.counts_per_rev", positive(1e9, "an encoder resolution", "counts per wheel revolution"),
+             [](Scenario& s) -> double& { return s.bus.counts_per_rev; });
+  // The event loop counts whole microseconds.
+  add_number(r, "bus.micro_step_us", whole(1.0, 1e6, "a whole number of microseconds", "us"),
+             [](Scenario& s) -> double& { return s.bus.micro_step_us; });
+  add_number(r, "bus.controller_phase_us", whole(0.0, 1e6, "a whole number of microseconds", "us"),
+             [](Scenario& s) -> double& { return s.bus.controller_phase_us; });
   return r;
 }
 
 const Registry& registry() {
   static const Registry r = build_registry();
   return r;
+}
+
+const Key* find_key(const std::string& key) {
+  for (const auto& [name, k] : registry())
+    if (name == key) return &k;
+  return nullptr;
+}
+
+[[noreturn]] void unknown_key(const std::string& key) {
+  throw ScenarioError("unknown scenario key '" + key + "' (diffbot-sim --list-keys shows them all)");
 }
 
 void flatten(const YAML::Node& node, const std::string& prefix,
@@ -371,13 +577,9 @@ void flatten(const YAML::Node& node, const std::string& prefix,
 }  // namespace
 
 void set_scenario_key(Scenario& s, const std::string& key, const std::string& value) {
-  for (const auto& [name, k] : registry()) {
-    if (name == key) {
-      k.set(s, key, value);
-      return;
-    }
-  }
-  throw ScenarioError("unknown scenario key '" + key + "' (diffbot-sim --list-keys shows them all)");
+  const Key* k = find_key(key);
+  if (k == nullptr) unknown_key(key);
+  k->set(s, key, value);
 }
 
 void load_scenario_file(Scenario& s, const std::string& path) {
@@ -413,8 +615,14 @@ std::vector<std::pair<std::string, std::string>> scenario_keys(const Scenario& s
   return out;
 }
 
+std::string scenario_key_range(const std::string& key) {
+  const Key* k = find_key(key);
+  if (k == nullptr) unknown_key(key);
+  return k->range;
+}
+
 Eigen::Vector3d parse_vector3(const std::string& what, const std::string& text) {
-  const auto l = parse_list(what, text, 3);
+  const auto l = parse_list(what, text, 3, "three finite numbers x, y, theta");
   return {l[0], l[1], l[2]};
 }
 

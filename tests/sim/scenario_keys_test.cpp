@@ -44,6 +44,19 @@ bool is_number(const std::string& text) {
   return !text.empty() && end == text.c_str() + text.size();
 }
 bool is_list(const std::string& text) { return !text.empty() && text.front() == '['; }
+std::size_t list_size(const std::string& text) {
+  return static_cast<std::size_t>(std::count(text.begin(), text.end(), ',') + 1);
+}
+/// The same number for every component of a key shaped like `shape`.
+std::string like(const std::string& shape, const std::string& number) {
+  if (!is_list(shape)) return number;
+  std::string v;
+  for (std::size_t i = 0; i < list_size(shape); ++i) {
+    if (i) v += ',';
+    v += number;
+  }
+  return v;
+}
 
 TEST(ScenarioKeys, PlantKeysChangeOnlyTheTruePlant) {
   Scenario s;
@@ -55,26 +68,20 @@ TEST(ScenarioKeys, PlantKeysChangeOnlyTheTruePlant) {
 }
 
 TEST(ScenarioKeys, UnknownKeyIsAnErrorNamingIt) {
-  Scenario s;
-  try {
-    set_scenario_key(s, "plant.Rb", "1");
-    FAIL();
-  } catch (const ScenarioError& e) {
-    EXPECT_NE(std::string(e.what()).find("'plant.Rb'"), std::string::npos);
-  }
+  EXPECT_TRUE(contains(set_error("plant.Rb", "1"), "'plant.Rb'"));
+  EXPECT_THROW((void)scenario_key_range("plant.Rb"), ScenarioError);
 }
 
 TEST(ScenarioKeys, BadNumbersAreErrorsNamingKeyAndValue) {
-  Scenario s;
   for (const char* bad : {"abc", "1.0x", "", "nan", "inf", "1e999"}) {
-    try {
-      set_scenario_key(s, "plant.KT", bad);
-      FAIL() << bad;
-    } catch (const ScenarioError& e) {
-      EXPECT_NE(std::string(e.what()).find("plant.KT"), std::string::npos);
-    }
+    const std::string e = set_error("plant.KT", bad);
+    EXPECT_TRUE(contains(e, "plant.KT")) << e;
+    EXPECT_TRUE(contains(e, scenario_key_range("plant.KT"))) << e;
   }
+  EXPECT_TRUE(contains(set_error("plant.KT", "1.0x"), "1.0x"));
+  Scenario s;
   EXPECT_THROW(set_scenario_key(s, "goal", "1,2"), ScenarioError);
+  EXPECT_THROW(set_scenario_key(s, "goal", "1,,2"), ScenarioError);
   EXPECT_THROW(set_scenario_key(s, "plant.integrator", "rk5"), ScenarioError);
   EXPECT_THROW(set_scenario_key(s, "seed", "-1"), ScenarioError);
   EXPECT_THROW(apply_override(s, "plant.KT"), ScenarioError);
@@ -125,13 +132,21 @@ TEST(ScenarioKeys, MissingFileAndUnknownFileKeyAreErrors) {
     std::ofstream f(path);
     f << "plant:\n  Rq: 3.0\n";
   }
-  try {
-    load_scenario_file(s, path);
-    FAIL();
-  } catch (const ScenarioError& e) {
-    EXPECT_NE(std::string(e.what()).find("plant.Rq"), std::string::npos);
-    EXPECT_NE(std::string(e.what()).find(path), std::string::npos);
+  const std::string e = error_of([&] { load_scenario_file(s, path); });
+  EXPECT_TRUE(contains(e, "plant.Rq")) << e;
+  EXPECT_TRUE(contains(e, path)) << e;
+  std::remove(path.c_str());
+}
+
+TEST(ScenarioKeys, AnOutOfRangeValueInAFileNamesTheFileKeyAndRange) {
+  const std::string path = ::testing::TempDir() + "/scenario_range.yaml";
+  {
+    std::ofstream f(path);
+    f << "bus:\n  loss: 1.5\n";
   }
+  Scenario s;
+  EXPECT_EQ(error_of([&] { load_scenario_file(s, path); }),
+            path + ": bus.loss = 1.5 is out of range: a probability in [0, 1]");
   std::remove(path.c_str());
 }
 
@@ -139,6 +154,132 @@ TEST(ScenarioKeys, ThePaperScenarioFileIsTheBuiltInDefault) {
   Scenario file;
   load_scenario_file(file, DIFFBOT_SOURCE_DIR "/sim/scenarios/paper.yaml");
   EXPECT_EQ(scenario_keys(file), scenario_keys(Scenario{}));
+}
+
+// ---- ranges of single keys ----
+
+TEST(ScenarioRanges, AProbabilityAboveOneNamesKeyValueAndRange) {
+  EXPECT_EQ(set_error("bus.loss", "1.5"), "bus.loss = 1.5 is out of range: a probability in [0, 1]");
+  EXPECT_EQ(set_error("bus.reorder", "-0.1"), "bus.reorder = -0.1 is out of range: a probability in [0, 1]");
+  Scenario s;
+  set_scenario_key(s, "bus.corruption", "1");
+  set_scenario_key(s, "bus.duplication", "0");
+  EXPECT_EQ(s.bus.corruption, 1.0);
+}
+
+TEST(ScenarioRanges, TimesAreNonNegativeAndWithinTheLongestRun) {
+  for (const char* key : {"bus.enable_at", "disturbance.pulse_start", "vision.lost_duration"}) {
+    const std::string e = set_error(key, "-1");
+    EXPECT_TRUE(contains(e, std::string(key) + " = -1 is out of range")) << e;
+    EXPECT_TRUE(contains(e, "[0, 1e6] s")) << e;
+  }
+  EXPECT_TRUE(contains(set_error("vision.reference_timeout", "0"), "(0, 1e6] s"));
+}
+
+TEST(ScenarioRanges, DurationAcceptsADayAndRefusesAbsurdRuns) {
+  Scenario s;
+  set_scenario_key(s, "duration", "86400");
+  EXPECT_EQ(s.duration, 86400.0);
+  EXPECT_EQ(set_error("duration", "1e12"), "duration = 1e12 is out of range: a run duration in (0, 1e6] s");
+  EXPECT_TRUE(contains(set_error("duration", "0"), "(0, 1e6] s"));
+  EXPECT_TRUE(contains(set_error("duration", "-5"), "duration = -5"));
+}
+
+TEST(ScenarioRanges, SamplingTimeIsPositiveAndAtMostOneSecond) {
+  for (const char* bad : {"0", "-0.01", "2"}) {
+    const std::string e = set_error("T", bad);
+    EXPECT_TRUE(contains(e, std::string("T = ") + bad)) << e;
+    EXPECT_TRUE(contains(e, "a sampling time in (0, 1] s")) << e;
+  }
+}
+
+TEST(ScenarioRanges, SubstepsIsAWholeNumberUpToTenThousand) {
+  // Was "is not an integer >= 1" for a value that is one, only too large.
+  EXPECT_EQ(set_error("plant.substeps", "100000000"),
+            "plant.substeps = 100000000 is out of range: a whole number of integration steps per control "
+            "period in [1, 10000]");
+  EXPECT_TRUE(contains(set_error("plant.substeps", "1.5"), "plant.substeps = 1.5 is not a whole number"));
+  EXPECT_TRUE(contains(set_error("plant.substeps", "0"), "[1, 10000]"));
+  Scenario s;
+  set_scenario_key(s, "plant.substeps", "10000");
+  EXPECT_EQ(s.plant.substeps, 10000);
+}
+
+TEST(ScenarioRanges, PhysicalParametersHaveTheSignPhysicsNeeds) {
+  EXPECT_EQ(set_error("plant.mc", "0"), "plant.mc = 0 is out of range: a body mass in (0, 1e5] kg");
+  EXPECT_TRUE(contains(set_error("plant.La", "-0.048"), "an armature inductance in (0, 100] H"));
+  EXPECT_TRUE(contains(set_error("controller.nominal.Ra", "0"), "controller.nominal.Ra = 0"));
+  EXPECT_TRUE(contains(set_error("plant.d11", "-0.1"), "a wheel damping in [0, 1e6] N m s/rad"));
+  EXPECT_TRUE(contains(set_error("plant.payload", "-1"), "a payload mass in [0, 1e5] kg"));
+  EXPECT_TRUE(contains(set_error("plant.u_max", "0"), "a supply voltage in (0, 10000] V"));
+  Scenario s;
+  set_scenario_key(s, "plant.d11", "0");  // an undamped wheel is a valid model
+  set_scenario_key(s, "plant.mw", "0");
+}
+
+TEST(ScenarioRanges, ControllerGainsAreWhatConfigureAccepts) {
+  // The block transform contracts per tick: |k| < 1, both signs.
+  const std::string e = set_error("controller.k1", "0.7,1,0.7");
+  EXPECT_TRUE(contains(e, "controller.k1 = 0.7,1,0.7 is out of range")) << e;
+  EXPECT_TRUE(contains(e, "each component a contraction factor per tick in (-1, 1)")) << e;
+  EXPECT_TRUE(contains(set_error("nbc.k3", "0.5,-1"), "nbc.k3"));
+  EXPECT_TRUE(contains(set_error("controller.P", "0"), "a CLF weight in (0, 1e9]"));
+  EXPECT_TRUE(contains(set_error("controller.ekf3.r", "0"), "controller.ekf3.r = 0"));
+  EXPECT_TRUE(contains(set_error("nbc.ekf_wheel.eta", "0"), "a learning rate in (0, 100]"));
+  EXPECT_TRUE(contains(set_error("hosm.lambda", "0"), "a sliding-surface slope in (0, 1e6] 1/s"));
+  EXPECT_TRUE(contains(set_error("pi.k_y", "-1"), "a Kanayama gain in [0, 1e6] 1/m^2"));
+  EXPECT_TRUE(contains(set_error("nbc.k_lateral", "-1"), "nbc.k_lateral = -1"));
+  Scenario s;
+  for (const char* o : {"controller.k1=-0.999,0.999,0", "controller.k2=-0.5,0.999", "nbc.k3=-0.999,0.999",
+                        "controller.ekf1.q=0", "hosm.wheel_bound=0", "pi.k_x=0", "pi.tracking_time=0"})
+    EXPECT_NO_THROW(apply_override(s, o));
+}
+
+TEST(ScenarioRanges, NamesEnumsAndBooleansNameTheirChoices) {
+  EXPECT_EQ(set_error("plant.integrator", "rk5"), "plant.integrator = rk5 is not one of rk4|euler");
+  EXPECT_TRUE(
+      contains(set_error("vision.rearm", "maybe"), "vision.rearm = maybe is not a boolean: true or false"));
+  EXPECT_TRUE(contains(set_error("name", ""), "name = '' is not valid"));
+}
+
+// Every key: its default is accepted, and a value far out of range (and NaN for numbers) is refused with a
+// message naming the key and its range. A key registered without a real range fails here.
+TEST(ScenarioRanges, EveryKeyAcceptsItsDefaultAndRefusesOutOfRangeValues) {
+  const Scenario defaults;
+  const auto keys = scenario_keys(defaults);
+  ASSERT_GT(keys.size(), 100u);
+  for (const auto& [key, value] : keys) {
+    SCOPED_TRACE(key + " = " + value);
+    const std::string range = scenario_key_range(key);
+    EXPECT_FALSE(range.empty());
+    Scenario s;
+    ASSERT_NO_THROW(set_scenario_key(s, key, value));
+    EXPECT_EQ(scenario_keys(s), keys) << "the default reads back unchanged";
+
+    std::vector<std::string> bad;
+    if (is_number(value) || is_list(value)) {
+      for (const char* n : {"nan", "inf", "-inf"}) {
+        const std::string e = set_error(key, like(value, n));
+        EXPECT_TRUE(contains(e, key + " = ") && contains(e, range)) << e;
+      }
+      bad = {like(value, "-1e300"), like(value, "1e300")};
+    } else {
+      bad = {"", "\x01"};
+    }
+    bool refused = false;
+    for (const std::string& b : bad) {
+      Scenario t;
+      try {
+        set_scenario_key(t, key, b);
+      } catch (const ScenarioError& e) {
+        refused = true;
+        EXPECT_TRUE(contains(e.what(), key + " = ")) << e.what();
+        EXPECT_TRUE(contains(e.what(), range)) << e.what();
+        EXPECT_EQ(std::string(e.what()).find('\n'), std::string::npos) << "one line";
+      }
+    }
+    EXPECT_TRUE(refused) << "no value out of range was refused";
+  }
 }
 
 // ---- printing ----
