@@ -12,6 +12,10 @@
 #include <numbers>
 #include <sstream>
 #include <stdexcept>
+#include <type_traits>
+
+#include "runner/controller_dispatch.hpp"
+#include "scenario/odometry_settings.hpp"
 
 namespace diffbot::sim {
 namespace {
@@ -103,6 +107,8 @@ Range with_note(Range r, std::string note) {
 
 /// The longest run (a little over 11 days); every time instant of a run lies inside it.
 constexpr double kMaxTime = 1e6;
+/// At most this many control ticks: kMaxTime at the paper's T = 0.01 s.
+constexpr double kMaxTicks = 1e8;
 
 Range probability() { return closed(0.0, 1.0, "a probability"); }
 Range time_of_run(std::string what = "a time") { return non_negative(kMaxTime, std::move(what), "s"); }
@@ -574,6 +580,75 @@ void flatten(const YAML::Node& node, const std::string& prefix,
   }
 }
 
+/// x is n times m for a whole n >= 1, to rounding.
+bool whole_multiple(double x, double m) {
+  const double q = x / m;
+  const double n = std::round(q);
+  return n >= 1.0 && std::abs(q - n) <= 1e-9 * n;
+}
+
+/// The bus event loop steps whole micro steps: the control period, the controller's phase and the bench
+/// node's one-shot commands must fall on them, or they silently never happen.
+void validate_bus_timing(const Scenario& s) {
+  const double micro = s.bus.micro_step_us;
+  const std::string micro_text = "bus.micro_step_us = " + fmt_number(micro) + " us";
+  const double period_us = s.T * 1e6;
+  if (!whole_multiple(period_us, micro))
+    throw ScenarioError("T = " + fmt_number(s.T) + " s is not a whole multiple of " + micro_text +
+                        ": the virtual bus runs the control period in micro steps");
+  const double phase = s.bus.controller_phase_us;
+  if (phase != 0.0 && !whole_multiple(phase, micro))
+    throw ScenarioError("bus.controller_phase_us = " + fmt_number(phase) + " us is not a whole multiple of " +
+                        micro_text);
+  if (!(phase < std::round(period_us)))
+    throw ScenarioError("bus.controller_phase_us = " + fmt_number(phase) + " us is not less than T = " +
+                        fmt_number(s.T) + " s: the control tick would never run");
+  for (const auto& [key, at] : {std::pair<const char*, double>{"bus.clear_at", s.bus.clear_at},
+                                std::pair<const char*, double>{"bus.estop_at", s.bus.estop_at}}) {
+    if (at > 0.0 && !whole_multiple(at * 1e6, micro))
+      throw ScenarioError(std::string(key) + " = " + fmt_number(at) + " s is not a whole multiple of " +
+                          micro_text + ": the bench node would never send it");
+  }
+  if (s.bus.reference_stop_at > 0.0 && s.bus.reference_resume_at > 0.0 &&
+      !(s.bus.reference_resume_at > s.bus.reference_stop_at))
+    throw ScenarioError("bus.reference_resume_at = " + fmt_number(s.bus.reference_resume_at) +
+                        " s is not after bus.reference_stop_at = " + fmt_number(s.bus.reference_stop_at) +
+                        " s: the reference sender would never go silent");
+}
+
+/// Every controller, in both scalars the runs use, must accept the settings it would be built from: a run
+/// or a campaign may pick any of them, and the firmware task runs in float32.
+template <typename S>
+void validate_controllers(const Scenario& s) {
+  const char* scalar = std::is_same_v<S, float> ? "float32" : "double";
+  {
+    // IONC's fixed input weights come from the nominal drive model and T together, which no per-key range
+    // can rule out (e.g. the ZOH exponential of a very fast electrical pole).
+    const core::IoncSettings<S> is = ionc_settings<S>(s);
+    const core::InputGains<S> g = core::nominal_input_gains(is.nominal, is.T, is.input_gains);
+    if (!g.w2.allFinite() || !(g.w3.array() > S(0)).all() || !(std::abs(g.w2.determinant()) > S(0)))
+      throw ScenarioError("controller.nominal.* with T = " + fmt_number(s.T) +
+                          " s and controller.input_gains = " + find_key("controller.input_gains")->get(s) +
+                          " give IONC input gains it cannot use in " + scalar +
+                          " (non-finite, singular or not positive)");
+  }
+  for (ControllerType t : all_controllers()) {
+    Scenario one = s;
+    one.controller = t;
+    const bool ok =
+        dispatch_controller<S>(one, []<class C>(std::type_identity<C>, const typename C::Settings& cs) {
+          C c;
+          return c.configure(cs);
+        });
+    if (!ok) {
+      const std::string own = t == ControllerType::kIonc ? "controller" : controller_name(t);
+      throw ScenarioError(std::string("controller.type = ") + controller_name(t) +
+                          " refuses its settings in " + scalar +
+                          " (T, controller.u_max, controller.nominal.* and " + own + ".*)");
+    }
+  }
+}
+
 }  // namespace
 
 void set_scenario_key(Scenario& s, const std::string& key, const std::string& value) {
@@ -607,6 +682,27 @@ void apply_override(Scenario& s, const std::string& assignment) {
   if (eq == std::string::npos || eq == 0)
     throw ScenarioError("--set '" + assignment + "': expected key=value");
   set_scenario_key(s, trim(assignment.substr(0, eq)), assignment.substr(eq + 1));
+}
+
+void validate_scenario(const Scenario& s) {
+  // Each key's own range, with set()'s messages: its printed value reads back exactly.
+  Scenario copy = s;
+  for (const auto& [name, k] : registry()) k.set(copy, name, k.get(s));
+
+  const double ticks = s.duration / s.T;
+  if (!(std::round(ticks) >= 1.0 && std::round(ticks) <= kMaxTicks))
+    throw ScenarioError("duration = " + fmt_number(s.duration) + " s and T = " + fmt_number(s.T) +
+                        " s give " + fmt_number(std::round(ticks)) + " control ticks: a run has 1 to " +
+                        fmt_number(kMaxTicks));
+  validate_bus_timing(s);
+  (void)odometry_settings(s);  // bus.counts_per_rev against reference.wheel_speed_max and T
+  try {
+    const Plant plant(s.plant);
+  } catch (const std::invalid_argument& e) {
+    throw ScenarioError(std::string("the plant refuses its settings: ") + e.what());
+  }
+  validate_controllers<double>(s);
+  validate_controllers<float>(s);
 }
 
 std::vector<std::pair<std::string, std::string>> scenario_keys(const Scenario& s) {

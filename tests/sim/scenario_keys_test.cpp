@@ -13,6 +13,8 @@
 #include <string>
 #include <vector>
 
+#include "runner/campaign.hpp"
+
 namespace diffbot::sim {
 namespace {
 
@@ -31,6 +33,12 @@ std::string error_of(F&& f) {
 std::string set_error(const std::string& key, const std::string& value) {
   Scenario s;
   return error_of([&] { set_scenario_key(s, key, value); });
+}
+
+std::string validate_error(const std::vector<std::string>& overrides) {
+  Scenario s;
+  for (const auto& o : overrides) apply_override(s, o);
+  return error_of([&] { validate_scenario(s); });
 }
 
 bool contains(const std::string& text, const std::string& part) {
@@ -156,6 +164,19 @@ TEST(ScenarioKeys, ThePaperScenarioFileIsTheBuiltInDefault) {
   EXPECT_EQ(scenario_keys(file), scenario_keys(Scenario{}));
 }
 
+TEST(ScenarioKeys, TheShippedScenariosAreValid) {
+  EXPECT_NO_THROW(validate_scenario(Scenario{}));
+  Scenario paper;
+  load_scenario_file(paper, DIFFBOT_SOURCE_DIR "/sim/scenarios/paper.yaml");
+  EXPECT_NO_THROW(validate_scenario(paper));
+  // The campaign's overrides and a few runs' draws, each drawn value within its key's range.
+  const CampaignSpec spec = load_campaign_file(DIFFBOT_SOURCE_DIR "/sim/scenarios/campaign.yaml", paper);
+  for (unsigned i = 0; i < 20; ++i) {
+    const Scenario s = campaign_scenario(spec, paper, i);
+    EXPECT_NO_THROW(validate_scenario(s)) << "run " << i;
+  }
+}
+
 // ---- ranges of single keys ----
 
 TEST(ScenarioRanges, AProbabilityAboveOneNamesKeyValueAndRange) {
@@ -180,6 +201,7 @@ TEST(ScenarioRanges, DurationAcceptsADayAndRefusesAbsurdRuns) {
   Scenario s;
   set_scenario_key(s, "duration", "86400");
   EXPECT_EQ(s.duration, 86400.0);
+  EXPECT_NO_THROW(validate_scenario(s));
   EXPECT_EQ(set_error("duration", "1e12"), "duration = 1e12 is out of range: a run duration in (0, 1e6] s");
   EXPECT_TRUE(contains(set_error("duration", "0"), "(0, 1e6] s"));
   EXPECT_TRUE(contains(set_error("duration", "-5"), "duration = -5"));
@@ -215,6 +237,7 @@ TEST(ScenarioRanges, PhysicalParametersHaveTheSignPhysicsNeeds) {
   Scenario s;
   set_scenario_key(s, "plant.d11", "0");  // an undamped wheel is a valid model
   set_scenario_key(s, "plant.mw", "0");
+  EXPECT_NO_THROW(validate_scenario(s));
 }
 
 TEST(ScenarioRanges, ControllerGainsAreWhatConfigureAccepts) {
@@ -232,7 +255,8 @@ TEST(ScenarioRanges, ControllerGainsAreWhatConfigureAccepts) {
   Scenario s;
   for (const char* o : {"controller.k1=-0.999,0.999,0", "controller.k2=-0.5,0.999", "nbc.k3=-0.999,0.999",
                         "controller.ekf1.q=0", "hosm.wheel_bound=0", "pi.k_x=0", "pi.tracking_time=0"})
-    EXPECT_NO_THROW(apply_override(s, o));
+    apply_override(s, o);
+  EXPECT_NO_THROW(validate_scenario(s)) << "every controller configures with these";
 }
 
 TEST(ScenarioRanges, NamesEnumsAndBooleansNameTheirChoices) {
@@ -280,6 +304,107 @@ TEST(ScenarioRanges, EveryKeyAcceptsItsDefaultAndRefusesOutOfRangeValues) {
     }
     EXPECT_TRUE(refused) << "no value out of range was refused";
   }
+}
+
+// A value the key table accepts must not fail later in a controller's or the plant's configure(): try a
+// spread of values on every numeric key, one key at a time.
+TEST(ScenarioRanges, EveryAcceptedValueConfiguresThePlantAndEveryController) {
+  std::vector<std::string> probes;
+  for (double m :
+       {1e-9, 1e-6, 1e-3, 0.01, 0.1, 0.5, 0.999, 1.0, 2.0, 10.0, 100.0, 1e3, 1e4, 1e5, 1e6, 1e9, 1e15}) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%g", m);
+    probes.push_back(buf);
+    probes.push_back(std::string("-") + buf);
+  }
+  probes.push_back("0");
+  unsigned accepted = 0;
+  for (const auto& [key, value] : scenario_keys(Scenario{})) {
+    if (!is_number(value) && !is_list(value)) continue;
+    for (const std::string& p : probes) {
+      Scenario s;
+      try {
+        set_scenario_key(s, key, like(value, p));
+      } catch (const ScenarioError&) {
+        continue;
+      }
+      ++accepted;
+      try {
+        validate_scenario(s);
+      } catch (const ScenarioError& e) {
+        // Constraints between keys may refuse a lone change (a T the micro step does not divide); the
+        // controllers and the plant must not.
+        const std::string m = e.what();
+        EXPECT_FALSE(contains(m, "refuses") || contains(m, "input gains")) << key << " = " << p << ": " << m;
+      }
+    }
+  }
+  EXPECT_GT(accepted, 1000u);
+}
+
+// ---- constraints between keys ----
+
+TEST(ScenarioValidate, TheMicroStepMustDivideTAndThePhase) {
+  std::string e = validate_error({"T=0.0101"});
+  EXPECT_TRUE(contains(e, "T = 0.0101 s") && contains(e, "bus.micro_step_us = 500 us")) << e;
+  e = validate_error({"bus.micro_step_us=300"});
+  EXPECT_TRUE(contains(e, "T = 0.01 s") && contains(e, "bus.micro_step_us = 300 us")) << e;
+  e = validate_error({"bus.controller_phase_us=700"});
+  EXPECT_TRUE(contains(e, "bus.controller_phase_us = 700 us") && contains(e, "bus.micro_step_us")) << e;
+  e = validate_error({"bus.controller_phase_us=10000"});
+  EXPECT_TRUE(contains(e, "bus.controller_phase_us = 10000 us is not less than T = 0.01 s")) << e;
+  e = validate_error({"bus.clear_at=9.0001"});
+  EXPECT_TRUE(contains(e, "bus.clear_at = 9.0001 s") && contains(e, "bus.micro_step_us")) << e;
+  Scenario s;
+  for (const char* o : {"T=0.001", "bus.micro_step_us=100", "bus.controller_phase_us=300",
+                        "bus.clear_at=9.0001", "bus.estop_at=12"})
+    apply_override(s, o);
+  EXPECT_NO_THROW(validate_scenario(s));
+}
+
+TEST(ScenarioValidate, TheReferenceResumesAfterItStops) {
+  const std::string e = validate_error({"bus.reference_stop_at=8", "bus.reference_resume_at=5"});
+  EXPECT_TRUE(contains(e, "bus.reference_resume_at = 5 s") && contains(e, "bus.reference_stop_at = 8 s"))
+      << e;
+  Scenario s;
+  apply_override(s, "bus.reference_stop_at=8");
+  apply_override(s, "bus.reference_resume_at=9");
+  EXPECT_NO_THROW(validate_scenario(s));
+}
+
+TEST(ScenarioValidate, ARunHasAtLeastOneAndAtMostAHundredMillionTicks) {
+  std::string e = validate_error({"duration=0.001"});
+  EXPECT_TRUE(contains(e, "duration = 0.001 s and T = 0.01 s")) << e;
+  e = validate_error({"duration=1e6", "T=0.001"});
+  EXPECT_TRUE(contains(e, "duration = 1e6 s and T = 0.001 s") && contains(e, "1 to 1e8")) << e;
+  Scenario s;
+  apply_override(s, "duration=1e6");
+  EXPECT_NO_THROW(validate_scenario(s));
+}
+
+TEST(ScenarioValidate, TheEncoderMustResolveTheWheelSpeedLimit) {
+  const std::string e = validate_error({"bus.counts_per_rev=1e9"});
+  EXPECT_TRUE(contains(e, "bus.counts_per_rev") && contains(e, "reference.wheel_speed_max")) << e;
+}
+
+TEST(ScenarioValidate, IoncInputGainsTheControllerCannotUseNameTheKeys) {
+  const std::string e = validate_error({"controller.input_gains=zoh", "controller.nominal.La=1e-6"});
+  EXPECT_TRUE(contains(e, "controller.nominal.*") && contains(e, "controller.input_gains = zoh") &&
+              contains(e, "T = 0.01 s"))
+      << e;
+}
+
+TEST(ScenarioValidate, ValuesWrittenPastTheKeysAreCheckedToo) {
+  Scenario s;
+  s.goal = parse_vector3("--goal", "1e9, 0, 0");
+  std::string e = error_of([&] { validate_scenario(s); });
+  EXPECT_TRUE(contains(e, "goal = [1e9, 0, 0] is out of range")) << e;
+  EXPECT_TRUE(contains(e, scenario_key_range("goal"))) << e;
+  s = Scenario{};
+  s.bus.loss = std::nan("");
+  e = error_of([&] { validate_scenario(s); });
+  EXPECT_TRUE(contains(e, "bus.loss = nan") && contains(e, "a probability in [0, 1]")) << e;
+  EXPECT_THROW((void)parse_vector3("--goal", "1,2"), ScenarioError);
 }
 
 // ---- printing ----
