@@ -29,6 +29,11 @@ endif()
 add_subdirectory(firmware)
 add_subdirectory(hal)
 
+if(CMAKE_CROSSCOMPILING)
+  # The emulated closed-loop images: a test rig of the simulator, built for the emulated Cortex-M4F.
+  add_subdirectory(sim/emulated_mcu)
+endif()
+
 if(NOT CMAKE_CROSSCOMPILING)
   add_subdirectory(sim)
   add_subdirectory(host_tools)

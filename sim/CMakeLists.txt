@@ -4,10 +4,15 @@ find_package(CLI11 REQUIRED)
 
 add_subdirectory(camera)
 
+# The header-only part the emulated MCU builds too: the plant of model (1) and its drive, the ideal bus, the
+# CAN nodes and the robot loop around the firmware task.
+add_library(diffbot_sim_headers INTERFACE)
+target_include_directories(diffbot_sim_headers INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(diffbot_sim_headers INTERFACE diffbot_core diffbot_app)
+
 add_library(diffbot_sim STATIC
   plant/plant.cpp
-  runner/closed_loop.cpp
-  runner/bus_loop.cpp
+  runner/run.cpp
   runner/vision_references.cpp
   runner/controller_dispatch.cpp
   runner/table1.cpp
@@ -15,8 +20,7 @@ add_library(diffbot_sim STATIC
   runner/metrics.cpp
   runner/report.cpp
   scenario/scenario_keys.cpp)
-target_include_directories(diffbot_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(diffbot_sim PUBLIC diffbot_core diffbot_app diffbot_virtual_can diffbot_vision_sim
+target_link_libraries(diffbot_sim PUBLIC diffbot_sim_headers diffbot_virtual_can diffbot_vision_sim
                                   nlohmann_json::nlohmann_json
                                   PRIVATE yaml-cpp)
 diffbot_host_warnings(diffbot_sim)

@@ -8,14 +8,15 @@ set(DIFFBOT_LINK_GUARD_SYMBOLS
     _Znwj _Znaj _ZnwjRKSt9nothrow_t _ZnajRKSt9nothrow_t _ZdlPv _ZdaPv _ZdlPvj _ZdaPvj
     __cxa_allocate_exception __cxa_throw __cxa_rethrow __cxa_begin_catch _Unwind_Resume)
 list(JOIN DIFFBOT_LINK_GUARD_SYMBOLS ",--wrap=" _diffbot_wrap)
-set(DIFFBOT_LINK_GUARD "-Wl,--wrap=${_diffbot_wrap}")
+set(DIFFBOT_LINK_GUARD "-Wl,--wrap=${_diffbot_wrap}" CACHE INTERNAL "the heap and exception link guard")
 
 # Images are optimised for speed: the controller step at -Os costs 3.2x the instructions of -O3 (and -O2
 # 1.25x) on the Cortex-M4F, measured with the emulated image; -O3 still fits the flash budget. The preset's
 # MinSizeRel applies to everything else.
 set(DIFFBOT_IMAGE_OPTIMIZATION -O3 CACHE STRING "optimisation flags of the firmware images' own code")
 
-set(DIFFBOT_BOARD_COMMON_DIR ${CMAKE_CURRENT_LIST_DIR}/common)
+# Cached: images are also defined outside firmware/board (the rig in sim/emulated_mcu).
+set(DIFFBOT_BOARD_COMMON_DIR ${CMAKE_CURRENT_LIST_DIR}/common CACHE INTERNAL "firmware/board/common")
 
 # diffbot_add_image(<target> LINKER_SCRIPT <file> [NO_STDIO])
 #   NO_STDIO: the map check also rejects newlib's stdio (printf, puts, FILE streams).

@@ -1,18 +1,20 @@
 #pragma once
-/// The motor driver as a CAN node, with the plant of model (1) behind it: it applies the voltages of the
-/// latest usable motor command (0 V when disabled, when none arrived within its own timeout, or when the
-/// command is invalid), integrates the plant, and sends the feedback of each wheel (speed, current, encoder
-/// count) at its rate with configurable sensor noise. Quantisation is the protocol's (1 mrad/s, 0.5 mA) and
-/// the encoder's (whole counts). Host code: used by the simulator and by diffbot-drive-emu.
+/// The motor driver as a CAN node of the native protocol, with the software plant of model (1) behind it
+/// (PlantDrive): it applies the voltages of the latest usable motor command (0 V when disabled, when none
+/// arrived within its own timeout, or when the command is invalid), integrates the plant, and sends the
+/// feedback of each wheel (speed, current, encoder count) at its rate with configurable sensor noise.
+/// Quantisation is the protocol's (1 mrad/s, 0.5 mA) and the encoder's (whole counts). Host code: used by the
+/// simulator and by diffbot-drive-emu.
 
 #include <cmath>
 #include <cstdint>
-#include <random>
+#include <stdexcept>
 
 #include "diffbot/hal/can.hpp"
 #include "diffbot/protocol/e2e.hpp"
 #include "diffbot/protocol/messages.hpp"
 #include "plant/plant.hpp"
+#include "plant/plant_drive.hpp"
 
 namespace diffbot::sim {
 
@@ -39,7 +41,18 @@ struct DriveEmulatorCounters {
 template <hal::CanBus Bus>
 class DriveEmulator {
  public:
-  explicit DriveEmulator(const DriveEmulatorConfig& c) : config_(c), plant_(c.plant), rng_(c.seed) {
+  /// Throws std::invalid_argument naming a bad plant setting.
+  explicit DriveEmulator(const DriveEmulatorConfig& c) : config_(c), drive_(GaussianNoise(c.seed)) {
+    const Plant checked(c.plant);  // the plant's own validation, with its messages
+    PlantDriveConfig d;
+    d.robot = checked.params();
+    d.u_max = c.plant.u_max;
+    d.integrator = c.plant.integrator;
+    d.substeps = c.plant.substeps;
+    d.counts_per_wheel_rev = c.counts_per_wheel_rev;
+    d.speed_noise = c.speed_noise;
+    d.current_noise = c.current_noise;
+    if (!drive_.configure(d)) throw std::invalid_argument("drive emulator: invalid plant or encoder settings");
     (void)e2e_.configure(protocol::E2eConfig{4});
   }
 
@@ -67,43 +80,36 @@ class DriveEmulator {
     const bool live = have_command_ && now_us - last_command_us_ <= config_.command_timeout_us;
     if (!live && was_live_) ++counters_.timeouts;
     was_live_ = live;
-    u_ = (live && command_.enable) ? Vec2(command_.u1, command_.u2) : Vec2::Zero();
+    (void)drive_.write(live ? hal::VoltageCommand{command_.u1, command_.u2, command_.enable}
+                            : hal::VoltageCommand{});
     if (now_us >= next_feedback_us_) {
-      send_feedback(bus);
+      send_feedback(bus, now_us);
       next_feedback_us_ = now_us + config_.feedback_period_us;
     }
   }
 
-  /// Integrates the plant over dt seconds with the applied voltage and a disturbance torque; the wheel angles
-  /// the encoders read follow by the trapezoidal rule on the wheel speeds.
-  void advance(double dt, const Vec2& tau_d = Vec2::Zero()) {
-    const Vec2 before = plant_.state().segment<2>(3);
-    plant_.step(u_, tau_d, dt);
-    const Vec2 after = plant_.state().segment<2>(3);
-    for (int j = 0; j < 2; ++j) wheel_angle_[j] += 0.5 * (before(j) + after(j)) * dt;
-  }
+  /// Integrates the plant over dt seconds with the applied voltage and a disturbance torque.
+  void advance(double dt, const Vec2& tau_d = Vec2::Zero()) { drive_.advance(dt, tau_d); }
 
-  [[nodiscard]] const Plant& plant() const { return plant_; }
-  [[nodiscard]] Plant& plant() { return plant_; }
-  [[nodiscard]] const Vec2& applied_voltage() const { return plant_.applied_input(); }
+  [[nodiscard]] const State7& state() const { return drive_.state(); }
+  void set_state(const State7& x) { drive_.set_state(x); }
+  [[nodiscard]] const Vec2& applied_voltage() const { return drive_.applied_voltage(); }
   [[nodiscard]] const DriveEmulatorCounters& counters() const { return counters_; }
   [[nodiscard]] const protocol::E2eReceiver& e2e() const { return e2e_; }
 
  private:
-  void send_feedback(Bus& bus) {
-    const State7& x = plant_.state();
-    const bool enabled = u_.squaredNorm() > 0.0;
-    for (int j = 0; j < 2; ++j) {
+  void send_feedback(Bus& bus, std::uint64_t now_us) {
+    drive_.sample(now_us);
+    for (unsigned j = 0; j < 2; ++j) {
+      hal::WheelSample sample;
+      (void)drive_.take(j, sample);
       protocol::MotorFeedback fb;
       fb.wheel = j == 0 ? protocol::Wheel::kRight : protocol::Wheel::kLeft;
-      fb.wheel_speed = static_cast<float>(x(3 + j) + noise(config_.speed_noise));
-      fb.current = static_cast<float>(x(5 + j) + noise(config_.current_noise));
-      // Wheel angle integrates the speed; the encoder reports whole counts modulo 2^16.
-      fb.encoder_count =
-          static_cast<std::uint16_t>(static_cast<std::int64_t>(std::floor(wheel_angle_[j] / (2.0 * M_PI) *
-                                                                          config_.counts_per_wheel_rev)) &
-                                     0xFFFF);
-      fb.enabled = enabled;
+      fb.wheel_speed = sample.speed;
+      fb.current = sample.current;
+      fb.encoder_count = sample.encoder_count;
+      // The power stage is on while a non-zero voltage is applied.
+      fb.enabled = drive_.applied_voltage().squaredNorm() > 0.0;
       hal::CanFrame f;
       if (protocol::encode(fb, counters_out_[j].next(), config_.ids, f) == protocol::EncodeStatus::kOk &&
           bus.send(f) == hal::CanTxResult::kQueued) {
@@ -114,15 +120,8 @@ class DriveEmulator {
     }
   }
 
-  double noise(double std) {
-    if (std <= 0.0) return 0.0;
-    return std::normal_distribution<double>(0.0, std)(rng_);
-  }
-
- private:
   DriveEmulatorConfig config_;
-  Plant plant_;
-  std::mt19937_64 rng_;
+  PlantDrive<GaussianNoise> drive_;
   protocol::E2eReceiver e2e_{};
   protocol::AliveCounter counters_out_[2]{};
   protocol::MotorCommand command_{};
@@ -130,8 +129,6 @@ class DriveEmulator {
   std::uint64_t next_feedback_us_ = 0;
   bool have_command_ = false;
   bool was_live_ = false;
-  Vec2 u_ = Vec2::Zero();
-  double wheel_angle_[2] = {0.0, 0.0};
   DriveEmulatorCounters counters_{};
 };
 

@@ -8,6 +8,7 @@
 #include <optional>
 
 #include "diffbot/core/planner.hpp"
+#include "diffbot/core/types.hpp"
 #include "diffbot/hal/can.hpp"
 #include "diffbot/protocol/e2e.hpp"
 #include "diffbot/protocol/messages.hpp"
@@ -54,6 +55,29 @@ class ReferenceSource {
   std::uint64_t next_us_ = 0;
   std::uint32_t sent_ = 0;
   std::uint32_t skipped_ = 0;
+};
+
+/// What a reference node did since the previous call.
+struct ReferencePoll {
+  bool frame = false;     ///< a camera frame was processed
+  bool estimate = false;  ///< ... and gave a pose estimate (a reference went out)
+};
+
+/// The companion computer fed by the true pose: the planner on the goal-relative pose, sent as Reference
+/// frames at a fixed rate (ReferenceSource).
+template <hal::CanBus Bus>
+class TruthReferences {
+ public:
+  TruthReferences(const ReferenceSourceConfig& c, const core::Vec3<double>& goal) : source_(c), goal_(goal) {}
+  ReferencePoll poll(Bus& bus, std::uint64_t now_us, const core::Vec3<double>& true_pose) {
+    source_.poll(bus, now_us, core::relative_pose<double>(goal_, true_pose));
+    return {};
+  }
+  [[nodiscard]] const ReferenceSource<Bus>& source() const { return source_; }
+
+ private:
+  ReferenceSource<Bus> source_;
+  core::Vec3<double> goal_;
 };
 
 }  // namespace diffbot::sim

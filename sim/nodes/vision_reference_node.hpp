@@ -10,6 +10,7 @@
 #include "diffbot/hal/can.hpp"
 #include "diffbot/protocol/e2e.hpp"
 #include "diffbot/protocol/messages.hpp"
+#include "nodes/reference_source.hpp"
 #include "runner/vision_references.hpp"
 
 namespace diffbot::sim {
@@ -23,14 +24,15 @@ class VisionReferenceNode {
         rearm_(s.vision.rearm),
         timeout_us_(static_cast<std::uint64_t>(s.vision.reference_timeout * 1e6)) {}
 
-  /// Takes a camera frame when one is due; returns true when a reference went out.
-  bool poll(Bus& bus, std::uint64_t now_us, const Eigen::Vector3d& true_pose) {
+  /// Takes a camera frame when one is due and sends its reference, if it has one.
+  ReferencePoll poll(Bus& bus, std::uint64_t now_us, const Eigen::Vector3d& true_pose) {
     const auto frame = references_.poll(static_cast<double>(now_us) * 1e-6, true_pose);
-    if (!frame || !frame->sent) return false;
+    if (!frame) return {};
+    if (!frame->sent) return {true, false};
     const protocol::Reference m{static_cast<float>(frame->plan.twist.v),
                                 static_cast<float>(frame->plan.twist.omega)};
     hal::CanFrame f;
-    if (protocol::encode(m, reference_counter_.next(), ids_, f) != protocol::EncodeStatus::kOk) return false;
+    if (protocol::encode(m, reference_counter_.next(), ids_, f) != protocol::EncodeStatus::kOk) return {true, false};
     (void)bus.send(f);
     if (rearm_ && have_sent_ && now_us - last_sent_us_ > timeout_us_ &&
         protocol::encode(protocol::Command{protocol::CommandCode::kClearFaults}, command_counter_.next(),
@@ -41,7 +43,7 @@ class VisionReferenceNode {
     last_sent_us_ = now_us;
     have_sent_ = true;
     ++sent_;
-    return true;
+    return {true, true};
   }
 
   [[nodiscard]] std::uint32_t sent() const { return sent_; }

@@ -11,8 +11,7 @@
 #include <iostream>
 #include <mutex>
 
-#include "runner/bus_loop.hpp"
-#include "runner/closed_loop.hpp"
+#include "runner/run.hpp"
 #include "runner/run_stats.hpp"
 #include "runner/table1.hpp"
 #include "scenario/scenario_keys.hpp"
@@ -208,14 +207,17 @@ std::string RunVerdict::reason() const {
   if (non_finite) add("nan");
   if (goal) add("goal");
   if (saturation) add("saturation");
+  if (stopped) add("stopped");
   return r.empty() ? "ok" : r;
 }
 
-RunVerdict classify_run(const RunSummary& m, unsigned invalid_ticks, const FailureCriteria& c) {
+RunVerdict classify_run(const RunResult& r, const FailureCriteria& c) {
+  const RunSummary& m = r.summary;
   RunVerdict v;
-  v.non_finite = !summary_finite(m) || invalid_ticks > 0;
+  v.non_finite = !summary_finite(m) || m.invalid_ticks > 0;
   v.goal = !(m.goal_error <= c.goal_error);
   v.saturation = !(m.saturation_fraction <= c.saturation);
+  v.stopped = r.outcome != RunOutcome::kCompleted;
   return v;
 }
 
@@ -253,17 +255,9 @@ std::vector<CampaignRun> run_campaign(
     Scenario s = campaign_scenario(spec, base, r.index, &r.drawn);
     s.controller = r.controller;
     r.seed = s.seed;
-    const RunLog log = spec.bus ? run_virtual_bus(s) : run_closed_loop(s);
-    r.summary = summarize(log, s.goal);
-    std::array<RunningStats, 3> seen;
-    for (const TickRecord& t : log.ticks) {
-      for (int a = 0; a < 3; ++a) {
-        const double e = t.measured_pose(a) - t.reference(a);
-        seen[static_cast<unsigned>(a)].add(a == 2 ? core::wrap_angle(e) : e);
-      }
-    }
-    for (unsigned a = 0; a < 3; ++a) r.seen[a] = seen[a].stats();
-    r.verdict = classify_run(r.summary, log.invalid_ticks, spec.failure);
+    const RunResult result = spec.bus ? run_virtual_bus(s) : run_closed_loop(s);
+    r.summary = result.summary;
+    r.verdict = classify_run(result, spec.failure);
     if (progress) {
       const std::lock_guard<std::mutex> lock(mutex);
       ++done;
@@ -299,7 +293,7 @@ double campaign_figure(const CampaignRun& r, std::size_t figure) {
     const AxisStats& a = m.tracking[figure / 3];
     return figure % 3 == 0 ? a.mean : (figure % 3 == 1 ? a.std : a.rmse);
   }
-  if (figure < 12) return r.seen[figure - 9].std;
+  if (figure < 12) return r.summary.seen[figure - 9].std;
   if (figure == 12) return m.saturation_fraction;
   if (figure == 13) return m.mean_abs_du;
   return m.goal_error;
@@ -348,7 +342,7 @@ nlohmann::ordered_json campaign_json(const CampaignSpec& spec, const std::vector
   }
   for (ControllerType c : spec.controllers) {
     nlohmann::ordered_json cj;
-    unsigned n = 0, failed = 0, nan = 0, goal = 0, sat = 0;
+    unsigned n = 0, failed = 0, nan = 0, goal = 0, sat = 0, stopped = 0;
     std::vector<unsigned> failed_runs;
     std::vector<std::vector<double>> values(campaign_figures().size());
     for (const CampaignRun& r : runs) {
@@ -361,12 +355,13 @@ nlohmann::ordered_json campaign_json(const CampaignSpec& spec, const std::vector
       nan += r.verdict.non_finite;
       goal += r.verdict.goal;
       sat += r.verdict.saturation;
+      stopped += r.verdict.stopped;
       if (r.verdict.non_finite) continue;  // quantiles of the finite runs; the NaN ones are counted
       for (std::size_t f = 0; f < values.size(); ++f) values[f].push_back(campaign_figure(r, f));
     }
     cj["runs"] = n;
     cj["failures"] = failed;
-    cj["failures_by_cause"] = {{"nan", nan}, {"goal", goal}, {"saturation", sat}};
+    cj["failures_by_cause"] = {{"nan", nan}, {"goal", goal}, {"saturation", sat}, {"stopped", stopped}};
     cj["failed_runs"] = failed_runs;
     for (std::size_t f = 0; f < values.size(); ++f) {
       cj["figures"][campaign_figures()[f]] = {{"median", quantile(values[f], 0.5)},
@@ -386,7 +381,7 @@ void print_campaign_summary(std::ostream& out, const CampaignSpec& spec, const s
   out << line;
   out << "  (std_*: true pose - reference; seen_*: the controller's measured pose - reference)\n";
   out << "  median / p95      std_x      std_y  std_theta seen_std_x seen_std_y seen_std_th      sat %"
-         "     du V   goal m  failures (nan goal sat)\n";
+         "     du V   goal m  failures (nan goal sat stopped)\n";
   for (ControllerType c : spec.controllers) {
     const auto& cj = j["controllers"][controller_name(c)];
     const char* keys[] = {"std_x", "std_y", "std_theta", "seen_std_x", "seen_std_y", "seen_std_theta"};
@@ -403,9 +398,9 @@ void print_campaign_summary(std::ostream& out, const CampaignSpec& spec, const s
       out << line;
       if (q[0] == 'm') {
         const auto& fc = cj["failures_by_cause"];
-        std::snprintf(line, sizeof line, "  %u (%u %u %u)", cj["failures"].get<unsigned>(),
-                      fc["nan"].get<unsigned>(), fc["goal"].get<unsigned>(),
-                      fc["saturation"].get<unsigned>());
+        std::snprintf(line, sizeof line, "  %u (%u %u %u %u)", cj["failures"].get<unsigned>(),
+                      fc["nan"].get<unsigned>(), fc["goal"].get<unsigned>(), fc["saturation"].get<unsigned>(),
+                      fc["stopped"].get<unsigned>());
         out << line;
       }
       out << '\n';
@@ -414,9 +409,11 @@ void print_campaign_summary(std::ostream& out, const CampaignSpec& spec, const s
 }
 
 int run_campaign_command(const Scenario& base, const std::string& path, unsigned runs_override,
-                         unsigned threads, const std::string& csv_path, const std::string& json_path) {
+                         std::optional<std::uint64_t> seed_override, unsigned threads,
+                         const std::string& csv_path, const std::string& json_path) {
   CampaignSpec spec = load_campaign_file(path, base);
   if (runs_override > 0) spec.n = runs_override;
+  if (seed_override) spec.seed = *seed_override;
   std::ofstream csv, json;
   if (!csv_path.empty()) {
     csv.open(csv_path);

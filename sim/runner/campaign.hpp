@@ -11,6 +11,7 @@
 #include <array>
 #include <cstdint>
 #include <functional>
+#include <optional>
 #include <ostream>
 #include <random>
 #include <string>
@@ -20,6 +21,7 @@
 
 #include "runner/controller_dispatch.hpp"
 #include "runner/metrics.hpp"
+#include "runner/run.hpp"
 #include "runner/scenario.hpp"
 
 namespace diffbot::sim {
@@ -65,22 +67,19 @@ struct RunVerdict {
   bool non_finite = false;  ///< a NaN/Inf figure or the controller rejected its input
   bool goal = false;        ///< goal error above the criterion
   bool saturation = false;  ///< saturated on more ticks than the criterion
-  [[nodiscard]] bool failed() const { return non_finite || goal || saturation; }
+  bool stopped = false;     ///< the controller never ran, or the run ended in a fault or an e-stop
+  [[nodiscard]] bool failed() const { return non_finite || goal || saturation || stopped; }
   [[nodiscard]] std::string reason() const;
 };
 
-[[nodiscard]] RunVerdict classify_run(const RunSummary& m, unsigned invalid_ticks, const FailureCriteria& c);
+[[nodiscard]] RunVerdict classify_run(const RunResult& r, const FailureCriteria& c);
 
 struct CampaignRun {
   unsigned index = 0;
   ControllerType controller = ControllerType::kIonc;
   std::uint64_t seed = 0;
   std::vector<double> drawn;  ///< values in the order of the spec's draws (components flattened)
-  RunSummary summary{};
-  /// The tracking error as the controller saw it: measured pose (odometry over the bus) minus reference.
-  /// The summary's figures are the true pose minus reference; the two differ by the odometry's drift
-  /// (a wheel radius off by 1 % puts the true pose 4 cm off over the 3.9 m run).
-  std::array<AxisStats, 3> seen{};
+  RunSummary summary{};  ///< its `seen` figures differ from `tracking` by the odometry's drift
   RunVerdict verdict{};
 };
 
@@ -112,9 +111,11 @@ void write_campaign_csv(std::ostream& out, const CampaignSpec& spec, const std::
 void print_campaign_summary(std::ostream& out, const CampaignSpec& spec, const std::vector<CampaignRun>& runs,
                             double seconds);
 
-/// diffbot-sim --campaign: runs the file (runs_override > 0 replaces its n), prints the summary, writes
-/// the CSV and JSON where paths are given, a progress line on stderr. Returns the exit code.
+/// diffbot-sim --campaign: runs the file (runs_override > 0 replaces its n, seed_override its seed), prints
+/// the summary, writes the CSV and JSON where paths are given, a progress line on stderr. Returns the exit
+/// code.
 int run_campaign_command(const Scenario& base, const std::string& path, unsigned runs_override,
-                         unsigned threads, const std::string& csv_path, const std::string& json_path);
+                         std::optional<std::uint64_t> seed_override, unsigned threads,
+                         const std::string& csv_path, const std::string& json_path);
 
 }  // namespace diffbot::sim

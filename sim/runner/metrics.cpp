@@ -1,23 +1,35 @@
 #include "runner/metrics.hpp"
 
+#include "diffbot/core/math.hpp"
+
 namespace diffbot::sim {
 
-RunSummary summarize(const RunLog& log, const Eigen::Vector3d& goal) {
-  RunSummary s;
-  RunAccumulator acc;
-  for (const TickRecord& r : log.ticks) {
-    acc.add(r.t, r.plant.segment<3>(0), r.reference, r.u, r.saturated, r.identification_error, r.clf_valid,
-            r.clf_margin);
+void SummaryBuilder::add(const TickRecord& r) {
+  acc_.add(r.t, r.plant.segment<3>(0), r.reference, r.u, r.saturated, r.identification_error, r.clf_valid,
+           r.clf_margin);
+  for (int a = 0; a < 3; ++a) {
+    const double e = r.measured_pose(a) - r.reference(a);
+    seen_[static_cast<unsigned>(a)].add(a == 2 ? core::wrap_angle(e) : e);
   }
-  for (int a = 0; a < 3; ++a) s.tracking[static_cast<unsigned>(a)] = acc.axis(a);
-  s.saturation_fraction = acc.saturation_fraction();
-  s.mean_abs_du = acc.mean_abs_du();
-  for (unsigned i = 0; i < 7; ++i) s.identification_rms[i] = acc.identification_rms(i);
-  s.clf_violations = acc.clf_violations();
-  s.ticks = acc.ticks();
-  s.covariance_resets = log.covariance_resets;
-  if (!log.ticks.empty()) {
-    s.final_pose = log.ticks.back().plant.segment<3>(0);
+  if (!r.valid) ++invalid_ticks_;
+  last_pose_ = r.plant.segment<3>(0);
+}
+
+RunSummary SummaryBuilder::finish(const Eigen::Vector3d& goal, unsigned covariance_resets) const {
+  RunSummary s;
+  for (int a = 0; a < 3; ++a) {
+    s.tracking[static_cast<unsigned>(a)] = acc_.axis(a);
+    s.seen[static_cast<unsigned>(a)] = seen_[static_cast<unsigned>(a)].stats();
+  }
+  s.saturation_fraction = acc_.saturation_fraction();
+  s.mean_abs_du = acc_.mean_abs_du();
+  for (unsigned i = 0; i < 7; ++i) s.identification_rms[i] = acc_.identification_rms(i);
+  s.clf_violations = acc_.clf_violations();
+  s.ticks = acc_.ticks();
+  s.invalid_ticks = invalid_ticks_;
+  s.covariance_resets = covariance_resets;
+  if (s.ticks > 0) {
+    s.final_pose = last_pose_;
     s.goal_error = (s.final_pose.head<2>() - goal.head<2>()).norm();
   }
   return s;

@@ -9,38 +9,39 @@ const char* scalar_name(Scalar s) { return s == Scalar::kFloat ? "float" : "doub
 
 }  // namespace
 
-void write_csv(std::ostream& out, const RunLog& log) {
-  out << "t,x,y,theta,nu1,nu2,i1,i2,x_ref,y_ref,theta_ref,v_ref,omega_ref,nu1_des,nu2_des,i1_des,i2_des,u1,"
-         "u2,"
-         "saturated,e1,e2,e3,e4,e5,e6,e7,clf_margin,tau_d1,tau_d2,x_meas,y_meas,theta_meas,v_cmd,omega_cmd,"
-         "vision_frame,vision_estimate\n";
+CsvWriter::CsvWriter(std::ostream& out) : out_(out) {
+  out_ << "t,x,y,theta,nu1,nu2,i1,i2,x_ref,y_ref,theta_ref,v_ref,omega_ref,nu1_des,nu2_des,i1_des,i2_des,u1,"
+          "u2,saturated,e1,e2,e3,e4,e5,e6,e7,clf_margin,tau_d1,tau_d2,x_meas,y_meas,theta_meas,v_cmd,"
+          "omega_cmd,vision_frame,vision_estimate\n";
+}
+
+void CsvWriter::operator()(const TickRecord& r) {
   char buf[64];
   auto put = [&](double v) {
     std::snprintf(buf, sizeof buf, "%.10g", v);
-    out << buf;
+    out_ << buf;
   };
-  for (const TickRecord& r : log.ticks) {
-    put(r.t);
-    for (int i = 0; i < 7; ++i) out << ',', put(r.plant(i));
-    for (int i = 0; i < 3; ++i) out << ',', put(r.reference(i));
-    out << ',', put(r.v_ref);
-    out << ',', put(r.omega_ref);
-    for (int i = 0; i < 2; ++i) out << ',', put(r.wheel_desired(i));
-    for (int i = 0; i < 2; ++i) out << ',', put(r.current_desired(i));
-    for (int i = 0; i < 2; ++i) out << ',', put(r.u(i));
-    out << ',' << (r.saturated ? 1 : 0);
-    for (double e : r.identification_error) out << ',', put(e);
-    out << ',', put(r.clf_valid ? r.clf_margin : 0.0);
-    for (int i = 0; i < 2; ++i) out << ',', put(r.tau_d(i));
-    for (int i = 0; i < 3; ++i) out << ',', put(r.measured_pose(i));
-    out << ',', put(r.v_cmd);
-    out << ',', put(r.omega_cmd);
-    out << ',' << (r.vision_frame ? 1 : 0) << ',' << (r.vision_estimate ? 1 : 0);
-    out << '\n';
-  }
+  put(r.t);
+  for (int i = 0; i < 7; ++i) out_ << ',', put(r.plant(i));
+  for (int i = 0; i < 3; ++i) out_ << ',', put(r.reference(i));
+  out_ << ',', put(r.v_ref);
+  out_ << ',', put(r.omega_ref);
+  for (int i = 0; i < 2; ++i) out_ << ',', put(r.wheel_desired(i));
+  for (int i = 0; i < 2; ++i) out_ << ',', put(r.current_desired(i));
+  for (int i = 0; i < 2; ++i) out_ << ',', put(r.u(i));
+  out_ << ',' << (r.saturated ? 1 : 0);
+  for (double e : r.identification_error) out_ << ',', put(e);
+  out_ << ',', put(r.clf_valid ? r.clf_margin : 0.0);
+  for (int i = 0; i < 2; ++i) out_ << ',', put(r.tau_d(i));
+  for (int i = 0; i < 3; ++i) out_ << ',', put(r.measured_pose(i));
+  out_ << ',', put(r.v_cmd);
+  out_ << ',', put(r.omega_cmd);
+  out_ << ',' << (r.vision_frame ? 1 : 0) << ',' << (r.vision_estimate ? 1 : 0);
+  out_ << '\n';
 }
 
-nlohmann::ordered_json summary_json(const Scenario& s, const std::string& controller, const RunSummary& m) {
+nlohmann::ordered_json summary_json(const Scenario& s, const std::string& controller, const RunResult& r) {
+  const RunSummary& m = r.summary;
   nlohmann::ordered_json j;
   j["controller"] = controller;
   j["scenario"] = s.name;
@@ -59,6 +60,12 @@ nlohmann::ordered_json summary_json(const Scenario& s, const std::string& contro
   j["goal_error"] = m.goal_error;
   j["ticks"] = m.ticks;
   j["covariance_resets"] = m.covariance_resets;
+  j["outcome"] = to_string(r.outcome);
+  j["final_state"] = r.final_state;
+  j["final_faults"] = r.final_faults;
+  j["events"] = nlohmann::ordered_json::array();
+  for (const auto& [t, e] : r.events) j["events"].push_back({{"t", t}, {"state", e}});
+  if (r.bus) j["bus"] = bus_json(*r.bus);
   return j;
 }
 
@@ -74,12 +81,11 @@ nlohmann::ordered_json bus_json(const BusReport& b) {
   for (const NodeCounters& n : b.nodes) {
     for (const auto& [k, v] : n.counters) j["nodes"][n.name][k] = v;
   }
-  j["events"] = nlohmann::ordered_json::array();
-  for (const auto& [t, e] : b.events) j["events"].push_back({{"t", t}, {"state", e}});
   return j;
 }
 
-void print_summary(std::ostream& out, const Scenario& s, const std::string& controller, const RunSummary& m) {
+void print_summary(std::ostream& out, const Scenario& s, const std::string& controller, const RunResult& r) {
+  const RunSummary& m = r.summary;
   char line[256];
   std::snprintf(line, sizeof line, "scenario %s: %s (%s), %u ticks of T = %g s, seed %llu\n", s.name.c_str(),
                 controller.c_str(), scalar_name(s.scalar), m.ticks, s.T,
@@ -110,10 +116,15 @@ void print_summary(std::ostream& out, const Scenario& s, const std::string& cont
   std::snprintf(line, sizeof line, "final pose [%.4f, %.4f, %.4f], goal error %.4f m\n", m.final_pose(0),
                 m.final_pose(1), m.final_pose(2), m.goal_error);
   out << line;
-}
-
-void print_bus_summary(std::ostream& out, const BusReport& b) {
-  char line[256];
+  if (r.outcome != RunOutcome::kCompleted) {
+    std::snprintf(line, sizeof line, "outcome: %s (the controller %s; final state %s, faults 0x%04X)\n",
+                  to_string(r.outcome),
+                  r.outcome == RunOutcome::kNeverEnabled ? "was never enabled" : "did not run to the end",
+                  r.final_state.c_str(), static_cast<unsigned>(r.final_faults));
+    out << line;
+  }
+  if (!r.bus) return;
+  const BusReport& b = *r.bus;
   std::snprintf(
       line, sizeof line,
       "virtual bus: %llu frames, load %.1f %% at 500 kbit/s; injected: %llu lost, %llu corrupted, %llu "
@@ -130,7 +141,7 @@ void print_bus_summary(std::ostream& out, const BusReport& b) {
     out << '\n';
   }
   out << "  controller states:";
-  for (const auto& [t, e] : b.events) {
+  for (const auto& [t, e] : r.events) {
     std::snprintf(line, sizeof line, " %.2f s %s,", t, e.c_str());
     out << line;
   }

@@ -7,25 +7,36 @@
 #include <nlohmann/json.hpp>
 
 #include "runner/metrics.hpp"
+#include "runner/run.hpp"
 #include "runner/scenario.hpp"
+#include "runner/tick_record.hpp"
 
 namespace diffbot::sim {
 
-/// Every tick: time, plant state, reference, desired pseudo-controls, voltages, identification errors, CLF.
-/// Fixed columns and number format, so the same seed gives a byte-identical file.
-void write_csv(std::ostream& out, const RunLog& log);
+/// Every tick as a CSV row, written as the run goes: time, plant state, reference, desired pseudo-controls,
+/// voltages, identification errors, CLF. Fixed columns and number format, so the same seed gives a
+/// byte-identical file. The header goes out on construction.
+class CsvWriter {
+ public:
+  explicit CsvWriter(std::ostream& out);
+  void operator()(const TickRecord& r);
+
+ private:
+  std::ostream& out_;
+};
 
 /// The JSON summary of one run. Keys are an interface: controller,
 /// tracking_error.{x,y,theta}.{mean,std,rmse}, saturation_fraction, mean_abs_du, identification_rms[7],
-/// clf_violations, final_pose[3], goal_error, ticks.
+/// clf_violations, final_pose[3], goal_error, ticks, outcome ("completed", "never_enabled", "stopped"),
+/// final_state, final_faults, and bus for a --bus virtual run.
 [[nodiscard]] nlohmann::ordered_json summary_json(const Scenario& s, const std::string& controller,
-                                                  const RunSummary& m);
+                                                  const RunResult& r);
 
 /// Bus statistics and the frame counters per node and per fault cause of a --bus virtual run.
 [[nodiscard]] nlohmann::ordered_json bus_json(const BusReport& b);
-void print_bus_summary(std::ostream& out, const BusReport& b);
 
-/// The Table-1-style row and the smoothness figures, for a terminal.
-void print_summary(std::ostream& out, const Scenario& s, const std::string& controller, const RunSummary& m);
+/// The Table-1-style row, the smoothness figures and how the run ended, for a terminal; the bus report
+/// and the controller's state changes for a --bus virtual run.
+void print_summary(std::ostream& out, const Scenario& s, const std::string& controller, const RunResult& r);
 
 }  // namespace diffbot::sim

@@ -9,8 +9,7 @@
 #include <iostream>
 #include <thread>
 
-#include "runner/bus_loop.hpp"
-#include "runner/closed_loop.hpp"
+#include "runner/run.hpp"
 #include "runner/report.hpp"
 #include "scenario/scenario_keys.hpp"
 
@@ -47,7 +46,9 @@ std::vector<Table1Row> default_table1_rows() {
       {"torque pulse",
        {"disturbance.pulse_start=8", "disturbance.pulse_duration=0.5", "disturbance.pulse_torque=2,-2"}},
       {"sensor noise", {"noise.wheel_speed=0.01", "noise.current=0.005"}},
-      {"bus, 10 % loss, noise", {"bus.loss=0.1", "noise.wheel_speed=0.01", "noise.current=0.005"}, true},
+      {"bus, 10 % loss, noise",
+       {"bus.loss=0.1", "noise.wheel_speed=0.01", "noise.current=0.005", "controller.scalar=float"},
+       true},
   };
 }
 
@@ -82,7 +83,7 @@ std::vector<Table1Entry> run_table1(const Scenario& base, const std::vector<Tabl
   }
   parallel_jobs(entries.size(), threads, [&](std::size_t i) {
     const Scenario& s = entries[i].scenario;
-    entries[i].summary = summarize(entries[i].bus ? run_virtual_bus(s) : run_closed_loop(s), s.goal);
+    entries[i].result = entries[i].bus ? run_virtual_bus(s) : run_closed_loop(s);
   });
   return entries;
 }
@@ -108,7 +109,7 @@ void print_table1(std::ostream& out, const std::vector<Table1Entry>& entries) {
                     "paper");
       out << line;
     }
-    const RunSummary& m = e.summary;
+    const RunSummary& m = e.result.summary;
     std::string paper = "-";
     if (const auto p = published_table1(e.controller)) {
       char buf[64];
@@ -127,7 +128,7 @@ void print_table1(std::ostream& out, const std::vector<Table1Entry>& entries) {
 nlohmann::ordered_json table1_json(const std::vector<Table1Entry>& entries) {
   nlohmann::ordered_json a = nlohmann::ordered_json::array();
   for (const Table1Entry& e : entries) {
-    nlohmann::ordered_json j = summary_json(e.scenario, controller_name(e.controller), e.summary);
+    nlohmann::ordered_json j = summary_json(e.scenario, controller_name(e.controller), e.result);
     j["row"] = e.row;
     j["bus"] = e.bus ? "virtual" : "none";
     if (const auto p = published_table1(e.controller)) j["paper"] = {{"mean", p->mean}, {"std", p->std}};
@@ -156,8 +157,8 @@ std::array<double, 3> sigma_ratio(const std::vector<Table1Entry>& entries, const
   const RunSummary* o = nullptr;
   for (const Table1Entry& e : entries) {
     if (e.row != row) continue;
-    if (e.controller == ControllerType::kIonc) ionc = &e.summary;
-    if (e.controller == other) o = &e.summary;
+    if (e.controller == ControllerType::kIonc) ionc = &e.result.summary;
+    if (e.controller == other) o = &e.result.summary;
   }
   std::array<double, 3> r{};
   for (unsigned a = 0; a < 3; ++a)

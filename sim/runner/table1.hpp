@@ -15,6 +15,7 @@
 
 #include "runner/controller_dispatch.hpp"
 #include "runner/metrics.hpp"
+#include "runner/run.hpp"
 #include "runner/scenario.hpp"
 
 namespace diffbot::sim {
@@ -25,7 +26,7 @@ namespace diffbot::sim {
 void parallel_jobs(std::size_t n, unsigned threads, const std::function<void(std::size_t)>& job);
 
 /// One row of the table: a name, the scenario keys that make it (applied to the base scenario) and whether
-/// it runs over the virtual bus (the firmware task in float32) instead of in-process.
+/// the task reaches its drives over the virtual bus instead of in process.
 struct Table1Row {
   std::string name;
   std::vector<std::string> overrides;
@@ -33,7 +34,7 @@ struct Table1Row {
 };
 
 /// nominal; +100 % body mass (plant.payload=30); R_a +30 % / K_T -20 %; a torque pulse; sensor noise; the
-/// virtual bus with 10 % frame loss and sensor noise.
+/// virtual bus with 10 % frame loss and sensor noise, the controller in float32 as on the board.
 [[nodiscard]] std::vector<Table1Row> default_table1_rows();
 
 /// The paper's published Table 1 entry (mean, std; the signal is unspecified), if the controller has one.
@@ -48,10 +49,10 @@ struct Table1Entry {
   bool bus = false;
   ControllerType controller = ControllerType::kIonc;
   Scenario scenario{};
-  RunSummary summary{};
+  RunResult result{};
 };
 
-/// Runs every (row, controller) pair of the base scenario in-process, on `threads` threads (results do not
+/// Runs every (row, controller) pair of the base scenario, on `threads` threads (results do not
 /// depend on it). Throws ScenarioError on a bad row key, std::invalid_argument on invalid settings.
 [[nodiscard]] std::vector<Table1Entry> run_table1(const Scenario& base, const std::vector<Table1Row>& rows,
                                                   const std::vector<ControllerType>& controllers,

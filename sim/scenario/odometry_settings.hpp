@@ -10,14 +10,13 @@
 
 namespace diffbot::sim {
 
-/// Throws ScenarioError naming bus.counts_per_rev when the 16-bit encoder count cannot resolve the wheel
-/// speed limit in one control period (or the geometry is not positive).
-[[nodiscard]] inline app::OdometrySettings<float> odometry_settings(const Scenario& s) {
-  const app::OdometrySettings<float> o{static_cast<float>(s.bus.counts_per_rev),
-                                       static_cast<float>(s.ionc.nominal.r),
-                                       static_cast<float>(s.ionc.nominal.R)};
-  if (!app::odometry_settings_valid(o, static_cast<float>(s.limits.wheel_speed_max),
-                                    static_cast<float>(s.T))) {
+/// The task's odometry: bus.counts_per_rev and the controller's nominal r and R. Throws ScenarioError naming
+/// bus.counts_per_rev when the 16-bit encoder count cannot resolve the wheel speed limit in one period.
+template <typename S = float>
+[[nodiscard]] app::OdometrySettings<S> odometry_settings(const Scenario& s) {
+  const app::OdometrySettings<S> o{static_cast<S>(s.bus.counts_per_rev), static_cast<S>(s.ionc.nominal.r),
+                                   static_cast<S>(s.ionc.nominal.R)};
+  if (!app::odometry_settings_valid(o, static_cast<S>(s.limits.wheel_speed_max), static_cast<S>(s.T))) {
     const double per_period = s.bus.counts_per_rev * s.limits.wheel_speed_max * s.T / (2.0 * M_PI);
     throw ScenarioError("scenario key 'bus.counts_per_rev': " + std::to_string(s.bus.counts_per_rev) +
                         " counts per revolution give " + std::to_string(per_period) +

@@ -1,8 +1,9 @@
-// Instantiates the control task, around IONC and around each baseline of Table 1, against a minimal backend
-// with the firmware's warning set, so every host build proves the task compiles under the rules the MCU
+// Instantiates the control task with the native drives, around IONC and around each baseline of Table 1,
+// against a minimal bus with the firmware's warning set, so every host build proves the task compiles under the rules the MCU
 // build enforces.
 
 #include "diffbot/app/control_task.hpp"
+#include "diffbot/app/native_drives.hpp"
 #include "diffbot/core/baseline_defaults.hpp"
 
 namespace diffbot::app {
@@ -21,9 +22,13 @@ static_assert(hal::CanBus<NullBus>);
 
 }  // namespace
 
-template class ControlTask<NullBus>;
-template class ControlTask<NullBus, core::Nbc<float>>;
-template class ControlTask<NullBus, core::Hosm<float>>;
-template class ControlTask<NullBus, core::PiKanayama<float>>;
+using Drives = NativeDrives<NullBus>;
+static_assert(hal::CanMotorIo<Drives>);
+
+template class NativeDrives<NullBus>;
+template class ControlTask<NullBus, Drives>;
+template class ControlTask<NullBus, Drives, core::Nbc<float>>;
+template class ControlTask<NullBus, Drives, core::Hosm<float>>;
+template class ControlTask<NullBus, Drives, core::PiKanayama<float>>;
 
 }  // namespace diffbot::app

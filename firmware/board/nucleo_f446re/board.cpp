@@ -257,7 +257,7 @@ void diffbot_board_command_safe_state() {
   nucleo::CanBus& can = nucleo::board().can;
   if (!(block<f446::Rcc>(f446::kRccBase).apb1enr & f446::rcc::kApb1Can1) || !can.usable()) return;
   can.abort_pending();
-  if (nucleo::g_safe_state_hook != nullptr) nucleo::g_safe_state_hook(nucleo::g_safe_state_context, can);
+  if (nucleo::g_safe_state_hook != nullptr) nucleo::g_safe_state_hook(nucleo::g_safe_state_context);
   // About 2 ms at 180 MHz for the mailboxes to empty: a frame takes ~0.25 ms at 500 kbit/s.
   for (std::uint32_t i = 0; i < 100000u; ++i) {
     if (can.flush_without_interrupts()) break;

@@ -9,6 +9,7 @@
 
 #include <cstdint>
 
+#include "diffbot/board/control_loop.hpp"
 #include "diffbot/board/cortex_m.hpp"
 #include "diffbot/board/f446/bxcan.hpp"
 #include "diffbot/board/f446/clock_tree.hpp"
@@ -101,25 +102,26 @@ Board& start_board();
 void set_led(bool on);
 void set_driver_enable(bool on);
 
-/// What the fault handler calls to command the driver to 0 V through CAN: the task's enter_safe_state().
-using SafeStateHook = void (*)(void* context, CanBus& bus);
+/// What the fault handler calls to command the drives to 0 V: the task's enter_safe_state().
+using SafeStateHook = void (*)(void* context);
 void set_safe_state_hook(SafeStateHook hook, void* context);
 
-/// The 100 Hz loop: wait for the release, tick the task with the microsecond time, feed the watchdog only
-/// when the task reports a normal tick that finished before the next release. LED: slow blink (1 Hz) healthy,
-/// fast blink (5 Hz) unhealthy or late, steady on = fault (then the watchdog resets the chip); for the first
-/// 3 s after a watchdog reset, a double flash per second instead of the slow blink.
+/// The 100 Hz loop: wait for the release, run one period (board/control_loop.hpp: tick with the microsecond
+/// time, report a late tick to the task), feed the watchdog only after a healthy tick that finished before
+/// the next release. The task offers tick(now_us), healthy(), report_overrun() and enter_safe_state().
+/// LED: slow blink (1 Hz) healthy, fast blink (5 Hz) unhealthy or late, steady on = fault (then the
+/// watchdog resets the chip); for the first 3 s after a watchdog reset, a double flash per second instead
+/// of the slow blink.
 template <class Task>
 [[noreturn]] void run_control_loop(Task& task) {
   Board& b = board();
-  set_safe_state_hook([](void* t, CanBus& bus) { static_cast<Task*>(t)->enter_safe_state(bus); }, &task);
+  set_safe_state_hook([](void* t) { static_cast<Task*>(t)->enter_safe_state(); }, &task);
   Watchdog::start();
   set_driver_enable(true);
   std::uint32_t tick = 0;
   for (;;) {
     (void)b.timer.wait_next();
-    task.tick(b.can, b.clock.now_us());
-    const bool good = task.healthy() && !b.timer.release_pending();
+    const bool good = run_period(task, b.timer, b.clock.now_us()).feed_watchdog;
     if (good) Watchdog::feed();
     ++tick;
     const std::uint32_t phase = tick % 100u;

@@ -6,7 +6,7 @@
 
 namespace {
 
-diffbot::board::nucleo::BringupTask<diffbot::board::nucleo::CanBus> g_task;
+diffbot::board::nucleo::BringupTask<diffbot::board::nucleo::CanBus> g_task(diffbot::board::nucleo::board().can);
 
 }  // namespace
 

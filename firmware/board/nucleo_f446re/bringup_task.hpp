@@ -1,6 +1,6 @@
 #pragma once
-/// A stand-in task for bringing a board up before (or without) the application: the same four calls as
-/// diffbot::app::ControlTask, so it exercises the same loop, CAN backend, watchdog and fault path.
+/// A stand-in task for bringing a board up before (or without) the application: the calls the board's loop
+/// makes of the control task, so it exercises the same loop, CAN backend, watchdog and fault path.
 /// Per tick it drains the receive queue, answers echo requests, runs one float32 controller step
 /// (Ionc<float>, default settings, robot at rest at the reference) timed with the DWT cycle counter, and at
 /// 10 Hz reports on CAN:
@@ -23,12 +23,15 @@ namespace diffbot::board::nucleo {
 template <hal::CanBus Bus>
 class BringupTask {
  public:
+  explicit BringupTask(Bus& bus) : bus_(bus) {}
+
   bool configure() {
     cortex_m::start_cycle_counter();
     return controller_.configure(core::default_ionc_settings<float>());
   }
 
-  void tick(Bus& bus, std::uint64_t now_us) {
+  void tick(std::uint64_t now_us) {
+    Bus& bus = bus_;
     hal::CanRxFrame rx;
     for (int i = 0; i < 16 && bus.receive(rx); ++i) {
       if (rx.frame.id == kEchoRequest && !(rx.frame.flags & hal::kCanFlagExtended)) {
@@ -52,7 +55,11 @@ class BringupTask {
 
   [[nodiscard]] bool healthy() const { return healthy_; }
 
-  void enter_safe_state(Bus& bus) {
+  /// A late tick is visible in the cycle counts it reports; nothing else to do here.
+  void report_overrun() { ++overruns_; }
+
+  void enter_safe_state() {
+    Bus& bus = bus_;
     hal::CanFrame f;
     f.id = kSafeState;
     f.dlc = 4;
@@ -110,8 +117,10 @@ class BringupTask {
     }
   }
 
+  Bus& bus_;
   core::Ionc<float> controller_{};
   std::uint32_t ticks_ = 0;
+  std::uint32_t overruns_ = 0;
   std::uint32_t last_cycles_ = 0;
   std::uint32_t max_cycles_ = 0;
   std::uint64_t last_now_us_ = 0;

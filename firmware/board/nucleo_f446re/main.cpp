@@ -1,15 +1,26 @@
-// The board image: the real control task (firmware/app) on NUCLEO-F446RE's bxCAN, released at 100 Hz.
+// The board image: the real control task (firmware/app) on NUCLEO-F446RE's bxCAN, with the motor driver of
+// the native protocol on the same bus, released at 100 Hz.
 #include "board.hpp"
 #include "diffbot/app/control_task.hpp"
+#include "diffbot/app/native_drives.hpp"
 
 namespace {
 
-diffbot::app::ControlTask<diffbot::board::nucleo::CanBus> g_task;
+namespace nucleo = diffbot::board::nucleo;
+using Drives = diffbot::app::NativeDrives<nucleo::CanBus>;
+using Task = diffbot::app::ControlTask<nucleo::CanBus, Drives>;
+
+// The drives only keep the bus's address here, so the order of static construction does not matter.
+Drives g_drives(nucleo::board().can);
+Task g_task;
+diffbot::board::BoundTask<Task, nucleo::CanBus, Drives> g_bound(g_task, nucleo::board().can, g_drives);
 
 }  // namespace
 
 int main() {
-  diffbot::board::nucleo::start_board();
-  if (!g_task.configure(diffbot::app::TaskConfig{})) diffbot::board::panic("task configuration refused");
-  diffbot::board::nucleo::run_control_loop(g_task);
+  nucleo::start_board();
+  const diffbot::app::TaskConfig<> config{};
+  if (!g_drives.configure(config.ids, config.e2e) || !g_task.configure(config))
+    diffbot::board::panic("task configuration refused");
+  nucleo::run_control_loop(g_bound);
 }

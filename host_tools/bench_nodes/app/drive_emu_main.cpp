@@ -24,6 +24,7 @@
 #include "diffbot/bench/truth_pose.hpp"
 #include "diffbot/hal/stop_signal.hpp"
 #include "nodes/drive_emulator.hpp"
+#include "scenario/node_configs.hpp"
 #include "scenario/scenario_keys.hpp"
 
 namespace {
@@ -77,7 +78,7 @@ int run_lockstep(tools::PeriodicLoop& loop, Bus& bus, sim::DriveEmulator<Bus>& d
     const std::uint64_t start = hal::LinuxMonotonicClock{}.now_us();
     drive.poll(bus, now);  // feedback of this period, sampled at t = now
     const std::uint8_t counter = truth.next_counter();
-    if (!truth.send(bus, drive.plant().state().segment<3>(0))) ++truth_failed;
+    if (!truth.send(bus, drive.state().segment<3>(0))) ++truth_failed;
     drive.advance(phase_s);
     controller.heard(bus.inner().wait_readable(controller.present() ? timeout_ms : 0), now);
     drive.poll(bus, now + phase_us);  // the command of this tick acts from the controller's phase on
@@ -95,7 +96,7 @@ int run_lockstep(tools::PeriodicLoop& loop, Bus& bus, sim::DriveEmulator<Bus>& d
       "feedback sent %u, tx dropped %u, truth frames failed %llu; final pose %s",
       static_cast<double>(now) * 1e-6, c.commands_applied, c.commands_corrupt, c.commands_stale, c.timeouts,
       c.feedback_sent, c.tx_dropped, static_cast<unsigned long long>(truth_failed),
-      pose_text(drive.plant().state().segment<3>(0)).c_str());
+      pose_text(drive.state().segment<3>(0)).c_str());
   tools::log_line(kProgram, summary);
   tools::log_line(kProgram, "timing (lock-step steps, wall clock): " + stats.summary());
   return loop.error_errno() != 0 ? tools::kExitFailure : tools::kExitOk;
@@ -167,20 +168,14 @@ int run(int argc, char** argv) {
   try {
     if (!scenario_path.empty()) sim::load_scenario_file(s, scenario_path);
     for (const auto& o : overrides) sim::apply_override(s, o);
+    sim::validate_scenario(s);
   } catch (const sim::ScenarioError& e) {
     std::fprintf(stderr, "%s: %s\n", kProgram, e.what());
     return tools::kExitUsage;
   }
-  sim::DriveEmulatorConfig config;
+  sim::DriveEmulatorConfig config = sim::drive_emulator_config(s, static_cast<double>(step_us));
   config.ids = bus_options.ids;
-  config.plant = s.plant;
-  config.plant.substeps =
-      std::max(1, static_cast<int>(std::lround(s.plant.substeps * step_us / (s.T * 1e6))));
   config.feedback_period_us = feedback_period_us;
-  config.counts_per_wheel_rev = s.bus.counts_per_rev;
-  config.speed_noise = s.noise.wheel_speed;
-  config.current_noise = s.noise.current;
-  config.seed = s.seed;
   std::optional<sim::DriveEmulator<Bus>> drive;
   try {
     drive.emplace(config);
@@ -190,7 +185,7 @@ int run(int argc, char** argv) {
   }
   sim::State7 x0 = sim::State7::Zero();
   x0.segment<3>(0) = s.start;
-  drive->plant().set_state(x0);
+  drive->set_state(x0);
 
   std::optional<hal::SocketCanBus> socket = tools::open_bus_or_report(kProgram, bus_options.iface);
   if (!socket) return tools::kExitUsage;
@@ -262,7 +257,7 @@ int run(int argc, char** argv) {
     }
     drive->poll(bus, now);
     if (truth_period_us != 0 && now >= next_truth_us) {
-      if (!truth.send(bus, drive->plant().state().segment<3>(0))) ++truth_failed;
+      if (!truth.send(bus, drive->state().segment<3>(0))) ++truth_failed;
       next_truth_us += truth_period_us;
     }
     const sim::DriveEmulatorCounters& c = drive->counters();
@@ -285,7 +280,7 @@ int run(int argc, char** argv) {
       "stopping: 0 V on both motors; commands applied %u, corrupt %u, stale %u, timeouts %u, feedback "
       "sent %u, tx dropped %u, truth frames failed %llu; final pose %s",
       c.commands_applied, c.commands_corrupt, c.commands_stale, c.timeouts, c.feedback_sent, c.tx_dropped,
-      static_cast<unsigned long long>(truth_failed), pose_text(drive->plant().state().segment<3>(0)).c_str());
+      static_cast<unsigned long long>(truth_failed), pose_text(drive->state().segment<3>(0)).c_str());
   tools::log_line(kProgram, summary);
   tools::log_line(kProgram, "timing: " + loop->stats().summary());
   if (loop->error_errno() != 0) {

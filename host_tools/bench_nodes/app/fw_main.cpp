@@ -15,12 +15,12 @@
 #include <vector>
 
 #include "diffbot/app/control_task.hpp"
+#include "diffbot/app/native_drives.hpp"
 #include "diffbot/bench/lockstep.hpp"
 #include "diffbot/bench/node_cli.hpp"
 #include "diffbot/bench/sim_time.hpp"
-#include "diffbot/core/settings_cast.hpp"
 #include "diffbot/hal/stop_signal.hpp"
-#include "scenario/odometry_settings.hpp"
+#include "scenario/node_configs.hpp"
 #include "scenario/scenario_keys.hpp"
 
 namespace {
@@ -41,12 +41,20 @@ std::string hex16(std::uint16_t v) {
   return b;
 }
 
-/// One tick of the task with the logging around it: overruns, state changes, newly raised fault bits.
+/// The task and the motor driver it reaches on the same bus, ticked with the logging around it: overruns,
+/// state changes, newly raised fault bits.
 template <class TaskBus>
 class TaskRunner {
  public:
-  explicit TaskRunner(app::ControlTask<TaskBus>& task, unsigned overrun_limit)
-      : task_(task), overrun_limit_(overrun_limit) {}
+  using Drives = app::NativeDrives<TaskBus>;
+  using Task = app::ControlTask<TaskBus, Drives>;
+
+  TaskRunner(Task& task, TaskBus& bus, unsigned overrun_limit)
+      : task_(task), drives_(bus), overrun_limit_(overrun_limit) {}
+
+  [[nodiscard]] bool configure(const app::TaskConfig<>& config) {
+    return drives_.configure(config.ids, config.e2e) && task_.configure(config);
+  }
 
   void tick(TaskBus& bus, std::uint64_t now, std::uint64_t missed) {
     if (missed > overrun_limit_) {
@@ -54,8 +62,8 @@ class TaskRunner {
       ++overruns_reported_;
       tools::log_line(kProgram, "tick overrun: " + std::to_string(missed) + " release(s) missed");
     }  // fewer missed releases are only counted (the timing line at exit)
-    task_.tick(bus, now);
-    const app::TaskStatus& st = task_.status();
+    task_.tick(bus, drives_, now);
+    const auto& st = task_.status();
     // Saturation is a per-tick fact, not a latched fault: counted, not logged.
     const auto info = static_cast<std::uint16_t>(st.faults & ~protocol::kFaultSaturation);
     if (st.supervisor.state != last_state_ || st.supervisor.faults != last_latched_) {
@@ -84,7 +92,7 @@ class TaskRunner {
 
   /// 0 V with the power stage disabled, then the counters.
   void stop(TaskBus& bus) {
-    task_.enter_safe_state(bus);
+    task_.enter_safe_state(drives_);
     tools::log_line(kProgram, "stopping: motor command 0 V, power stage disabled");
     const app::TaskCounters& c = task_.counters();
     const hal::CanCounters bc = bus.counters();
@@ -93,14 +101,15 @@ class TaskRunner {
         summary, sizeof summary,
         "ticks %u, overruns reported %llu, saturated ticks %u, rejected frames %u, stale %u, unknown "
         "%u, commands refused %u, tx dropped %u, bus-off %u; bus tx %u rx %u rx_overruns %u",
-        c.ticks, static_cast<unsigned long long>(overruns_reported_), c.saturated_ticks, c.decode.not_ok(),
-        c.stale_frames, c.unknown_frames, c.commands_refused, c.tx_dropped, c.bus_off, bc.tx_frames,
+        c.ticks, static_cast<unsigned long long>(overruns_reported_), c.saturated_ticks,
+        c.decode.not_ok() + c.drives.rejected, c.stale_frames + c.drives.stale, c.unknown_frames, c.commands_refused, c.tx_dropped, c.bus_off, bc.tx_frames,
         bc.rx_frames, bc.rx_overruns);
     tools::log_line(kProgram, summary);
   }
 
  private:
-  app::ControlTask<TaskBus>& task_;
+  Task& task_;
+  Drives drives_;
   unsigned overrun_limit_;
   std::uint64_t overruns_reported_ = 0;
   protocol::NodeState last_state_ = protocol::NodeState::kBoot;
@@ -109,12 +118,13 @@ class TaskRunner {
 };
 
 /// Lock-step: one tick per SimTruthPose of the driver emulator (lockstep.hpp), at its time plus the phase.
-int run_lockstep(hal::SocketCanBus& socket, const app::TaskConfig& config, std::uint32_t phase_us,
+int run_lockstep(hal::SocketCanBus& socket, const app::TaskConfig<>& config, std::uint32_t phase_us,
                  unsigned overrun_limit, double duration_s) {
+  using Runner = TaskRunner<tools::LockstepFollowerBus>;
   tools::LockstepFollowerBus bus(socket, config.ids, config.period_us);
-  static app::ControlTask<tools::LockstepFollowerBus> task;
-  if (!task.configure(config)) return tools::kExitUsage;
-  TaskRunner<tools::LockstepFollowerBus> runner(task, overrun_limit);
+  static Runner::Task task;  // large (the identifier's covariances): not on the stack
+  Runner runner(task, bus, overrun_limit);
+  if (!runner.configure(config)) return tools::kExitUsage;
   tools::ReleaseStats stats;
   const auto end_us = static_cast<std::uint64_t>(duration_s * 1e6);
   while (bus.wait_step(hal::stop_requested())) {
@@ -183,30 +193,21 @@ int run(int argc, char** argv) {
     return tools::kExitUsage;
   }
 
-  sim::Scenario s;
-  app::OdometrySettings<float> odometry;
+  app::TaskConfig<> config;
   try {
+    sim::Scenario s;
     if (!scenario_path.empty()) sim::load_scenario_file(s, scenario_path);
     for (const auto& o : overrides) sim::apply_override(s, o);
     s.T = static_cast<double>(period_us) * 1e-6;  // the task's period, for the odometry check
-    odometry = sim::odometry_settings(s);
+    sim::validate_scenario(s);
+    config = sim::task_config<float>(s);
   } catch (const sim::ScenarioError& e) {
     std::fprintf(stderr, "%s: %s\n", kProgram, e.what());
     return tools::kExitUsage;
   }
-  app::TaskConfig config;
   config.ids = bus_options.ids;
-  config.period_us = period_us;
   config.reference_timeout_us = static_cast<std::uint32_t>(reference_timeout_ms * 1000.0);
   config.feedback_timeout_us = static_cast<std::uint32_t>(feedback_timeout_ms * 1000.0);
-  config.controller = core::cast_settings<float>(s.ionc);
-  config.limits = core::cast_settings<float>(s.limits);
-  config.odometry = odometry;
-  static app::ControlTask<Bus> task;  // large (the identifier's covariances): not on the stack
-  if (!task.configure(config)) {
-    std::fprintf(stderr, "%s: invalid controller configuration (scenario controller.* keys)\n", kProgram);
-    return tools::kExitUsage;
-  }
 
   std::optional<hal::SocketCanBus> socket = tools::open_bus_or_report(kProgram, bus_options.iface);
   if (!socket) return tools::kExitUsage;
@@ -229,13 +230,18 @@ int run(int argc, char** argv) {
   if (lockstep) return run_lockstep(*socket, config, phase_us, overrun_limit, bus_options.duration_s);
 
   Bus bus(*socket, time);
+  static TaskRunner<Bus>::Task task;  // large (the identifier's covariances): not on the stack
+  TaskRunner<Bus> runner(task, bus, overrun_limit);
+  if (!runner.configure(config)) {
+    std::fprintf(stderr, "%s: invalid controller configuration (scenario controller.* keys)\n", kProgram);
+    return tools::kExitUsage;
+  }
   std::string error;
   auto loop = tools::PeriodicLoop::create(period_us, phase_us, time, hal::stop_requested(), error);
   if (!loop) {
     std::fprintf(stderr, "%s: timer: %s\n", kProgram, error.c_str());
     return tools::kExitFailure;
   }
-  TaskRunner<Bus> runner(task, overrun_limit);
   const std::uint64_t end_us = bus_options.duration_s > 0.0
                                    ? time.now_us() + static_cast<std::uint64_t>(bus_options.duration_s * 1e6)
                                    : 0;

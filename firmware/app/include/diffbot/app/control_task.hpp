@@ -1,14 +1,17 @@
 #pragma once
 /// The firmware's 100 Hz control task: read -> update -> write, in one place.
 ///
-///   read:   drain every received frame, check it (decode + E2E), keep the latest usable values per stream
-///   update: supervisor, odometry from the wheel feedback, reference integration, the IONC core, limits
-///   write:  motor command every tick, heartbeat at 10 Hz, telemetry at 20 Hz
+///   read:   drain every received frame, check it (decode + E2E), keep the latest usable values per stream;
+///           take each wheel's new sample from the drives
+///   update: supervisor, odometry from the wheel samples, reference integration, the controller, limits
+///   write:  voltage command to the drives every tick, heartbeat at 10 Hz, telemetry at 20 Hz
 ///
-/// The task is a template on its CAN backend (the `CanBus` concept): the board's bxCAN driver, SocketCAN on
-/// Linux and the simulator's virtual bus each instantiate it, so a tick makes direct calls and no virtual
-/// dispatch. Time is passed in (`now_us` on the firmware's own monotonic clock); the task never reads a
-/// clock. Interrupts never call into it: the backend queues frames and the task drains them.
+/// The task is a template on its two HAL seams: the CAN bus to the companion computer and the bench
+/// (`hal::CanBus`: the board's bxCAN, SocketCAN, the simulator's buses) and the wheel drives (`hal::MotorIo`:
+/// the motor driver on that same bus, or the software plant of model (1)), and on the tracking controller,
+/// whose scalar the whole task computes in. A tick makes direct calls, no virtual dispatch. Time is passed in
+/// (`now_us` on the firmware's own monotonic clock); the task never reads a clock. Interrupts never call into
+/// it: the backends queue frames and the task drains them.
 ///
 /// Safety rules. Only fresh, usable reference frames (CRC ok, E2E ok/initial/some-lost, values in range) feed
 /// the reference watchdog; a stale or invalid stream brakes actively (zero twist, the controller drives the
@@ -28,11 +31,14 @@
 #include "diffbot/core/controller.hpp"
 #include "diffbot/core/defaults.hpp"
 #include "diffbot/hal/can.hpp"
+#include "diffbot/hal/motor_io.hpp"
+#include "diffbot/protocol/checked_receive.hpp"
 #include "diffbot/protocol/e2e.hpp"
 #include "diffbot/protocol/messages.hpp"
 
 namespace diffbot::app {
 
+template <typename S = float>
 struct TaskConfig {
   protocol::NodeIds ids{};
   std::uint32_t period_us = 10000;              ///< control period T
@@ -44,19 +50,18 @@ struct TaskConfig {
   std::uint16_t telemetry_every_ticks = 5;   ///< 20 Hz
   float current_limit = 12.0f;               ///< |i| above this is an overcurrent (informational) [A]
   /// A counter step of up to 4 (three frames lost) still carries fresh data on these streams; larger steps,
-  /// steps back and repeats are not used (and are counted).
-  /// A counter step of up to 4 (three frames lost) still carries fresh data on these streams; larger steps,
   /// steps back and repeats are not used, and are counted.
   protocol::E2eConfig e2e{4};
-  core::IoncSettings<float> controller = core::default_ionc_settings<float>();
-  core::TwistLimits<float> limits = core::default_twist_limits<float>();
-  OdometrySettings<float> odometry{};
+  core::IoncSettings<S> controller = core::default_ionc_settings<S>();
+  core::TwistLimits<S> limits = core::default_twist_limits<S>();
+  OdometrySettings<S> odometry{};
 };
 
 /// Counters of everything the task rejected or missed; the heartbeat carries a summary.
 struct TaskCounters {
   protocol::DecodeCounters decode{};   ///< rejected frames per decode status
   std::uint32_t unknown_frames = 0;    ///< identifiers that are not ours
+  hal::MotorIoCounters drives{};       ///< the drives' link, as last read
   std::uint32_t stale_frames = 0;      ///< intact frames the E2E check did not let through
   std::uint32_t commands_refused = 0;  ///< commands the state did not allow
   std::uint32_t tx_dropped = 0;        ///< frames the backend could not queue
@@ -67,61 +72,77 @@ struct TaskCounters {
 };
 
 /// The task's view of the last tick, for telemetry, tests and the simulator.
+template <typename S = float>
 struct TaskStatus {
   SupervisorState supervisor{};
   Actuation actuation = Actuation::kOff;
   std::uint16_t faults = 0;  ///< supervisor faults | informational bits, as in the heartbeat
-  core::Vec3<float> pose = core::Vec3<float>::Zero();       ///< odometry
-  core::Vec3<float> reference = core::Vec3<float>::Zero();  ///< chi_1delta,k
-  core::Twist<float> twist{};                               ///< limited reference twist
-  core::IoncOutput<float> control{};                        ///< last controller output (zero when off)
-  protocol::MotorCommand command{};                         ///< what was sent this tick
+  core::Vec3<S> pose = core::Vec3<S>::Zero();       ///< odometry
+  core::Vec3<S> reference = core::Vec3<S>::Zero();  ///< chi_1delta,k
+  core::Twist<S> twist{};                           ///< limited reference twist
+  core::Twist<S> requested{};                       ///< the twist asked for, before the limits
+  core::IoncOutput<S> control{};                    ///< last controller output (zero when off)
+  hal::VoltageCommand command{};                    ///< what went to the drives this tick
   std::uint64_t feedback_age_us = 0;   ///< age of the older of the two wheels' last usable feedback
   std::uint64_t reference_age_us = 0;  ///< age of the last usable reference
   bool measured = false;               ///< both wheels' feedback arrived this tick
 };
 
-template <hal::CanBus Bus, core::TrackingController Controller = core::Ionc<float>>
+/// Points of a tick a probe is told about (the emulated MCU counts the instructions between them).
+enum class TaskStage : std::uint8_t { kControllerStart, kControllerEnd };
+
+/// The default probe: nothing.
+struct NoTaskProbe {
+  void operator()(TaskStage) const {}
+};
+
+template <hal::CanBus Bus, hal::MotorIo Motors, core::TrackingController Controller = core::Ionc<float>>
 class ControlTask {
  public:
+  using S = typename Controller::Scalar;
+  using Config = TaskConfig<S>;
+  using Status = TaskStatus<S>;
   using ControllerSettings = typename Controller::Settings;
 
   /// Validates the configuration, sets up IONC with c.controller. Returns false on an invalid one; the task
   /// then stays idle with kFaultConfig set. Call at init, before the first tick.
-  [[nodiscard]] bool configure(const TaskConfig& c) requires std::same_as<Controller, core::Ionc<float>> {
+  [[nodiscard]] bool configure(const Config& c) requires std::same_as<Controller, core::Ionc<S>> {
     return configure(c, c.controller);
   }
 
   /// The same for any controller with its own settings (T is taken from c.period_us).
-  [[nodiscard]] bool configure(const TaskConfig& c, const ControllerSettings& controller_settings) {
+  [[nodiscard]] bool configure(const Config& c, const ControllerSettings& controller_settings) {
+    const S T = static_cast<S>(c.period_us) * S(1e-6);
     config_ok_ = protocol::node_ids_valid(c.ids) && c.period_us > 0 && c.reference_timeout_us > 0 &&
                  c.feedback_timeout_us > 0 && c.heartbeat_every_ticks > 0 && c.telemetry_every_ticks > 0 &&
                  c.current_limit > 0.0f && protocol::e2e_config_valid(c.e2e) &&
-                 odometry_settings_valid(c.odometry, c.limits.wheel_speed_max,
-                                         static_cast<float>(c.period_us) * 1e-6f);
+                 odometry_settings_valid(c.odometry, c.limits.wheel_speed_max, T);
     ControllerSettings cs = controller_settings;
-    cs.T = static_cast<float>(c.period_us) * 1e-6f;
+    cs.T = T;
     config_ok_ = config_ok_ && controller_.configure(cs);
     u_max_ = cs.u_max;
-    for (auto* r : {&e2e_reference_, &e2e_feedback_[0], &e2e_feedback_[1]})
-      config_ok_ = r->configure(c.e2e) && config_ok_;
+    config_ok_ = e2e_reference_.configure(c.e2e) && config_ok_;
     config_ = c;
-    status_ = TaskStatus{};
-    odometry_.reset(core::Vec3<float>::Zero());
-    reference_.reset(core::Vec3<float>::Zero());
+    status_ = Status{};
+    odometry_.reset(core::Vec3<S>::Zero());
+    reference_.reset(core::Vec3<S>::Zero());
     info_faults_ = config_ok_ ? std::uint16_t{0} : std::uint16_t{protocol::kFaultConfig};
     filters_set_ = false;
     return config_ok_;
   }
 
   /// One period. `now_us` is the firmware's monotonic time at the release of this tick.
-  void tick(Bus& bus, std::uint64_t now_us) {
+  void tick(Bus& bus, Motors& motors, std::uint64_t now_us) { tick(bus, motors, now_us, NoTaskProbe{}); }
+
+  /// The same, with `probe(stage)` called around the controller step (instruction counts).
+  template <typename Probe>
+  void tick(Bus& bus, Motors& motors, std::uint64_t now_us, Probe&& probe) {
     tick_completed_ = false;
     now_us_ = now_us;
-    if (!filters_set_) set_filters(bus);
-    read(bus);
-    update();
-    write(bus);
+    if (!filters_set_) set_filters(bus, motors);
+    read(bus, motors);
+    update(probe);
+    write(bus, motors);
     ++counters_.ticks;
     ++tick_index_;
     tick_completed_ = true;
@@ -131,7 +152,7 @@ class ControlTask {
   [[nodiscard]] bool healthy() const { return tick_completed_ && config_ok_; }
 
   /// Commands 0 V with the power stage disabled. For shutdown and fault handlers; non-blocking.
-  void enter_safe_state(Bus& bus) { send(bus, protocol::MotorCommand{0.0f, 0.0f, false}, motor_counter_); }
+  void enter_safe_state(Motors& motors) { (void)motors.write(hal::VoltageCommand{}); }
 
   /// The driver of the task reports a missed deadline (the next tick latches kFaultTaskOverrun).
   void report_overrun() {
@@ -139,32 +160,31 @@ class ControlTask {
     ++counters_.overruns;
   }
 
-  [[nodiscard]] const TaskStatus& status() const { return status_; }
+  [[nodiscard]] const Status& status() const { return status_; }
   [[nodiscard]] const TaskCounters& counters() const { return counters_; }
-  [[nodiscard]] const TaskConfig& config() const { return config_; }
+  [[nodiscard]] const Config& config() const { return config_; }
+  [[nodiscard]] const Controller& controller() const { return controller_; }
 
  private:
   struct WheelFeedback {
-    protocol::MotorFeedback value{};
-    std::uint64_t last_valid_us = 0;
+    hal::WheelSample value{};
     bool seen = false;
     bool fresh_this_tick = false;
   };
 
-  void set_filters(Bus& bus) {
+  void set_filters(Bus& bus, Motors& motors) {
     using protocol::MessageKind;
-    const MessageKind kinds[] = {MessageKind::kCommand, MessageKind::kMotorFeedbackRight,
-                                 MessageKind::kMotorFeedbackLeft, MessageKind::kReference};
-    hal::CanFilter filters[4];
-    for (unsigned i = 0; i < 4; ++i)
-      filters[i] = {protocol::frame_id(kinds[i], config_.ids), hal::kCanStandardIdMask};
-    filters_set_ = bus.set_filters(filters, 4);
+    hal::CanFilter filters[2 + hal::kMaxMotorIoFilters];
+    filters[0] = {protocol::frame_id(MessageKind::kCommand, config_.ids), hal::kCanStandardIdMask};
+    filters[1] = {protocol::frame_id(MessageKind::kReference, config_.ids), hal::kCanStandardIdMask};
+    std::size_t n = 2;
+    if constexpr (hal::CanMotorIo<Motors>) n += std::min(motors.filters(filters + 2), hal::kMaxMotorIoFilters);
+    filters_set_ = bus.set_filters(filters, n);
   }
 
   // ---- read
-  void read(Bus& bus) {
+  void read(Bus& bus, Motors& motors) {
     command_ = Command::kNone;
-    for (auto& w : feedback_) w.fresh_this_tick = false;
     if (bus.state() == hal::CanBusState::kBusOff) {
       bus.recover();
       ++counters_.bus_off;
@@ -174,39 +194,48 @@ class ControlTask {
     while (bus.receive(rx)) {
       // Freshness counts from the frame's arrival on this clock (never from the future).
       rx_time_us_ = rx.timestamp_us <= now_us_ ? rx.timestamp_us : now_us_;
+      rx.timestamp_us = rx_time_us_;
+      if constexpr (hal::CanMotorIo<Motors>) {
+        if (motors.on_frame(rx)) continue;
+      }
       handle(rx.frame);
     }
-    for (auto* r : {&e2e_reference_, &e2e_feedback_[0], &e2e_feedback_[1]}) (void)r->on_tick();
+    (void)e2e_reference_.on_tick();
+    for (unsigned w = 0; w < 2; ++w) {
+      hal::WheelSample sample;
+      feedback_[w].fresh_this_tick = motors.take(w, sample);
+      if (!feedback_[w].fresh_this_tick) continue;
+      if (sample.received_us > now_us_) sample.received_us = now_us_;
+      feedback_[w].value = sample;
+      feedback_[w].seen = true;
+    }
+    note_drive_counters(motors.counters());
     const hal::CanCounters c = bus.counters();
     if (c.rx_overruns != last_rx_overruns_) raise(protocol::kFaultRxOverrun);
     last_rx_overruns_ = c.rx_overruns;
   }
 
-  /// Decodes a frame, runs it through its stream's E2E checker and tells whether its data may be used.
+  /// The drives' link counts its own rejections; every increment raises the same bits as the task's own.
+  void note_drive_counters(const hal::MotorIoCounters& now) {
+    const hal::MotorIoCounters& before = counters_.drives;
+    if (now.rejected != before.rejected) raise(protocol::kFaultInvalidFrame);
+    if (now.sequence_errors != before.sequence_errors) raise(protocol::kFaultSequence);
+    if (now.commands_dropped != before.commands_dropped) raise(protocol::kFaultTxDropped);
+    counters_.drives = now;
+  }
+
+  /// Decodes a frame of one of the task's own streams and tells whether its data may be used.
   template <typename Message>
-  bool accept(const hal::CanFrame& f, protocol::E2eReceiver& e2e, Message& out,
-              protocol::DecodeStatus* status = nullptr) {
-    std::uint8_t counter = 0;
-    const protocol::DecodeStatus st = protocol::decode(f, config_.ids, out, counter);
-    if (status != nullptr) *status = st;
-    if (st != protocol::DecodeStatus::kOk) {
-      counters_.decode.count(st);
+  bool accept(const hal::CanFrame& f, protocol::E2eReceiver& e2e, Message& out) {
+    const protocol::Receipt r = protocol::receive_checked(f, config_.ids, e2e, out);
+    if (r.decode != protocol::DecodeStatus::kOk) {
+      counters_.decode.count(r.decode);
       raise(protocol::kFaultInvalidFrame);
-    }
-    if (st == protocol::DecodeStatus::kWrongCrc || st == protocol::DecodeStatus::kWrongDlc ||
-        st == protocol::DecodeStatus::kWrongFormat || st == protocol::DecodeStatus::kWrongId) {
-      if (st == protocol::DecodeStatus::kWrongCrc) (void)e2e.on_frame(counter, false);
-      return false;
-    }
-    const protocol::E2eStatus e = e2e.on_frame(counter, true);
-    if (st != protocol::DecodeStatus::kOk) return false;
-    if (!protocol::e2e_usable(e)) {
+    } else if (!r.usable) {
       ++counters_.stale_frames;
-      if (e == protocol::E2eStatus::kWrongSequence) raise(protocol::kFaultSequence);
-      return false;
     }
-    if (e == protocol::E2eStatus::kOkSomeLost) raise(protocol::kFaultSequence);
-    return true;
+    if (r.sequence_error()) raise(protocol::kFaultSequence);
+    return r.usable;
   }
 
   void handle(const hal::CanFrame& f) {
@@ -239,23 +268,10 @@ class ControlTask {
         }
         break;
       }
-      case MessageKind::kMotorFeedbackRight:
-      case MessageKind::kMotorFeedbackLeft: {
-        protocol::MotorFeedback m;
-        const unsigned w =
-            protocol::identify(f.id, config_.ids) == MessageKind::kMotorFeedbackRight ? 0u : 1u;
-        if (accept(f, e2e_feedback_[w], m)) {
-          feedback_[w].value = m;
-          feedback_[w].last_valid_us = rx_time_us_;
-          feedback_[w].seen = true;
-          feedback_[w].fresh_this_tick = true;
-        }
-        break;
-      }
       case MessageKind::kReference: {
         protocol::Reference m;
         if (accept(f, e2e_reference_, m)) {
-          reference_command_ = core::Twist<float>{m.v, m.omega};
+          reference_command_ = core::Twist<S>{S(m.v), S(m.omega)};
           reference_last_valid_us_ = rx_time_us_;
           reference_seen_ = true;
         }
@@ -270,7 +286,7 @@ class ControlTask {
   // ---- update
   [[nodiscard]] bool feedback_fresh() const {
     for (const auto& w : feedback_) {
-      if (!w.seen || now_us_ - w.last_valid_us > config_.feedback_timeout_us) return false;
+      if (!w.seen || now_us_ - w.value.received_us > config_.feedback_timeout_us) return false;
     }
     return true;
   }
@@ -279,7 +295,8 @@ class ControlTask {
     return reference_seen_ && now_us_ - reference_last_valid_us_ <= config_.reference_timeout_us;
   }
 
-  void update() {
+  template <typename Probe>
+  void update(Probe& probe) {
     if (feedback_[0].fresh_this_tick && feedback_[1].fresh_this_tick)
       odometry_.update(feedback_[0].value.encoder_count, feedback_[1].value.encoder_count, config_.odometry);
 
@@ -302,46 +319,56 @@ class ControlTask {
     status_.supervisor = r.next;
     status_.actuation = actuation(r.next);
 
-    core::BlockState<float> chi;
+    core::BlockState<S> chi;
     chi.pose = odometry_.pose();
-    chi.wheel = {feedback_[0].value.wheel_speed, feedback_[1].value.wheel_speed};
-    chi.current = {feedback_[0].value.current, feedback_[1].value.current};
-    if (chi.current.cwiseAbs().maxCoeff() > config_.current_limit) raise(protocol::kFaultOvercurrent);
+    chi.wheel = {S(feedback_[0].value.speed), S(feedback_[1].value.speed)};
+    chi.current = {S(feedback_[0].value.current), S(feedback_[1].value.current)};
+    if (chi.current.cwiseAbs().maxCoeff() > S(config_.current_limit)) raise(protocol::kFaultOvercurrent);
 
-    const float T = static_cast<float>(config_.period_us) * 1e-6f;
+    const S T = static_cast<S>(config_.period_us) * S(1e-6);
+    status_.requested = status_.actuation == Actuation::kTrack ? reference_command_ : core::Twist<S>{};
     if (status_.actuation == Actuation::kOff) {
       reference_.reset(odometry_.pose());
-      status_.control = core::IoncOutput<float>{};
-      status_.command = protocol::MotorCommand{0.0f, 0.0f, false};
+      status_.control = core::IoncOutput<S>{};
+      status_.command = hal::VoltageCommand{};
       controller_valid_ = true;
     } else {
-      const core::Twist<float> wanted =
-          status_.actuation == Actuation::kTrack ? reference_command_ : core::Twist<float>{};
-      reference_.update(wanted, config_.limits, T);
-      core::IoncInput<float> ci;
+      reference_.update(status_.requested, config_.limits, T);
+      core::IoncInput<S> ci;
       ci.chi = chi;
       ci.reference = reference_.window();
       ci.reference_twist = reference_.twist();
       ci.twist_ahead = reference_.twist_ahead();
       ci.has_twist_ahead = true;
       ci.measured = feedback_[0].fresh_this_tick && feedback_[1].fresh_this_tick;
+      probe(TaskStage::kControllerStart);
       status_.control = controller_.step(ci);
+      probe(TaskStage::kControllerEnd);
       controller_valid_ = status_.control.valid;
       if (status_.control.saturated) ++counters_.saturated_ticks;
       if (status_.control.training.resets > 0) raise(protocol::kFaultEkfReset);
-      status_.command =
-          protocol::MotorCommand{status_.control.u(0), status_.control.u(1), status_.control.valid};
+      status_.command = voltage_command(status_.control);
       reference_.advance();
     }
     status_.pose = odometry_.pose();
-    status_.feedback_age_us =
-        std::max(now_us_ - feedback_[0].last_valid_us, now_us_ - feedback_[1].last_valid_us);
+    status_.feedback_age_us = std::max(now_us_ - feedback_[0].value.received_us,
+                                       now_us_ - feedback_[1].value.received_us);
     status_.reference_age_us = now_us_ - reference_last_valid_us_;
     status_.measured = feedback_[0].fresh_this_tick && feedback_[1].fresh_this_tick;
     status_.reference = reference_.window()[0];
     status_.twist = reference_.twist();
     const std::uint16_t saturation = status_.control.saturated ? protocol::kFaultSaturation : 0;
     status_.faults = static_cast<std::uint16_t>(status_.supervisor.faults | info_faults_ | saturation);
+  }
+
+  /// The controller's voltages for the drives; a non-finite one never leaves the task (0 V, stage off).
+  hal::VoltageCommand voltage_command(const core::IoncOutput<S>& c) {
+    const float u1 = static_cast<float>(c.u(0)), u2 = static_cast<float>(c.u(1));
+    if (!std::isfinite(u1) || !std::isfinite(u2)) {
+      raise(protocol::kFaultNonFinite);
+      return hal::VoltageCommand{};
+    }
+    return hal::VoltageCommand{u1, u2, c.valid};
   }
 
   // ---- write
@@ -358,13 +385,18 @@ class ControlTask {
     }
   }
 
-  void write(Bus& bus) {
-    send(bus, status_.command, motor_counter_);
+  void write(Bus& bus, Motors& motors) {
+    if (!motors.write(status_.command)) {
+      ++counters_.tx_dropped;
+      raise(protocol::kFaultTxDropped);
+    }
     if (tick_index_ % config_.heartbeat_every_ticks == 0) {
       protocol::Heartbeat hb;
       hb.state = status_.supervisor.state;
       hb.faults = status_.faults;
-      hb.invalid_frames = static_cast<std::uint16_t>(counters_.decode.total() + counters_.stale_frames);
+      const hal::MotorIoCounters& d = counters_.drives;
+      hb.invalid_frames = static_cast<std::uint16_t>(counters_.decode.total() + counters_.stale_frames +
+                                                     d.rejected + d.stale);
       hb.overruns = static_cast<std::uint8_t>(counters_.overruns);
       hb.bus_off_count = static_cast<std::uint8_t>(counters_.bus_off);
       send(bus, hb, heartbeat_counter_);
@@ -374,28 +406,31 @@ class ControlTask {
 
   void write_telemetry(Bus& bus) {
     const auto& c = status_.control;
-    send(bus, protocol::TelemetryPose{status_.pose(0), status_.pose(1), core::wrap_angle(status_.pose(2))},
+    const auto f = [](S v) { return static_cast<float>(v); };
+    send(bus,
+         protocol::TelemetryPose{f(status_.pose(0)), f(status_.pose(1)), f(core::wrap_angle(status_.pose(2)))},
          telemetry_counters_[0]);
     send(bus,
-         protocol::TelemetryTracking{clamp_tel(c.z1(0), protocol::kMaxTrackingPosition),
-                                     clamp_tel(c.z1(1), protocol::kMaxTrackingPosition),
-                                     clamp_tel(c.z1(2), protocol::kMaxTrackingHeading)},
+         protocol::TelemetryTracking{clamp_tel(f(c.z1(0)), protocol::kMaxTrackingPosition),
+                                     clamp_tel(f(c.z1(1)), protocol::kMaxTrackingPosition),
+                                     clamp_tel(f(c.z1(2)), protocol::kMaxTrackingHeading)},
          telemetry_counters_[1]);
     const auto& e = c.identification_error;
     send(bus,
-         protocol::TelemetryIdentPose{clamp_tel(e(0), protocol::kMaxIdentPosition),
-                                      clamp_tel(e(1), protocol::kMaxIdentPosition),
-                                      clamp_tel(e(2), protocol::kMaxIdentHeading)},
+         protocol::TelemetryIdentPose{clamp_tel(f(e(0)), protocol::kMaxIdentPosition),
+                                      clamp_tel(f(e(1)), protocol::kMaxIdentPosition),
+                                      clamp_tel(f(e(2)), protocol::kMaxIdentHeading)},
          telemetry_counters_[2]);
     send(bus,
-         protocol::TelemetryIdentDrive{
-             clamp_tel(e(3), protocol::kMaxIdentWheelSpeed), clamp_tel(e(4), protocol::kMaxIdentWheelSpeed),
-             clamp_tel(e(5), protocol::kMaxIdentCurrent), clamp_tel(e(6), protocol::kMaxIdentCurrent)},
+         protocol::TelemetryIdentDrive{clamp_tel(f(e(3)), protocol::kMaxIdentWheelSpeed),
+                                       clamp_tel(f(e(4)), protocol::kMaxIdentWheelSpeed),
+                                       clamp_tel(f(e(5)), protocol::kMaxIdentCurrent),
+                                       clamp_tel(f(e(6)), protocol::kMaxIdentCurrent)},
          telemetry_counters_[3]);
     protocol::TelemetryClf clf;
-    clf.margin = clamp_tel(c.clf_margin, protocol::kMaxClfMargin);
+    clf.margin = clamp_tel(f(c.clf_margin), protocol::kMaxClfMargin);
     clf.lyapunov =
-        core::clamp(core::clf_value<float>(c.z3, config_.controller.law.P), 0.0f, protocol::kMaxLyapunov);
+        core::clamp(f(core::clf_value<S>(c.z3, config_.controller.law.P)), 0.0f, protocol::kMaxLyapunov);
     clf.valid = c.clf_valid;
     clf.u1_saturated = std::abs(c.u(0)) >= u_max_;
     clf.u2_saturated = std::abs(c.u(1)) >= u_max_;
@@ -409,23 +444,22 @@ class ControlTask {
     return std::isfinite(v) ? core::clamp(v, -limit, limit) : 0.0f;
   }
 
-  TaskConfig config_{};
+  Config config_{};
   bool config_ok_ = false;
   bool filters_set_ = false;
   Controller controller_{};
-  float u_max_ = 24.0f;
-  core::ReferenceGenerator<float> reference_{};
-  Odometry<float> odometry_{};
+  S u_max_ = S(24);
+  core::ReferenceGenerator<S> reference_{};
+  Odometry<S> odometry_{};
   static constexpr std::uint64_t kCommandRepeatWindowUs = 100000;
   protocol::E2eReceiver e2e_reference_{};
   hal::CanFrame last_command_{};
   std::uint64_t last_command_us_ = 0;
   bool have_last_command_ = false;
-  protocol::E2eReceiver e2e_feedback_[2]{};
-  protocol::AliveCounter motor_counter_{}, heartbeat_counter_{};
+  protocol::AliveCounter heartbeat_counter_{};
   protocol::AliveCounter telemetry_counters_[5]{};
   WheelFeedback feedback_[2]{};
-  core::Twist<float> reference_command_{};
+  core::Twist<S> reference_command_{};
   std::uint64_t reference_last_valid_us_ = 0;
   bool reference_seen_ = false;
   Command command_ = Command::kNone;
@@ -437,7 +471,7 @@ class ControlTask {
   std::uint64_t now_us_ = 0;
   std::uint64_t rx_time_us_ = 0;
   std::uint64_t tick_index_ = 0;
-  TaskStatus status_{};
+  Status status_{};
   TaskCounters counters_{};
 };
 

@@ -10,9 +10,10 @@
 
 #include "diffbot/board/instruction_counter.hpp"
 #include "diffbot/board/text_format.hpp"
-#include "instrumented_loop.hpp"
 #include "libm_counters.hpp"
+#include "paper_rig.hpp"
 #include "semihosting.hpp"
+#include "stage_timer.hpp"
 
 namespace {
 
@@ -34,7 +35,7 @@ void stage_hook(int boundary) {
   }
 }
 
-diffbot::sim::LoopCore<float> g_loop;
+diffbot::sim::emulated::PaperRig g_rig;
 
 }  // namespace
 
@@ -90,23 +91,24 @@ int main() {
   }
   (void)sink;
 
-  if (!g_loop.configure(diffbot::sim::LoopConfig{})) return 2;
-  constexpr unsigned kTicks = 3000;
+  if (!g_rig.configure()) return 2;
+  constexpr unsigned kTicks = diffbot::sim::emulated::kTicks;
   std::uint64_t controller_counts = 0;
+  board::emulated::StageCounts counts;
+  struct Probe {
+    board::emulated::StageTimer timer;
+    board::emulated::StageCounts& counts;
+    std::uint64_t& total;
+    void operator()(diffbot::sim::LoopStage s) {
+      timer(s);
+      if (s == diffbot::sim::LoopStage::kStepEnd) total += counts.controller;
+    }
+    void operator()(diffbot::app::TaskStage s) { timer(s); }
+  } probe{board::emulated::StageTimer(counter, counts, stage_hook), counts, controller_counts};
   diffbot_libm_counting = true;
-  for (unsigned k = 0; k < kTicks; ++k) {
-    board::emulated::StageCounts counts;
-    const diffbot::core::BlockState<double> truth = [&] {
-      diffbot::core::BlockState<double> b;
-      b.pose = g_loop.plant_state().segment<3>(0);
-      b.wheel = g_loop.plant_state().segment<2>(3);
-      b.current = g_loop.plant_state().segment<2>(5);
-      return b;
-    }();
-    (void)g_loop.step(truth, diffbot::core::Vec2<double>::Zero(), std::nullopt,
-                      board::emulated::StageTimer(counter, counts, stage_hook));
-    controller_counts += counts.controller;
-  }
+  diffbot::sim::run_robot(g_rig.world, g_rig.task, g_rig.references, g_rig.bench, g_rig.schedule,
+                          diffbot::sim::emulated::NoDisturbance{},
+                          [](const diffbot::sim::TickRecord&, const diffbot::sim::emulated::Task&) {}, probe);
   diffbot_libm_counting = false;
 
   board::TextBuffer<160> line;

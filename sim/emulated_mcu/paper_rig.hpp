@@ -1,0 +1,62 @@
+#pragma once
+/// The emulated MCU's closed loop: the firmware's control task (float32 IONC) on the ideal bus with the
+/// software plant of model (1) as its drives, the truth-fed planner as its reference node and a bench node
+/// enabling it; the paper scenario at the same defaults as `diffbot-sim --references truth` with no noise
+/// and no disturbance (tests/mcu compares the two). Statically allocated: the task's covariances are too
+/// large for the stack.
+
+#include <cstdint>
+
+#include "diffbot/app/control_task.hpp"
+#include "diffbot/core/defaults.hpp"
+#include "runner/robot_loop.hpp"
+#include "runner/run_stats.hpp"
+
+namespace diffbot::sim::emulated {
+
+inline constexpr std::uint64_t kTicks = 3000;  // 30 s at T = 0.01 s
+
+using World = InProcessWorld<NoSensorNoise>;
+using Task = app::ControlTask<World::Port, World::Motors, core::Ionc<float>>;
+
+struct PaperRig {
+  World world{};
+  Task task{};
+  TruthReferences<World::Port> references{ReferenceSourceConfig{protocol::NodeIds{}, 33333, core::default_planner_settings<double>()},
+                                          core::Vec3<double>(3.8, -0.8, 0.0)};
+  BenchNode<World::Port> bench{BenchSchedule{}, protocol::NodeIds{}};
+  LoopSchedule schedule{};
+  core::Vec3<double> goal = core::Vec3<double>(3.8, -0.8, 0.0);
+
+  /// False when a node refuses its default configuration.
+  [[nodiscard]] bool configure() {
+    schedule.ticks = kTicks;
+    app::TaskConfig<float> config;
+    config.odometry.counts_per_wheel_rev = static_cast<float>(4096.0 * 62.55);  // as the scenario's default
+    if (!task.configure(config)) return false;
+    PlantDriveConfig drive;  // the paper's parameters, the 24 V supply, RK4 with 10 substeps
+    return world.configure(drive, PlantState<double>::Zero());
+  }
+};
+
+/// Feeds every tick into the Table-1 statistics and remembers the last sampled pose.
+struct RigStatistics {
+  RunAccumulator acc{};
+  core::Vec3<double> last_pose = core::Vec3<double>::Zero();
+  unsigned invalid_ticks = 0;
+
+  template <class T>
+  void operator()(const TickRecord& r, const T&) {
+    acc.add(r.t, r.plant.segment<3>(0), r.reference, r.u, r.saturated, r.identification_error, r.clf_valid,
+            r.clf_margin);
+    last_pose = r.plant.segment<3>(0);
+    if (!r.valid) ++invalid_ticks;
+  }
+};
+
+/// tau_d = 0 throughout.
+struct NoDisturbance {
+  core::Vec2<double> operator()(std::uint64_t) const { return core::Vec2<double>::Zero(); }
+};
+
+}  // namespace diffbot::sim::emulated

@@ -1,0 +1,312 @@
+#include "runner/run.hpp"
+
+#include <cstdio>
+#include <memory>
+#include <stdexcept>
+#include <type_traits>
+
+#include "diffbot/app/native_drives.hpp"
+#include "diffbot/hal/virtual_can.hpp"
+#include "nodes/vision_reference_node.hpp"
+#include "runner/controller_dispatch.hpp"
+#include "runner/robot_loop.hpp"
+#include "scenario/node_configs.hpp"
+
+namespace diffbot::sim {
+namespace {
+
+/// The virtual-bus world: the drive emulator with the plant on its own port, reached by the task through
+/// the native protocol; the bus carries the scenario's faults.
+class VirtualBusWorld {
+ public:
+  using Port = hal::VirtualCanPort;
+  using Motors = app::NativeDrives<Port>;
+
+  VirtualBusWorld(const Scenario& s, std::ostream* canlog)
+      : bus_(clock_, faults(s), s.seed ^ 0x5bd1e995ULL),
+        fw_(bus_.attach("controller")),
+        driver_(bus_.attach("driver")),
+        vision_(bus_.attach("vision")),
+        bench_(bus_.attach("bench")),
+        emulator_(drive_emulator_config(s, s.bus.micro_step_us)),
+        motors_(fw_) {
+    if (canlog != nullptr) bus_.set_log(canlog, "vbus0");
+    if (s.bus.bus_off_duration > 0.0)
+      bus_.inject_bus_off(fw_, microseconds(s.bus.bus_off_start), microseconds(s.bus.bus_off_duration));
+    State7 x0 = State7::Zero();
+    x0.segment<3>(0) = s.start;
+    emulator_.set_state(x0);
+    sampled_ = x0;
+  }
+
+  [[nodiscard]] bool configure(const app::TaskConfig<float>& task) {
+    return motors_.configure(task.ids, task.e2e);
+  }
+
+  Port& task_port() { return fw_; }
+  Port& reference_port() { return vision_; }
+  Port& bench_port() { return bench_; }
+  Motors& motors() { return motors_; }
+
+  void at(std::uint64_t now_us) {
+    clock_.set(now_us);
+    bus_.poll();
+  }
+  void on_period(std::uint64_t) { sampled_ = emulator_.state(); }  // the emulator samples as it sends
+  void poll(std::uint64_t now_us) { emulator_.poll(driver_, now_us); }
+  void advance(double dt, const core::Vec2<double>& tau_d) { emulator_.advance(dt, tau_d); }
+  [[nodiscard]] const State7& state() const { return emulator_.state(); }
+  [[nodiscard]] const State7& sampled() const { return sampled_; }
+
+  template <class Task>
+  BusReport report(const Task& task, std::uint64_t elapsed_us, std::uint32_t references_sent,
+                   const VisionReferenceNode<Port>* vision, std::uint32_t bench_sent) const {
+    BusReport report;
+    const hal::VirtualBusStats& bs = bus_.stats();
+    report.frames = bs.frames;
+    report.bits = bs.bits;
+    report.lost = bs.lost;
+    report.corrupted = bs.corrupted;
+    report.duplicated = bs.duplicated;
+    report.reordered = bs.reordered;
+    report.corrupted_ids = bs.corrupted_ids;
+    report.load_500k = bus_.load(500000.0, elapsed_us);
+
+    NodeCounters fw{"controller", {}};
+    add_can_counters(fw, fw_.counters());
+    const app::TaskCounters& tc = task.counters();
+    const protocol::DecodeCounters& drives = motors_.decode_counters();
+    for (std::size_t i = 1; i < protocol::kDecodeStatusCount; ++i) {
+      const auto st = static_cast<protocol::DecodeStatus>(i);
+      fw.counters.push_back({std::string("rejected_") + protocol::to_string(st), tc.decode[st] + drives[st]});
+    }
+    fw.counters.push_back({"stale_frames", tc.stale_frames + tc.drives.stale});
+    fw.counters.push_back({"unknown_frames", tc.unknown_frames});
+    fw.counters.push_back({"commands_refused", tc.commands_refused});
+    fw.counters.push_back({"tx_dropped_by_task", tc.tx_dropped});
+    fw.counters.push_back({"bus_off_seen", tc.bus_off});
+    fw.counters.push_back({"saturated_ticks", tc.saturated_ticks});
+    report.nodes.push_back(fw);
+    NodeCounters dr{"driver", {}};
+    add_can_counters(dr, driver_.counters());
+    const DriveEmulatorCounters& ec = emulator_.counters();
+    dr.counters.push_back({"commands_applied", ec.commands_applied});
+    dr.counters.push_back({"commands_corrupt", ec.commands_corrupt});
+    dr.counters.push_back({"commands_stale", ec.commands_stale});
+    dr.counters.push_back({"command_timeouts", ec.timeouts});
+    dr.counters.push_back({"feedback_sent", ec.feedback_sent});
+    report.nodes.push_back(dr);
+    NodeCounters vi{"vision", {}};
+    add_can_counters(vi, vision_.counters());
+    vi.counters.push_back({"references_sent", references_sent});
+    if (vision != nullptr) {
+      vi.counters.push_back({"camera_frames", vision->references().frames()});
+      vi.counters.push_back({"frames_without_estimate", vision->references().frames_without_estimate()});
+      vi.counters.push_back({"rearms", vision->rearms()});
+    }
+    report.nodes.push_back(vi);
+    NodeCounters be{"bench", {}};
+    add_can_counters(be, bench_.counters());
+    be.counters.push_back({"commands_sent", bench_sent});
+    report.nodes.push_back(be);
+    return report;
+  }
+
+ private:
+  static hal::VirtualCanFaults faults(const Scenario& s) {
+    hal::VirtualCanFaults f;
+    f.loss = s.bus.loss;
+    f.corruption = s.bus.corruption;
+    f.duplication = s.bus.duplication;
+    f.reorder = s.bus.reorder;
+    f.latency_us = static_cast<std::uint64_t>(s.bus.latency_us);
+    f.jitter_us = static_cast<std::uint64_t>(s.bus.jitter_us);
+    return f;
+  }
+
+  static void add_can_counters(NodeCounters& n, const hal::CanCounters& c) {
+    n.counters.push_back({"tx_frames", c.tx_frames});
+    n.counters.push_back({"tx_dropped", c.tx_dropped});
+    n.counters.push_back({"rx_frames", c.rx_frames});
+    n.counters.push_back({"rx_overruns", c.rx_overruns});
+    n.counters.push_back({"rx_filtered", c.rx_filtered});
+    n.counters.push_back({"bus_off_events", c.bus_off_events});
+    n.counters.push_back({"bus_off_recoveries", c.bus_off_recoveries});
+  }
+
+  hal::ManualClock clock_;
+  hal::VirtualCanBus bus_;
+  Port& fw_;
+  Port& driver_;
+  Port& vision_;
+  Port& bench_;
+  DriveEmulator<Port> emulator_;
+  Motors motors_;
+  State7 sampled_ = State7::Zero();
+};
+
+/// Follows the supervisor through a run: state changes (with their time) and whether it ever ran.
+class OutcomeTracker {
+ public:
+  template <class Status>
+  void observe(const Status& st, double t) {
+    const auto& sv = st.supervisor;
+    if (sv.state == protocol::NodeState::kRunning) ran_ = true;
+    if (first_ || sv.state != state_ || sv.faults != faults_) {
+      std::string e = protocol::node_state_name(sv.state);
+      if (sv.faults != 0) {
+        char bits[16];
+        std::snprintf(bits, sizeof bits, " 0x%04X", static_cast<unsigned>(sv.faults));
+        e += bits;
+      }
+      if (!first_ || sv.state != protocol::NodeState::kBoot) events_.push_back({t, e});
+      first_ = false;
+      state_ = sv.state;
+      faults_ = sv.faults;
+    }
+  }
+
+  void finish(RunResult& r) const {
+    r.final_state = protocol::node_state_name(state_);
+    r.final_faults = faults_;
+    r.events = events_;
+    if (!ran_) {
+      r.outcome = RunOutcome::kNeverEnabled;
+    } else {
+      r.outcome = state_ == protocol::NodeState::kRunning ? RunOutcome::kCompleted : RunOutcome::kStopped;
+    }
+  }
+
+ private:
+  bool first_ = true;
+  bool ran_ = false;
+  protocol::NodeState state_ = protocol::NodeState::kBoot;
+  std::uint16_t faults_ = 0;
+  std::vector<std::pair<double, std::string>> events_;
+};
+
+/// The scenario's reference node on port type P: the vision pipeline on rendered images, or the planner
+/// fed by the true pose.
+template <class P>
+class ScenarioReferences {
+ public:
+  explicit ScenarioReferences(const Scenario& s) : truth_(reference_source_config(s), s.goal) {
+    if (s.references == ReferenceMode::kVision) vision_ = std::make_unique<VisionReferenceNode<P>>(s, ids_);
+  }
+  ReferencePoll poll(P& bus, std::uint64_t now_us, const core::Vec3<double>& true_pose) {
+    return vision_ ? vision_->poll(bus, now_us, true_pose) : truth_.poll(bus, now_us, true_pose);
+  }
+  [[nodiscard]] std::uint32_t sent() const { return vision_ ? vision_->sent() : truth_.source().sent(); }
+  [[nodiscard]] const VisionReferenceNode<P>* vision() const { return vision_.get(); }
+
+ private:
+  protocol::NodeIds ids_{};
+  TruthReferences<P> truth_;
+  std::unique_ptr<VisionReferenceNode<P>> vision_;
+};
+
+/// One run of controller C with the world W.
+template <class C, class World>
+RunResult run_in(const Scenario& s, World& world, const typename C::Settings& settings, const TickSink& sink,
+                 bool virtual_bus) {
+  using S = typename C::Scalar;
+  using Task = app::ControlTask<typename World::Port, typename World::Motors, C>;
+  const LoopSchedule schedule = loop_schedule(s, virtual_bus);
+  const app::TaskConfig<S> config = task_config<S>(s);
+  auto task = std::make_unique<Task>();  // the identifier's covariances are large: not on the stack
+  if (!task->configure(config, settings))
+    throw std::invalid_argument("the control task refused its configuration (controller.* keys)");
+  BenchNode<typename World::Port> bench(bench_schedule(s), config.ids);
+  ScenarioReferences<typename World::Port> references(s);
+  std::mt19937_64 torque_rng(s.seed ^ 0x9e3779b97f4a7c15ULL);
+  const auto disturbance = [&](std::uint64_t t_us) {
+    return disturbance_at(s.disturbance, static_cast<double>(t_us) * 1e-6, torque_rng);
+  };
+  SummaryBuilder summary;
+  OutcomeTracker outcome;
+  run_robot(world, *task, references, bench, schedule, disturbance, [&](const TickRecord& r, const Task& t) {
+    summary.add(r);
+    outcome.observe(t.status(), r.t);
+    if (sink) sink(r);
+  });
+  RunResult result;
+  result.summary = summary.finish(s.goal, controller_covariance_resets(task->controller()));
+  outcome.finish(result);
+  if constexpr (std::is_same_v<World, VirtualBusWorld>) {
+    result.bus = world.report(*task, schedule.ticks * schedule.period_us, references.sent(), references.vision(),
+                              bench.sent());
+  }
+  return result;
+}
+
+template <class F>
+RunResult dispatch(const Scenario& s, F&& f) {
+  return s.scalar == Scalar::kFloat ? dispatch_controller<float>(s, f) : dispatch_controller<double>(s, f);
+}
+
+void check_times(const Scenario& s) {
+  if (!(s.T > 0.0) || !(s.duration > 0.0)) throw std::invalid_argument("T and duration must be > 0");
+}
+
+}  // namespace
+
+const char* to_string(RunOutcome o) {
+  switch (o) {
+    case RunOutcome::kCompleted:
+      return "completed";
+    case RunOutcome::kNeverEnabled:
+      return "never_enabled";
+    case RunOutcome::kStopped:
+      return "stopped";
+  }
+  return "unknown";
+}
+
+Eigen::Vector2d disturbance_at(const Disturbance& d, double t, std::mt19937_64& rng) {
+  Eigen::Vector2d tau = Eigen::Vector2d::Zero();
+  if (d.pulse_duration > 0.0 && t >= d.pulse_start && t < d.pulse_start + d.pulse_duration)
+    tau = d.pulse_torque;
+  if (d.noise > 0.0) {
+    std::normal_distribution<double> n(0.0, d.noise);
+    tau(0) += n(rng);
+    tau(1) += n(rng);
+  }
+  return tau;
+}
+
+RunResult run_closed_loop(const Scenario& s, const TickSink& sink) {
+  check_times(s);
+  const PlantDriveConfig drive = plant_drive_config(s);
+  State7 x0 = State7::Zero();
+  x0.segment<3>(0) = s.start;
+  return dispatch(s, [&]<class C>(std::type_identity<C>, const typename C::Settings& cs) {
+    auto world = std::make_unique<InProcessWorld<GaussianNoise>>(GaussianNoise(s.seed));
+    if (!world->configure(drive, x0)) throw std::invalid_argument("the plant refused its settings (plant.*)");
+    return run_in<C>(s, *world, cs, sink, false);
+  });
+}
+
+RunResult run_virtual_bus(const Scenario& s, std::ostream* canlog, const TickSink& sink) {
+  check_times(s);
+  if (!(s.bus.reference_rate > 0.0)) throw std::invalid_argument("bus.reference_rate must be > 0");
+  return dispatch(s, [&]<class C>(std::type_identity<C>, const typename C::Settings& cs) {
+    auto world = std::make_unique<VirtualBusWorld>(s, canlog);
+    if (!world->configure(task_config<float>(s)))
+      throw std::invalid_argument("the drives refused their configuration");
+    return run_in<C>(s, *world, cs, sink, true);
+  });
+}
+
+RunLog record_closed_loop(const Scenario& s) {
+  RunLog log;
+  log.result = run_closed_loop(s, [&](const TickRecord& r) { log.ticks.push_back(r); });
+  return log;
+}
+
+RunLog record_virtual_bus(const Scenario& s, std::ostream* canlog) {
+  RunLog log;
+  log.result = run_virtual_bus(s, canlog, [&](const TickRecord& r) { log.ticks.push_back(r); });
+  return log;
+}
+
+}  // namespace diffbot::sim

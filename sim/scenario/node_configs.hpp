@@ -1,0 +1,111 @@
+#pragma once
+/// The configuration of every node of a simulated run, from a scenario, written once: the firmware task
+/// (diffbot-sim, diffbot-fw), the software plant as the task's drives, the CAN drive emulator
+/// (diffbot-sim --bus virtual, diffbot-drive-emu), the bench node, the truth-fed reference node and the
+/// loop's schedule. Errors name the scenario key.
+
+#include <cmath>
+#include <cstdint>
+#include <string>
+
+#include "diffbot/app/control_task.hpp"
+#include "diffbot/core/settings_cast.hpp"
+#include "nodes/bench_node.hpp"
+#include "nodes/drive_emulator.hpp"
+#include "nodes/reference_source.hpp"
+#include "plant/plant.hpp"
+#include "plant/plant_drive.hpp"
+#include "runner/robot_loop.hpp"
+#include "runner/scenario.hpp"
+#include "scenario/odometry_settings.hpp"
+#include "scenario/scenario_keys.hpp"
+
+namespace diffbot::sim {
+
+[[nodiscard]] inline std::uint64_t microseconds(double seconds) {
+  return static_cast<std::uint64_t>(std::llround(seconds * 1e6));
+}
+
+/// The firmware task: period T, the reference watchdog (vision.reference_timeout), IONC's settings, the
+/// reference limits and the odometry, in the controller's scalar.
+template <typename S = float>
+[[nodiscard]] app::TaskConfig<S> task_config(const Scenario& s) {
+  app::TaskConfig<S> c;
+  c.period_us = static_cast<std::uint32_t>(microseconds(s.T));
+  c.reference_timeout_us = static_cast<std::uint32_t>(microseconds(s.vision.reference_timeout));
+  c.controller = core::cast_settings<S>(s.ionc);
+  c.limits = core::cast_settings<S>(s.limits);
+  c.odometry = odometry_settings<S>(s);
+  return c;
+}
+
+/// The software plant as the task's drives: the TRUE plant (payload folded in), the supply, the encoder
+/// and the sensor noise. Throws std::invalid_argument naming a bad plant setting.
+[[nodiscard]] inline PlantDriveConfig plant_drive_config(const Scenario& s) {
+  const Plant checked(s.plant);
+  PlantDriveConfig d;
+  d.robot = checked.params();
+  d.u_max = s.plant.u_max;
+  d.integrator = s.plant.integrator;
+  d.substeps = s.plant.substeps;
+  d.counts_per_wheel_rev = s.bus.counts_per_rev;
+  d.speed_noise = s.noise.wheel_speed;
+  d.current_noise = s.noise.current;
+  return d;
+}
+
+/// The drive emulator, advanced in steps of step_us: as many plant substeps per second as the in-process
+/// plant, at least one per step.
+[[nodiscard]] inline DriveEmulatorConfig drive_emulator_config(const Scenario& s, double step_us) {
+  DriveEmulatorConfig d;
+  d.plant = s.plant;
+  d.plant.substeps = std::max(1, static_cast<int>(std::lround(s.plant.substeps * step_us / (s.T * 1e6))));
+  d.feedback_period_us = static_cast<std::uint32_t>(microseconds(s.T));
+  d.counts_per_wheel_rev = s.bus.counts_per_rev;
+  d.speed_noise = s.noise.wheel_speed;
+  d.current_noise = s.noise.current;
+  d.seed = s.seed;
+  return d;
+}
+
+[[nodiscard]] inline BenchSchedule bench_schedule(const Scenario& s) {
+  BenchSchedule b;
+  b.enable_at_us = microseconds(s.bus.enable_at);
+  b.clear_at_us = microseconds(s.bus.clear_at);
+  b.estop_at_us = microseconds(s.bus.estop_at);
+  return b;
+}
+
+[[nodiscard]] inline ReferenceSourceConfig reference_source_config(const Scenario& s) {
+  ReferenceSourceConfig r;
+  r.period_us = static_cast<std::uint32_t>(std::llround(1e6 / s.bus.reference_rate));
+  r.planner = s.planner;
+  return r;
+}
+
+/// The loop's schedule. In process the world steps once per period and the task ticks as the drives
+/// sample; over the virtual bus it steps at bus.micro_step_us and the task ticks bus.controller_phase_us
+/// after the sample. Throws ScenarioError when the times do not fit the step.
+[[nodiscard]] inline LoopSchedule loop_schedule(const Scenario& s, bool virtual_bus) {
+  LoopSchedule l;
+  l.period_us = microseconds(s.T);
+  l.ticks = static_cast<std::uint64_t>(std::llround(s.duration / s.T));
+  l.start = s.start;
+  l.references_stop_us = microseconds(s.bus.reference_stop_at);
+  l.references_resume_us = microseconds(s.bus.reference_resume_at);
+  if (virtual_bus) {
+    l.step_us = microseconds(s.bus.micro_step_us * 1e-6);
+    l.phase_us = microseconds(s.bus.controller_phase_us * 1e-6);
+    if (l.step_us == 0 || l.period_us % l.step_us != 0 || l.phase_us % l.step_us != 0 ||
+        l.phase_us >= l.period_us)
+      throw ScenarioError(
+          "scenario keys 'bus.micro_step_us' and 'bus.controller_phase_us': T and the phase must be "
+          "multiples of the micro step, and the phase below T");
+  } else {
+    l.step_us = l.period_us;
+    l.phase_us = 0;
+  }
+  return l;
+}
+
+}  // namespace diffbot::sim
