@@ -16,7 +16,7 @@ add_library(diffbot_sim STATIC
   runner/report.cpp
   scenario/scenario_keys.cpp)
 target_include_directories(diffbot_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(diffbot_sim PUBLIC diffbot_core diffbot_app diffbot_virtual_can diffbot_vision_sim
+target_link_libraries(diffbot_sim PUBLIC diffbot_core diffbot_app diffbot_virtual_can diffbot_camera
                                   nlohmann_json::nlohmann_json
                                   PRIVATE yaml-cpp)
 diffbot_host_warnings(diffbot_sim)

@@ -1,6 +1,6 @@
 # The companion vision node: the stereo pipeline of paper section 6 (diffbot_vision), the image type and PNG
-# I/O it shares with the renderer (diffbot_image), the glue to the renderer (diffbot_vision_sim) and the
-# command-line node (diffbot-vision).
+# I/O it shares with the renderer (diffbot_image) and the command-line node (diffbot-vision). The renderer
+# and its glue to the pipeline are sim/camera (diffbot_camera): the simulator sits above this library.
 find_package(PNG REQUIRED)
 find_package(CLI11 CONFIG REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
@@ -30,16 +30,8 @@ target_link_libraries(diffbot_vision PUBLIC diffbot_image diffbot_core diffbot_e
                                      PRIVATE nlohmann_json::nlohmann_json)
 diffbot_host_warnings(diffbot_vision)
 
-# The renderer belongs to sim/; build it from here until sim/CMakeLists.txt adds it itself.
-if(NOT TARGET diffbot_camera)
-  add_subdirectory(${PROJECT_SOURCE_DIR}/sim/camera ${CMAKE_BINARY_DIR}/sim/camera)
-endif()
-
-add_library(diffbot_vision_sim STATIC src/camera_bridge.cpp)
-target_link_libraries(diffbot_vision_sim PUBLIC diffbot_vision diffbot_camera)
-diffbot_host_warnings(diffbot_vision_sim)
-
 add_executable(diffbot-vision app/vision_main.cpp)
-# --can: the reference sender and the bus options of the robot's Linux processes (host_tools/bench_nodes).
-target_link_libraries(diffbot-vision PRIVATE diffbot_vision_sim diffbot_bench_nodes CLI11::CLI11)
+# --render: the rendered camera (a program may use the simulator); --can: the bus options of the robot's
+# Linux processes (host_tools/bench_nodes).
+target_link_libraries(diffbot-vision PRIVATE diffbot_vision diffbot_camera diffbot_bench_nodes CLI11::CLI11)
 diffbot_host_warnings(diffbot-vision)

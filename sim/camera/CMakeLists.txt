@@ -1,8 +1,8 @@
-# The synthetic stereo camera. Included from sim/CMakeLists.txt (add_subdirectory(camera)) or, until then,
-# from host_tools/vision/CMakeLists.txt.
-add_library(diffbot_camera STATIC stereo_camera.cpp row_output.cpp)
+# The synthetic stereo camera and its glue to the vision pipeline (camera_bridge: the PipelineConfig that
+# matches a camera). The simulator sits above the vision library, so the glue lives here, not there.
+add_library(diffbot_camera STATIC stereo_camera.cpp row_output.cpp camera_bridge.cpp)
 target_include_directories(diffbot_camera PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
-target_link_libraries(diffbot_camera PUBLIC diffbot_image diffbot_eigen)
+target_link_libraries(diffbot_camera PUBLIC diffbot_vision diffbot_image diffbot_eigen)
 target_compile_features(diffbot_camera PUBLIC cxx_std_20)
 # No fused multiply-add: the vectorised row kernels (AVX2 and AVX-512 imply FMA) must round exactly as the
 # portable loop does, so that every CPU renders the same bytes.

@@ -3,7 +3,7 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "diffbot/vision/camera_bridge.hpp"
+#include "camera/camera_bridge.hpp"
 #include "diffbot/vision/reference_sink.hpp"
 
 namespace diffbot::sim {

@@ -2,8 +2,8 @@
 // full frame every time (no region of interest from the previous frame). One core.
 #include <benchmark/benchmark.h>
 
+#include "camera/camera_bridge.hpp"
 #include "camera/stereo_camera.hpp"
-#include "diffbot/vision/camera_bridge.hpp"
 #include "diffbot/vision/stereo_pipeline.hpp"
 
 namespace {

@@ -1,4 +1,4 @@
-#include "diffbot/vision/camera_bridge.hpp"
+#include "camera/camera_bridge.hpp"
 
 #include <gtest/gtest.h>
 

@@ -10,9 +10,9 @@
 #include <numbers>
 #include <stdexcept>
 
+#include "camera/camera_bridge.hpp"
 #include "camera/stereo_camera.hpp"
 #include "diffbot/core/planner.hpp"
-#include "diffbot/vision/camera_bridge.hpp"
 #include "synthetic.hpp"
 
 // Counts heap allocations while armed, to show that a steady stream of frames does not allocate. Not under

@@ -7,8 +7,8 @@
 #include <numbers>
 #include <vector>
 
+#include "camera/camera_bridge.hpp"
 #include "camera/stereo_camera.hpp"
-#include "diffbot/vision/camera_bridge.hpp"
 
 namespace diffbot::vision {
 namespace {

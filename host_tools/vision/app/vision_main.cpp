@@ -30,7 +30,7 @@
 #include "diffbot/bench/sim_time.hpp"
 #include "diffbot/bench/truth_pose.hpp"
 #include "diffbot/hal/stop_signal.hpp"
-#include "diffbot/vision/camera_bridge.hpp"
+#include "camera/camera_bridge.hpp"
 #include "diffbot/vision/png_io.hpp"
 #include "diffbot/vision/report_format.hpp"
 #include "diffbot/vision/vision_node.hpp"
