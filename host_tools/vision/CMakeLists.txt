@@ -26,7 +26,8 @@ add_library(diffbot_vision STATIC
   src/stereo_pipeline.cpp
   src/vision_node.cpp
   src/report_format.cpp)
-target_link_libraries(diffbot_vision PUBLIC diffbot_image diffbot_core diffbot_eigen
+# diffbot_protocol: the CAN reference sink (can_reference_sink.hpp), the node's output on the bus.
+target_link_libraries(diffbot_vision PUBLIC diffbot_image diffbot_core diffbot_protocol diffbot_eigen
                                      PRIVATE nlohmann_json::nlohmann_json)
 diffbot_host_warnings(diffbot_vision)
 

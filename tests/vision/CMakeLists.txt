@@ -5,10 +5,10 @@ foreach(t image png_io)
   diffbot_add_gtest(vision_${t}_test SOURCES ${t}_test.cpp LIBS diffbot_image)
 endforeach()
 
-set(_pipeline_tests
+set(_library_tests
   hsv colour_mask segmentation moore_trace shape centroid circle_detector stereo_match triangulation
-  correspondence rigid_fit pose_conversion reference_sink)
-foreach(t ${_pipeline_tests})
+  correspondence rigid_fit pose_conversion reference_sink can_reference_sink)
+foreach(t ${_library_tests})
   diffbot_add_gtest(vision_${t}_test SOURCES ${t}_test.cpp LIBS diffbot_vision)
 endforeach()
 

@@ -24,13 +24,13 @@
 #include <thread>
 #include <vector>
 
-#include "diffbot/bench/can_reference_sink.hpp"
+#include "camera/camera_bridge.hpp"
 #include "diffbot/bench/lockstep.hpp"
 #include "diffbot/bench/node_cli.hpp"
 #include "diffbot/bench/sim_time.hpp"
 #include "diffbot/bench/truth_pose.hpp"
 #include "diffbot/hal/stop_signal.hpp"
-#include "camera/camera_bridge.hpp"
+#include "diffbot/vision/can_reference_sink.hpp"
 #include "diffbot/vision/png_io.hpp"
 #include "diffbot/vision/report_format.hpp"
 #include "diffbot/vision/vision_node.hpp"
@@ -137,7 +137,7 @@ int can_loop(const CanRun& o, Bus& bus, WaitStep wait_step, StepDone step_done,
              diffbot::sim::StereoCamera& cam, diffbot::vision::StereoPipeline pipeline,
              const diffbot::core::PlannerSettings<double>& planner, const std::vector<FramePair>& frames) {
   namespace tools = diffbot::tools;
-  tools::CanReferenceSink<Bus> sink(bus, o.bus.ids);
+  diffbot::vision::CanReferenceSink<Bus> sink(bus, o.bus.ids);
   diffbot::vision::VisionNode node(std::move(pipeline), planner, sink);
   tools::TruthPoseReceiver truth(o.bus.ids);
   const auto camera_period_us = static_cast<std::uint64_t>(std::llround(1e6 / o.fps));

@@ -2,6 +2,7 @@
 /// The vision node's ReferenceSink on a CAN bus: every reference the node produces goes out as one Reference
 /// frame (v_r, omega_r) with its alive counter. A value the encoder refuses (outside +-5 m/s, +-10 rad/s, or
 /// non-finite) is not sent and is counted; nothing is ever sent in place of a missing reference. Host only.
+/// Part of the vision library because it is the node's output; the bench library stays free of vision.
 
 #include <cstdint>
 
@@ -10,15 +11,15 @@
 #include "diffbot/protocol/messages.hpp"
 #include "diffbot/vision/reference_sink.hpp"
 
-namespace diffbot::tools {
+namespace diffbot::vision {
 
 template <hal::CanBus Bus>
-class CanReferenceSink final : public vision::ReferenceSink {
+class CanReferenceSink final : public ReferenceSink {
  public:
   /// `bus` must outlive the sink.
   CanReferenceSink(Bus& bus, const protocol::NodeIds& ids) : bus_(bus), ids_(ids) {}
 
-  void send(const vision::ReferenceCommand& r) override {
+  void send(const ReferenceCommand& r) override {
     const protocol::Reference m{static_cast<float>(r.twist.v), static_cast<float>(r.twist.omega)};
     hal::CanFrame f;
     if (protocol::encode(m, counter_.next(), ids_, f) != protocol::EncodeStatus::kOk) {
@@ -45,4 +46,4 @@ class CanReferenceSink final : public vision::ReferenceSink {
   std::uint32_t dropped_ = 0;
 };
 
-}  // namespace diffbot::tools
+}  // namespace diffbot::vision
