@@ -276,27 +276,37 @@ int run_on_can(const CanRun& o, diffbot::hal::SocketCanBus& socket, diffbot::sim
   return status;
 }
 
-int run(int argc, char** argv) {
-  CLI::App app{"diffbot companion vision node: stereo pairs -> relative pose -> planner references"};
+/// Every option of the command line, with its default.
+struct Options {
   std::string left, right, dir, desired_left, desired_right, desired_render, colour_patch, save_dir;
   std::vector<std::string> renders;
   bool json = false;
   double fps = 30.0;
   diffbot::sim::StereoCameraConfig camera;
   diffbot::core::PlannerSettings<double> planner;
-  auto* o_left = app.add_option("--left", left, "left image of one pair (PNG)");
-  auto* o_right = app.add_option("--right", right, "right image of one pair (PNG)");
-  auto* o_dir = app.add_option("--dir", dir, "directory of numbered pairs left_<n>.png, right_<n>.png");
+  diffbot::tools::BusOptions bus;
+  bool render_from_can = false;
+  double truth_max_age_ms = 100.0, time_scale = 1.0;
+  std::string lockstep_fifo;
+};
+
+/// The flags, in the order --help lists them, and the combinations CLI11 rejects by itself.
+void define_cli(CLI::App& app, Options& o) {
+  auto* o_left = app.add_option("--left", o.left, "left image of one pair (PNG)");
+  auto* o_right = app.add_option("--right", o.right, "right image of one pair (PNG)");
+  auto* o_dir = app.add_option("--dir", o.dir, "directory of numbered pairs left_<n>.png, right_<n>.png");
   auto* o_render =
-      app.add_option("--render", renders, "render the pair at world pose x,y,theta (repeatable)");
-  auto* o_dl = app.add_option("--desired-left", desired_left, "left image taken at the desired pose");
-  auto* o_dr = app.add_option("--desired-right", desired_right, "right image taken at the desired pose");
+      app.add_option("--render", o.renders, "render the pair at world pose x,y,theta (repeatable)");
+  auto* o_dl = app.add_option("--desired-left", o.desired_left, "left image taken at the desired pose");
+  auto* o_dr = app.add_option("--desired-right", o.desired_right, "right image taken at the desired pose");
   auto* o_drender =
-      app.add_option("--desired-render", desired_render, "render the desired pair at x,y,theta");
-  app.add_flag("--json", json, "one JSON object per frame instead of text");
-  app.add_option("--fps", fps, "frame rate for time stamps [Hz]")->check(CLI::PositiveNumber);
-  app.add_option("--colour-patch", colour_patch, "PNG patch of the target colour to learn the HSV mask from");
-  app.add_option("--save-dir", save_dir, "write rendered pairs there as left_<n>.png / right_<n>.png");
+      app.add_option("--desired-render", o.desired_render, "render the desired pair at x,y,theta");
+  app.add_flag("--json", o.json, "one JSON object per frame instead of text");
+  app.add_option("--fps", o.fps, "frame rate for time stamps [Hz]")->check(CLI::PositiveNumber);
+  app.add_option("--colour-patch", o.colour_patch,
+                 "PNG patch of the target colour to learn the HSV mask from");
+  app.add_option("--save-dir", o.save_dir, "write rendered pairs there as left_<n>.png / right_<n>.png");
+  diffbot::sim::StereoCameraConfig& camera = o.camera;
   app.add_option("--width", camera.width, "rendered image width [px]")->check(CLI::PositiveNumber);
   app.add_option("--height", camera.height, "rendered image height [px]")->check(CLI::PositiveNumber);
   app.add_option("--supersampling", camera.supersampling, "rendered samples per axis on circle edges")
@@ -311,31 +321,28 @@ int run(int argc, char** argv) {
       ->check(CLI::NonNegativeNumber);
   app.add_option("--gain", camera.gain, "rendered brightness gain")->check(CLI::PositiveNumber);
   app.add_option("--seed", camera.seed, "rendered noise seed");
+  diffbot::core::PlannerSettings<double>& planner = o.planner;
   app.add_option("--kd", planner.k_d, "planner K_d (49)");
   app.add_option("--ko", planner.k_o, "planner K_o (50)");
   app.add_option("--v-nominal", planner.v_nominal, "planner v_r far from the goal [m/s]");
   app.add_option("--kappa-v", planner.kappa_v, "planner kappa_v (52)");
   app.add_option("--omega-max", planner.omega_max, "|omega_r| bound [rad/s]");
   app.add_option("--goal-tolerance", planner.goal_tolerance, "arrival radius [m]");
-  diffbot::tools::BusOptions bus_options;
-  diffbot::tools::add_bus_options(app, bus_options, diffbot::protocol::NodeRole::kVision, false);
-  bool render_from_can = false;
-  double truth_max_age_ms = 100.0, time_scale = 1.0;
-  auto* o_from_can = app.add_flag("--render-from-can", render_from_can,
+  diffbot::tools::add_bus_options(app, o.bus, diffbot::protocol::NodeRole::kVision, false);
+  auto* o_from_can = app.add_flag("--render-from-can", o.render_from_can,
                                   "with --can: render each pair at the true pose the driver emulator sends "
                                   "(SimTruthPose), at --fps");
-  app.add_option("--truth-max-age-ms", truth_max_age_ms,
+  app.add_option("--truth-max-age-ms", o.truth_max_age_ms,
                  "with --render-from-can: render nothing when the latest SimTruthPose is older than this")
       ->check(CLI::Range(1.0, 10000.0))
       ->capture_default_str();
-  app.add_option("--time-scale", time_scale,
+  app.add_option("--time-scale", o.time_scale,
                  "with --can: slow motion, simulated time = S x CLOCK_MONOTONIC (0 < S <= 1; the same S on "
                  "every process of the bus)")
       ->check(CLI::Range(0.01, 1.0))
       ->capture_default_str();
-  std::string lockstep_fifo;
   app.add_option(
-      "--lockstep-fifo", lockstep_fifo,
+      "--lockstep-fifo", o.lockstep_fifo,
       "with --can: lock-step follower of diffbot-drive-emu --lockstep (docs/bench.md): frames counted "
       "in SimTruthPose steps, each step acknowledged on this FIFO");
   o_from_can->excludes(o_left)->excludes(o_dir)->excludes(o_render);
@@ -346,96 +353,134 @@ int run(int argc, char** argv) {
   o_dir->excludes(o_left)->excludes(o_render);
   o_render->excludes(o_left);
   o_drender->excludes(o_dl);
+}
+
+/// What CLI11 cannot express: a source of frames, a desired pair, a valid camera.
+void validate(const Options& o) {
+  if (o.render_from_can && o.bus.iface.empty()) throw UsageError("--render-from-can needs --can IFACE");
+  if (o.left.empty() && o.dir.empty() && o.renders.empty() && !o.render_from_can)
+    throw UsageError("give --left/--right, --dir, --render or --can IFACE --render-from-can");
+  if (o.desired_left.empty() && o.desired_render.empty()) {
+    throw UsageError("give the desired pair: --desired-left/--desired-right or --desired-render");
+  }
+  if (const std::string err = o.camera.validate(); !err.empty()) throw UsageError("camera: " + err);
+}
+
+/// The pipeline: rig, mount and colour range of the camera (or of --colour-patch), and the desired pair,
+/// rendered or read. A desired pair the pipeline cannot use is bad input.
+diffbot::vision::StereoPipeline build_pipeline(const Options& o, diffbot::sim::StereoCamera& cam) {
+  diffbot::vision::PipelineConfig config = diffbot::vision::pipeline_config_for(o.camera);
+  if (!o.colour_patch.empty()) {
+    const auto range = diffbot::vision::learn_colour_range(load(o.colour_patch));
+    if (!range) throw UsageError("--colour-patch: no chromatic pixels in " + o.colour_patch);
+    config.detector.colour = *range;
+  }
+
+  Image dl, dr;
+  if (!o.desired_render.empty()) {
+    cam.render(parse_pose(o.desired_render, "--desired-render"), dl, dr);
+  } else {
+    dl = load(o.desired_left);
+    dr = load(o.desired_right);
+  }
+  try {
+    return diffbot::vision::StereoPipeline(config, dl, dr);
+  } catch (const std::invalid_argument& e) {
+    throw UsageError(e.what());
+  }
+}
+
+/// The frames to process: one pair of files, a directory of pairs, or rendered poses.
+std::vector<FramePair> frame_list(const Options& o) {
+  std::vector<FramePair> frames;
+  if (!o.left.empty()) frames.push_back({o.left, o.right, std::nullopt});
+  if (!o.dir.empty()) frames = list_dir(o.dir);
+  for (const std::string& r : o.renders) frames.push_back({{}, {}, parse_pose(r, "--render")});
+  return frames;
+}
+
+/// File mode: the pair read from its files; returns the report's source.
+std::string read_pair(const FramePair& f, Image& l, Image& r) {
+  l = load(f.left);
+  r = load(f.right);
+  return f.left + "," + f.right;
+}
+
+/// Render mode: the pair rendered at the frame's pose, kept in --save-dir when given; returns the report's
+/// source.
+std::string render_pair(const FramePair& f, std::size_t k, diffbot::sim::StereoCamera& cam,
+                        const std::string& save_dir, Image& l, Image& r) {
+  cam.render(*f.pose, l, r);
+  char buf[96];
+  std::snprintf(buf, sizeof buf, "render:%g,%g,%g", f.pose->x(), f.pose->y(), f.pose->z());
+  if (!save_dir.empty()) {
+    char name[32];
+    std::snprintf(name, sizeof name, "_%06zu.png", k);
+    diffbot::vision::write_png((fs::path(save_dir) / ("left" + std::string(name))).string(), l);
+    diffbot::vision::write_png((fs::path(save_dir) / ("right" + std::string(name))).string(), r);
+  }
+  return buf;
+}
+
+/// Without a bus: every frame through the node at --fps time stamps, one report each, then a summary line.
+int run_offline(const Options& o, diffbot::sim::StereoCamera& cam, diffbot::vision::StereoPipeline pipeline,
+                const std::vector<FramePair>& frames) {
+  unsigned sent = 0;
+  diffbot::vision::CallbackSink sink([&sent](const diffbot::vision::ReferenceCommand&) { ++sent; });
+  diffbot::vision::VisionNode node(std::move(pipeline), o.planner, sink);
+  Image l, r;
+  for (std::size_t k = 0; k < frames.size(); ++k) {
+    const FramePair& f = frames[k];
+    const std::string source = f.pose ? render_pair(f, k, cam, o.save_dir, l, r) : read_pair(f, l, r);
+    const auto report = node.process(l, r, static_cast<double>(k) / o.fps);
+    std::cout << (o.json ? diffbot::vision::format_json(report, source)
+                         : diffbot::vision::format_text(report))
+              << '\n';
+  }
+  if (!o.json) std::cout << "frames " << frames.size() << ", references sent " << sent << '\n';
+  return 0;
+}
+
+/// CAN mode: the options of the bus run, then the node on the opened interface.
+int run_can(const Options& o, diffbot::hal::SocketCanBus& socket, diffbot::sim::StereoCamera& cam,
+            diffbot::vision::StereoPipeline pipeline, const std::vector<FramePair>& frames) {
+  CanRun can;
+  can.bus = o.bus;
+  can.render_from_can = o.render_from_can;
+  can.truth_max_age_ms = o.truth_max_age_ms;
+  can.time_scale = o.time_scale;
+  can.fps = o.fps;
+  can.json = o.json;
+  can.lockstep_fifo = o.lockstep_fifo;
+  return run_on_can(can, socket, cam, std::move(pipeline), o.planner, frames);
+}
+
+int run(int argc, char** argv) {
+  CLI::App app{"diffbot companion vision node: stereo pairs -> relative pose -> planner references"};
+  Options o;
+  define_cli(app, o);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     const int code = app.exit(e);
     return code == 0 ? 0 : 2;
   }
-  if (render_from_can && bus_options.iface.empty()) throw UsageError("--render-from-can needs --can IFACE");
-  if (left.empty() && dir.empty() && renders.empty() && !render_from_can)
-    throw UsageError("give --left/--right, --dir, --render or --can IFACE --render-from-can");
-  if (desired_left.empty() && desired_render.empty()) {
-    throw UsageError("give the desired pair: --desired-left/--desired-right or --desired-render");
-  }
-  if (const std::string err = camera.validate(); !err.empty()) throw UsageError("camera: " + err);
+  validate(o);
 
   // An interface that cannot be opened is reported before any image work.
   std::optional<diffbot::hal::SocketCanBus> socket;
-  if (!bus_options.iface.empty()) {
-    socket = diffbot::tools::open_bus_or_report(kProgram, bus_options.iface);
+  if (!o.bus.iface.empty()) {
+    socket = diffbot::tools::open_bus_or_report(kProgram, o.bus.iface);
     if (!socket) return diffbot::tools::kExitUsage;
   }
 
-  diffbot::sim::StereoCamera cam(camera);
-  diffbot::vision::PipelineConfig config = diffbot::vision::pipeline_config_for(camera);
-  if (!colour_patch.empty()) {
-    const auto range = diffbot::vision::learn_colour_range(load(colour_patch));
-    if (!range) throw UsageError("--colour-patch: no chromatic pixels in " + colour_patch);
-    config.detector.colour = *range;
-  }
+  diffbot::sim::StereoCamera cam(o.camera);
+  diffbot::vision::StereoPipeline pipeline = build_pipeline(o, cam);
+  const std::vector<FramePair> frames = frame_list(o);
+  if (!o.save_dir.empty()) fs::create_directories(o.save_dir);
 
-  Image dl, dr;
-  if (!desired_render.empty()) {
-    cam.render(parse_pose(desired_render, "--desired-render"), dl, dr);
-  } else {
-    dl = load(desired_left);
-    dr = load(desired_right);
-  }
-  std::optional<diffbot::vision::StereoPipeline> pipeline;
-  try {
-    pipeline.emplace(config, dl, dr);
-  } catch (const std::invalid_argument& e) {
-    throw UsageError(e.what());
-  }
-
-  std::vector<FramePair> frames;
-  if (!left.empty()) frames.push_back({left, right, std::nullopt});
-  if (!dir.empty()) frames = list_dir(dir);
-  for (const std::string& r : renders) frames.push_back({{}, {}, parse_pose(r, "--render")});
-  if (!save_dir.empty()) fs::create_directories(save_dir);
-
-  if (!bus_options.iface.empty()) {
-    CanRun o;
-    o.bus = bus_options;
-    o.render_from_can = render_from_can;
-    o.truth_max_age_ms = truth_max_age_ms;
-    o.time_scale = time_scale;
-    o.fps = fps;
-    o.json = json;
-    o.lockstep_fifo = lockstep_fifo;
-    return run_on_can(o, *socket, cam, std::move(*pipeline), planner, frames);
-  }
-
-  unsigned sent = 0;
-  diffbot::vision::CallbackSink sink([&sent](const diffbot::vision::ReferenceCommand&) { ++sent; });
-  diffbot::vision::VisionNode node(std::move(*pipeline), planner, sink);
-  Image l, r;
-  for (std::size_t k = 0; k < frames.size(); ++k) {
-    const FramePair& f = frames[k];
-    std::string source;
-    if (f.pose) {
-      cam.render(*f.pose, l, r);
-      char buf[96];
-      std::snprintf(buf, sizeof buf, "render:%g,%g,%g", f.pose->x(), f.pose->y(), f.pose->z());
-      source = buf;
-      if (!save_dir.empty()) {
-        char name[32];
-        std::snprintf(name, sizeof name, "_%06zu.png", k);
-        diffbot::vision::write_png((fs::path(save_dir) / ("left" + std::string(name))).string(), l);
-        diffbot::vision::write_png((fs::path(save_dir) / ("right" + std::string(name))).string(), r);
-      }
-    } else {
-      l = load(f.left);
-      r = load(f.right);
-      source = f.left + "," + f.right;
-    }
-    const auto report = node.process(l, r, static_cast<double>(k) / fps);
-    std::cout << (json ? diffbot::vision::format_json(report, source) : diffbot::vision::format_text(report))
-              << '\n';
-  }
-  if (!json) std::cout << "frames " << frames.size() << ", references sent " << sent << '\n';
-  return 0;
+  if (!o.bus.iface.empty()) return run_can(o, *socket, cam, std::move(pipeline), frames);
+  return run_offline(o, cam, std::move(pipeline), frames);
 }
 
 }  // namespace
