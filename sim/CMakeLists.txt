@@ -20,7 +20,7 @@ add_library(diffbot_sim STATIC
   runner/metrics.cpp
   runner/report.cpp
   scenario/scenario_keys.cpp)
-target_link_libraries(diffbot_sim PUBLIC diffbot_sim_headers diffbot_virtual_can diffbot_vision_sim
+target_link_libraries(diffbot_sim PUBLIC diffbot_sim_headers diffbot_virtual_can diffbot_camera
                                   nlohmann_json::nlohmann_json
                                   PRIVATE yaml-cpp)
 diffbot_host_warnings(diffbot_sim)
