@@ -17,7 +17,7 @@ namespace diffbot::sim {
 
 struct ReferenceSourceConfig {
   protocol::NodeIds ids{};
-  std::uint32_t period_us = 33333;  ///< 30 Hz
+  std::uint32_t period_us = 10000;  ///< every control period
   core::PlannerSettings<double> planner{};
 };
 

@@ -7,9 +7,8 @@
 
 #include "diffbot/app/native_drives.hpp"
 #include "diffbot/hal/virtual_can.hpp"
-#include "nodes/vision_reference_node.hpp"
 #include "runner/controller_dispatch.hpp"
-#include "runner/robot_loop.hpp"
+#include "runner/robot.hpp"
 #include "scenario/node_configs.hpp"
 
 namespace diffbot::sim {
@@ -185,56 +184,25 @@ class OutcomeTracker {
   std::vector<std::pair<double, std::string>> events_;
 };
 
-/// The scenario's reference node on port type P: the vision pipeline on rendered images, or the planner
-/// fed by the true pose.
-template <class P>
-class ScenarioReferences {
- public:
-  explicit ScenarioReferences(const Scenario& s) : truth_(reference_source_config(s), s.goal) {
-    if (s.references == ReferenceMode::kVision) vision_ = std::make_unique<VisionReferenceNode<P>>(s, ids_);
-  }
-  ReferencePoll poll(P& bus, std::uint64_t now_us, const core::Vec3<double>& true_pose) {
-    return vision_ ? vision_->poll(bus, now_us, true_pose) : truth_.poll(bus, now_us, true_pose);
-  }
-  [[nodiscard]] std::uint32_t sent() const { return vision_ ? vision_->sent() : truth_.source().sent(); }
-  [[nodiscard]] const VisionReferenceNode<P>* vision() const { return vision_.get(); }
-
- private:
-  protocol::NodeIds ids_{};
-  TruthReferences<P> truth_;
-  std::unique_ptr<VisionReferenceNode<P>> vision_;
-};
-
 /// One run of controller C with the world W.
 template <class C, class World>
 RunResult run_in(const Scenario& s, World& world, const typename C::Settings& settings, const TickSink& sink,
                  bool virtual_bus) {
-  using S = typename C::Scalar;
-  using Task = app::ControlTask<typename World::Port, typename World::Motors, C>;
-  const LoopSchedule schedule = loop_schedule(s, virtual_bus);
-  const app::TaskConfig<S> config = task_config<S>(s);
-  auto task = std::make_unique<Task>();  // the identifier's covariances are large: not on the stack
-  if (!task->configure(config, settings))
-    throw std::invalid_argument("the control task refused its configuration (controller.* keys)");
-  BenchNode<typename World::Port> bench(bench_schedule(s), config.ids);
-  ScenarioReferences<typename World::Port> references(s);
-  std::mt19937_64 torque_rng(s.seed ^ 0x9e3779b97f4a7c15ULL);
-  const auto disturbance = [&](std::uint64_t t_us) {
-    return disturbance_at(s.disturbance, static_cast<double>(t_us) * 1e-6, torque_rng);
-  };
+  using R = Robot<C, World>;
+  auto robot = std::make_unique<R>(s, world, settings, virtual_bus);  // large: not on the stack
   SummaryBuilder summary;
   OutcomeTracker outcome;
-  run_robot(world, *task, references, bench, schedule, disturbance, [&](const TickRecord& r, const Task& t) {
+  robot->run([&](const TickRecord& r, const typename R::Task& t) {
     summary.add(r);
     outcome.observe(t.status(), r.t);
     if (sink) sink(r);
   });
   RunResult result;
-  result.summary = summary.finish(s.goal, controller_covariance_resets(task->controller()));
+  result.summary = summary.finish(s.goal, controller_covariance_resets(robot->task().controller()));
   outcome.finish(result);
   if constexpr (std::is_same_v<World, VirtualBusWorld>) {
-    result.bus = world.report(*task, schedule.ticks * schedule.period_us, references.sent(), references.vision(),
-                              bench.sent());
+    result.bus = world.report(robot->task(), robot->schedule().ticks * robot->schedule().period_us,
+                              robot->references().sent(), robot->references().vision(), robot->bench().sent());
   }
   return result;
 }
@@ -276,12 +244,8 @@ Eigen::Vector2d disturbance_at(const Disturbance& d, double t, std::mt19937_64& 
 
 RunResult run_closed_loop(const Scenario& s, const TickSink& sink) {
   check_times(s);
-  const PlantDriveConfig drive = plant_drive_config(s);
-  State7 x0 = State7::Zero();
-  x0.segment<3>(0) = s.start;
   return dispatch(s, [&]<class C>(std::type_identity<C>, const typename C::Settings& cs) {
-    auto world = std::make_unique<InProcessWorld<GaussianNoise>>(GaussianNoise(s.seed));
-    if (!world->configure(drive, x0)) throw std::invalid_argument("the plant refused its settings (plant.*)");
+    const auto world = in_process_world(s);
     return run_in<C>(s, *world, cs, sink, false);
   });
 }

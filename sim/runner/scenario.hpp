@@ -41,7 +41,7 @@ struct BusSettings {
   double jitter_us = 0;                    ///< extra uniform delay
   double bus_off_start = 0.0;              ///< [s] the controller's CAN goes bus-off at this time ...
   double bus_off_duration = 0.0;           ///< ... for this long; 0: never
-  double reference_rate = 30.0;            ///< reference frames per second from the companion computer
+  double reference_rate = 100.0;  ///< frames per second of the truth-fed planner (references = truth): every tick
   double reference_stop_at = 0.0;          ///< [s] the reference sender goes silent; 0: never
   double reference_resume_at = 0.0;        ///< [s] and comes back; 0: never
   double enable_at = 0.05;                 ///< [s] the bench node sends enable
@@ -67,8 +67,7 @@ struct VisionSettings {
   double baseline = 0.30;      ///< b [m]
   double lost_start = 0.0;     ///< [s] an obstacle hides the target from this time ...
   double lost_duration = 0.0;  ///< ... for this long; 0: never
-  double reference_timeout =
-      0.25;           ///< in-process loop: no reference for this long brakes, as the firmware does
+  double reference_timeout = 0.25;  ///< the firmware's reference watchdog: no usable reference this long brakes
   bool rearm = true;  ///< on the bus: after a gap longer than the timeout the node sends clear-faults
 };
 

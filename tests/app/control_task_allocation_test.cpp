@@ -1,10 +1,15 @@
-// The control task's tick never touches the heap, over the virtual bus with every stream flowing.
+// The control task's tick never touches the heap: over the virtual bus with every stream flowing, and in the
+// in-process closed loop with the software plant as its drives (the emulated MCU's rig).
 
 #include <gtest/gtest.h>
 
+#include <memory>
+
 #include "alloc_counter.hpp"
 #include "diffbot/app/control_task.hpp"
+#include "diffbot/app/native_drives.hpp"
 #include "diffbot/hal/virtual_can.hpp"
+#include "paper_rig.hpp"
 
 namespace diffbot::app {
 namespace {
@@ -14,9 +19,11 @@ TEST(ControlTaskAllocation, TenThousandTicksAllocateNothing) {
   hal::VirtualCanBus bus(clock, hal::VirtualCanFaults{}, 1);
   auto& fw = bus.attach("controller");
   auto& peer = bus.attach("peer");
-  ControlTask<hal::VirtualCanPort> task;
-  ASSERT_TRUE(task.configure(TaskConfig{}));
+  NativeDrives<hal::VirtualCanPort> drives(fw);
+  ControlTask<hal::VirtualCanPort, NativeDrives<hal::VirtualCanPort>> task;
   const protocol::NodeIds ids{};
+  ASSERT_TRUE(drives.configure(ids, TaskConfig<>{}.e2e));
+  ASSERT_TRUE(task.configure(TaskConfig<>{}));
   protocol::AliveCounter fb[2], ref, cmd;
   std::uint16_t enc = 0;
   auto period = [&](int k) {
@@ -38,7 +45,7 @@ TEST(ControlTaskAllocation, TenThousandTicksAllocateNothing) {
                       protocol::EncodeStatus::kOk)
       (void)peer.send(f);
     clock.advance(500);
-    task.tick(fw, clock.now_us());
+    task.tick(fw, drives, clock.now_us());
     hal::CanRxFrame rx;
     while (peer.receive(rx)) {
     }
@@ -50,6 +57,23 @@ TEST(ControlTaskAllocation, TenThousandTicksAllocateNothing) {
   for (int k = 10; k < 10010; ++k) period(k);
   EXPECT_EQ(test::stop_counting_allocations(), 0);
   EXPECT_EQ(task.status().supervisor.state, State::kRunning);
+}
+
+TEST(ControlTaskAllocation, TheInProcessClosedLoopAllocatesNothing) {
+  auto rig = std::make_unique<sim::emulated::PaperRig>();
+  ASSERT_TRUE(rig->configure());
+  rig->schedule.ticks = 10000;
+  unsigned ticks = 0;
+  bool running = false;
+  test::start_counting_allocations();
+  sim::run_robot(rig->world, rig->task, rig->references, rig->bench, rig->schedule,
+                 sim::emulated::NoDisturbance{}, [&](const sim::TickRecord&, const sim::emulated::Task& t) {
+                   ++ticks;
+                   running = t.status().supervisor.state == State::kRunning;
+                 });
+  EXPECT_EQ(test::stop_counting_allocations(), 0);
+  EXPECT_EQ(ticks, 10000u);
+  EXPECT_TRUE(running);
 }
 
 }  // namespace

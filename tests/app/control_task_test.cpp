@@ -2,6 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include "diffbot/app/native_drives.hpp"
+#include "diffbot/board/control_loop.hpp"
+
 #include <cmath>
 #include <cstring>
 #include <limits>
@@ -12,11 +15,18 @@ namespace diffbot::app {
 namespace {
 
 using protocol::MessageKind;
+using Drives = NativeDrives<hal::VirtualCanPort>;
+using Task = ControlTask<hal::VirtualCanPort, Drives>;
 
 /// The control task on a virtual bus with a scripted peer playing driver, vision and bench.
 struct Rig {
-  Rig() : bus(clock, hal::VirtualCanFaults{}, 1), fw(bus.attach("controller")), peer(bus.attach("peer")) {
-    EXPECT_TRUE(task.configure(TaskConfig{}));
+  Rig()
+      : bus(clock, hal::VirtualCanFaults{}, 1),
+        fw(bus.attach("controller")),
+        peer(bus.attach("peer")),
+        drives(fw) {
+    EXPECT_TRUE(drives.configure(ids, TaskConfig<>{}.e2e));
+    EXPECT_TRUE(task.configure(TaskConfig<>{}));
   }
 
   void send(const hal::CanFrame& f) { ASSERT_EQ(peer.send(f), hal::CanTxResult::kQueued); }
@@ -46,7 +56,7 @@ struct Rig {
   /// One period: the peer's frames go out at the boundary, the task ticks 0.5 ms later.
   void tick() {
     clock.advance(500);
-    task.tick(fw, clock.now_us());
+    task.tick(fw, drives, clock.now_us());
     clock.advance(9500);
   }
 
@@ -75,8 +85,9 @@ struct Rig {
   hal::VirtualCanBus bus;
   hal::VirtualCanPort& fw;
   hal::VirtualCanPort& peer;
-  ControlTask<hal::VirtualCanPort> task;
   protocol::NodeIds ids{};
+  Drives drives;
+  Task task;
   protocol::AliveCounter feedback_counter[2], reference_counter, command_counter;
   std::uint16_t encoder = 0;
 };
@@ -279,18 +290,73 @@ TEST(ControlTask, FeedbackTimeoutTurnsTheMotorsOff) {
   EXPECT_EQ(r.task.status().command.u1, 0.0f);
 }
 
+TEST(ControlTask, CorruptedFeedbackIsRejectedByTheDrivesAndRaisesTheInvalidFrameBit) {
+  Rig r;
+  r.run_enabled(30);
+  ASSERT_EQ(r.task.status().supervisor.state, State::kRunning);
+  const auto before = r.task.counters().drives;
+  protocol::MotorFeedback fb;
+  fb.wheel_speed = 1.0f;
+  hal::CanFrame f = r.frame(fb, r.feedback_counter[0]);
+  f.data[3] ^= 0x10;  // one flipped bit: the CRC no longer matches
+  r.send(f);
+  r.reference(0.2f, 0.0f);
+  r.tick();
+  EXPECT_EQ(r.task.counters().drives.rejected, before.rejected + 1);
+  EXPECT_EQ(r.drives.decode_counters()[protocol::DecodeStatus::kWrongCrc], 1u);
+  EXPECT_TRUE(r.task.status().faults & protocol::kFaultInvalidFrame);
+  EXPECT_FALSE(r.task.status().measured) << "only the right wheel's frame came, and it was broken";
+}
+
+/// A release timer that reports whether the next release came while the task ran.
+struct FakeReleaseTimer {
+  bool pending = false;
+  [[nodiscard]] bool release_pending() const { return pending; }
+};
+
+TEST(BoardLoop, ALateTickIsReportedAndTheNextTickLatchesTheOverrunFault) {
+  Rig r;
+  r.run_enabled(30);
+  ASSERT_EQ(r.task.status().supervisor.state, State::kRunning);
+  board::BoundTask<Task, hal::VirtualCanPort, Drives> bound(r.task, r.fw, r.drives);
+  FakeReleaseTimer timer;
+  auto period = [&](bool late) {
+    r.feedback();
+    r.reference(0.2f, 0.0f);
+    r.clock.advance(500);
+    timer.pending = late;
+    const board::PeriodResult p = board::run_period(bound, timer, r.clock.now_us());
+    r.clock.advance(9500);
+    return p;
+  };
+  const board::PeriodResult on_time = period(false);
+  EXPECT_FALSE(on_time.late);
+  EXPECT_TRUE(on_time.feed_watchdog);
+  EXPECT_EQ(r.task.counters().overruns, 0u);
+
+  const board::PeriodResult late = period(true);
+  EXPECT_TRUE(late.late);
+  EXPECT_FALSE(late.feed_watchdog) << "a late tick never feeds the watchdog";
+  EXPECT_EQ(r.task.counters().overruns, 1u);
+
+  (void)period(false);
+  EXPECT_EQ(r.task.status().supervisor.state, State::kFault);
+  EXPECT_TRUE(r.task.status().supervisor.faults & kFaultOverrun);
+  EXPECT_FALSE(r.task.status().command.enable) << "an overrun turns the motors off";
+}
+
 TEST(ControlTask, InvalidConfigurationKeepsTheTaskIdle) {
-  TaskConfig c;
+  TaskConfig<> c;
   c.ids.controller = 16;
-  ControlTask<hal::VirtualCanPort> task;
+  Task task;
   EXPECT_FALSE(task.configure(c));
   EXPECT_FALSE(task.healthy());
 }
 
 TEST(ControlTask, OdometryThatCannotResolveTheWheelSpeedIsAnInvalidConfiguration) {
-  TaskConfig c;
+  TaskConfig<> c;
   c.odometry.counts_per_wheel_rev = 1e9f;
-  ControlTask<hal::VirtualCanPort> task;
+  Task task;
   EXPECT_FALSE(task.configure(c));
   EXPECT_FALSE(task.healthy());
 }

@@ -6,7 +6,7 @@
 #include <vector>
 
 #include "plant/plant.hpp"
-#include "runner/loop_core.hpp"
+#include "runner/run.hpp"
 #include "tick_benchmark.hpp"
 
 namespace {
@@ -29,19 +29,18 @@ void BM_PlantStepRk4TenSubsteps(benchmark::State& state) {
 }
 BENCHMARK(BM_PlantStepRk4TenSubsteps);
 
+/// A whole in-process run of the paper scenario (the firmware task with the plant as its drives, the
+/// truth-fed planner, float32 IONC); items are control ticks.
 void BM_ClosedLoopTick(benchmark::State& state) {
-  sim::LoopCore<float> loop;
-  (void)loop.configure(sim::LoopConfig{});
-  int k = 0;
+  sim::Scenario s;
+  s.references = sim::ReferenceMode::kTruth;
+  s.scalar = sim::Scalar::kFloat;
   for (auto _ : state) {
-    auto tick = loop.step(loop.truth(), core::Vec2<double>::Zero());
-    benchmark::DoNotOptimize(tick);
-    if (++k == 3000) {
-      k = 0;
-      (void)loop.configure(sim::LoopConfig{});
-    }
+    const sim::RunResult r = sim::run_closed_loop(s);
+    benchmark::DoNotOptimize(r.summary.ticks);
   }
+  state.SetItemsProcessed(state.iterations() * 3000);
 }
-BENCHMARK(BM_ClosedLoopTick);
+BENCHMARK(BM_ClosedLoopTick)->Unit(benchmark::kMillisecond);
 
 }  // namespace

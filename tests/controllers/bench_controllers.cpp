@@ -6,7 +6,7 @@
 #include <vector>
 
 #include "diffbot/core/baseline_defaults.hpp"
-#include "runner/loop_core.hpp"
+#include "runner/run.hpp"
 #include "tick_benchmark.hpp"
 
 namespace {

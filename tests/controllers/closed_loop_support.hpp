@@ -7,8 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "runner/bus_loop.hpp"
-#include "runner/closed_loop.hpp"
+#include "runner/run.hpp"
 #include "runner/metrics.hpp"
 #include "scenario/scenario_keys.hpp"
 
@@ -32,12 +31,12 @@ inline Scenario scenario(const std::string& controller, const std::vector<std::s
 
 inline RunSummary run(const std::string& controller, const std::vector<std::string>& overrides = {}) {
   const Scenario s = scenario(controller, overrides);
-  return summarize(run_closed_loop(s), s.goal);
+  return run_closed_loop(s).summary;
 }
 
 inline RunSummary run_bus(const std::string& controller, const std::vector<std::string>& overrides = {}) {
   const Scenario s = scenario(controller, overrides);
-  return summarize(run_virtual_bus(s), s.goal);
+  return run_virtual_bus(s).summary;
 }
 
 /// The smoothness bars of SPEC section 8 (mean |du| <= du_max, 0.5 V there) and arrival at the goal.

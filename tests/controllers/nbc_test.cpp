@@ -8,7 +8,8 @@
 
 #include "closed_loop_support.hpp"
 #include "diffbot/core/baseline_defaults.hpp"
-#include "runner/loop_core.hpp"
+#include "runner/controller_dispatch.hpp"
+#include "runner/robot.hpp"
 
 namespace diffbot::core {
 namespace {
@@ -25,21 +26,25 @@ TEST(Nbc, StartsFromItsPriorsOnly) {
 
 TEST(Nbc, LearnsTheKinematicInverseOfTheRobot) {
   // alpha_1j = w^T [a_v, +-a_omega]; the robot's inverse kinematics are w = [1/r, R/r] = [6.67, 5].
-  sim::LoopCore<double, Nbc<double>> loop;
-  ASSERT_TRUE(loop.configure(sim::LoopConfig{}, default_nbc_settings<double>()));
-  for (int k = 0; k < 1000; ++k) (void)loop.step(loop.truth(), Vec2<double>::Zero());
+  const sim::Scenario s = sim::test::scenario("nbc", {"duration=10"});
+  const auto world = sim::in_process_world(s);
+  using Robot = sim::Robot<Nbc<double>, sim::InProcessWorld<sim::GaussianNoise>>;
+  const auto robot = std::make_unique<Robot>(s, *world, sim::nbc_settings<double>(s), false);
+  robot->run([](const sim::TickRecord&, const Robot::Task&) {});
+  const Nbc<double>& c = robot->task().controller();
   for (unsigned j = 0; j < 2; ++j) {
-    EXPECT_NEAR(loop.controller().pose_weights(j)(0), 1.0 / 0.15, 0.05 / 0.15) << "wheel " << j;
-    EXPECT_NEAR(loop.controller().pose_weights(j)(1), 0.75 / 0.15, 0.05 * 0.75 / 0.15) << "wheel " << j;
+    EXPECT_NEAR(c.pose_weights(j)(0), 1.0 / 0.15, 0.05 / 0.15) << "wheel " << j;
+    EXPECT_NEAR(c.pose_weights(j)(1), 0.75 / 0.15, 0.05 * 0.75 / 0.15) << "wheel " << j;
   }
-  EXPECT_EQ(loop.controller().covariance_resets(), 0u);
+  EXPECT_EQ(c.covariance_resets(), 0u);
 }
 
 TEST(Nbc, IgnoresTheNominalParameters) {
-  // Nothing of the robot's model reaches NBC: a different nominal set gives the identical run.
+  // Nothing of the robot's model reaches NBC: a different nominal set gives the identical run. (The wheel
+  // radius and half width are left alone: they are also the geometry of the task's odometry.)
   const sim::RunSummary a = sim::test::run("nbc");
   const sim::RunSummary b = sim::test::run("nbc", {"controller.nominal.Ra=5", "controller.nominal.mc=60",
-                                                   "controller.nominal.r=0.3", "controller.nominal.KT=0.1"});
+                                                   "controller.nominal.KT=0.1", "controller.nominal.Ic=20"});
   for (unsigned i = 0; i < 3; ++i) EXPECT_EQ(a.tracking[i].std, b.tracking[i].std);
 }
 
@@ -89,7 +94,11 @@ TEST(Nbc, NoTrainingOnTicksWithoutANewMeasurement) {
 TEST(Nbc, TracksThePaperScenario) {
   const sim::RunSummary m = sim::test::run("nbc");
   sim::test::expect_smooth_and_arrives(m, "nominal");
-  sim::test::expect_tracking_within(m, {7e-5, 3e-5, 2.5e-4}, {1e-5, 2e-5, 2e-5}, "nominal");
+  // Measured through the firmware task: sigma 2.0e-4 m, 3.5e-5 m, 1.5e-4 rad, means 2.0e-5, -2.7e-5 m,
+  // 2.8e-5 rad. The x figure is the start transient (4 mm at 0.15 s, NBC learning from its priors), whose
+  // size follows the encoder's resolution: with 800 000 counts per revolution instead of 256 205, sigma_x
+  // is 5e-5 m.
+  sim::test::expect_tracking_within(m, {2.5e-4, 4.5e-5, 2.5e-4}, {3e-5, 4e-5, 4e-5}, "nominal");
 }
 
 TEST(Nbc, UnknownPayloadAndMotorParametersKeepItTracking) {

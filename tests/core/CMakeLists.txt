@@ -8,7 +8,7 @@ diffbot_add_gtest(core_tests
     reference_test.cpp
     planner_test.cpp
     ionc_test.cpp
-  LIBS diffbot_core diffbot_sim)
+  LIBS diffbot_core diffbot_sim_headers)
 
 # Replaces the global allocation functions, so it is a binary of its own.
-diffbot_add_gtest(core_allocation_tests SOURCES ionc_allocation_test.cpp LIBS diffbot_core diffbot_sim diffbot_alloc_counter)
+diffbot_add_gtest(core_allocation_tests SOURCES ionc_allocation_test.cpp LIBS diffbot_core diffbot_alloc_counter)

@@ -1,6 +1,7 @@
-// The emulated Cortex-M4F run (firmware/board/mps2_an386, float32 controller) against the double host build
-// of the same scenario: sim::LoopCore<double> and sim::RunAccumulator, measured state = true state, tau_d =
-// 0, 3000 ticks. The emulated output is produced by the ctest fixture mcu.emulated_run (run_emulated.cmake).
+// The emulated Cortex-M4F run (sim/emulated_mcu: the firmware task with the float32 controller and the
+// software plant as its drives) against the double host build of the same scenario: diffbot-sim's
+// in-process run with the truth-fed planner, no noise, tau_d = 0, 3000 ticks. The emulated output is
+// produced by the ctest fixture mcu.emulated_run (run_emulated.cmake).
 #include <array>
 #include <bit>
 #include <cmath>
@@ -14,14 +15,10 @@
 
 #include <gtest/gtest.h>
 
-#include "runner/loop_core.hpp"
-#include "runner/run_stats.hpp"
+#include "runner/run.hpp"
 
 namespace {
 
-using diffbot::sim::LoopConfig;
-using diffbot::sim::LoopCore;
-using diffbot::sim::RunAccumulator;
 
 struct Emulated {
   std::map<std::string, double> figures;
@@ -60,35 +57,23 @@ Emulated read_emulated(const std::string& path) {
   return e;
 }
 
-// The host reference: the same loop as the emulated image's main(), in double.
+// The host reference: the emulated image's scenario through the same loop, the controller in double.
 std::map<std::string, double> host_double_run() {
-  const LoopConfig config{};
-  LoopCore<double> loop;
-  if (!loop.configure(config)) return {};
-  RunAccumulator acc;
-  diffbot::core::Vec3<double> last_pose = config.start;
-  for (unsigned k = 0; k < 3000; ++k) {
-    const double t = static_cast<double>(k) * config.T;
-    const auto truth = loop.truth();
-    last_pose = truth.pose;
-    const auto tick = loop.step(truth, diffbot::core::Vec2<double>::Zero());
-    std::array<double, 7> id_error{};
-    for (unsigned i = 0; i < 7; ++i) id_error[i] = tick.control.identification_error(static_cast<int>(i));
-    acc.add(t, truth.pose, tick.reference, tick.u_applied, tick.control.saturated, id_error,
-            tick.control.clf_valid, tick.control.clf_margin);
-  }
+  diffbot::sim::Scenario s;
+  s.references = diffbot::sim::ReferenceMode::kTruth;
+  s.scalar = diffbot::sim::Scalar::kDouble;
+  const diffbot::sim::RunSummary m = diffbot::sim::run_closed_loop(s).summary;
   std::map<std::string, double> f;
   const char* axes[3] = {"x", "y", "theta"};
-  for (int a = 0; a < 3; ++a) {
-    const auto s = acc.axis(a);
-    f[std::string(axes[a]) + "_mean"] = s.mean;
-    f[std::string(axes[a]) + "_std"] = s.std;
-    f[std::string(axes[a]) + "_rmse"] = s.rmse;
+  for (unsigned a = 0; a < 3; ++a) {
+    f[std::string(axes[a]) + "_mean"] = m.tracking[a].mean;
+    f[std::string(axes[a]) + "_std"] = m.tracking[a].std;
+    f[std::string(axes[a]) + "_rmse"] = m.tracking[a].rmse;
   }
-  f["saturation_fraction"] = acc.saturation_fraction();
-  f["mean_abs_du"] = acc.mean_abs_du();
-  f["goal_error"] = (last_pose.head<2>() - config.goal.head<2>()).norm();
-  for (unsigned i = 0; i < 7; ++i) f["id_rms_" + std::to_string(i + 1)] = acc.identification_rms(i);
+  f["saturation_fraction"] = m.saturation_fraction;
+  f["mean_abs_du"] = m.mean_abs_du;
+  f["goal_error"] = m.goal_error;
+  for (unsigned i = 0; i < 7; ++i) f["id_rms_" + std::to_string(i + 1)] = m.identification_rms[i];
   return f;
 }
 
@@ -125,11 +110,12 @@ TEST_F(EmulatedCortexM4f, RunCompletedAllTicksWithValidControl) {
   EXPECT_TRUE(emulated_->ended_ok) << "no 'DIFFBOT end ok' line in " << DIFFBOT_EMULATED_OUTPUT;
   EXPECT_EQ(emulated_->counts["ticks"], 3000u);
   EXPECT_EQ(emulated_->counts["invalid_ticks"], 0u);
+  EXPECT_EQ(emulated_->counts["running"], 1u) << "the task was still tracking at the end";
 }
 
 TEST_F(EmulatedCortexM4f, Table1FiguresMatchTheDoubleHostBuild) {
   ASSERT_TRUE(emulated_->error.empty()) << emulated_->error;
-  ASSERT_FALSE(host_->empty()) << "host LoopCore<double> refused LoopConfig{}";
+  ASSERT_FALSE(host_->empty());
   const char* table1[] = {"x_mean", "x_std",      "x_rmse",    "y_mean",    "y_std",
                           "y_rmse", "theta_mean", "theta_std", "theta_rmse"};
   std::cout << std::left << std::setw(22) << "figure" << std::setw(16) << "host double" << std::setw(16)

@@ -1,7 +1,7 @@
 // The robot over the virtual CAN bus: the firmware task, the driver emulator and the reference source, for
 // the paper scenario with and without faults (issue #3).
 
-#include "runner/bus_loop.hpp"
+#include "runner/run.hpp"
 
 #include <gtest/gtest.h>
 
@@ -37,9 +37,9 @@ std::uint64_t counter(const BusReport& b, const std::string& node, const std::st
 
 TEST(BusLoop, PaperScenarioTracksAsTheInProcessLoopDoesWithinTheMeasuredGap) {
   const Scenario s = scenario({});
-  const RunSummary direct = summarize(run_closed_loop(s), s.goal);
-  const RunLog log = run_virtual_bus(s);
-  const RunSummary bus = summarize(log, s.goal);
+  const RunSummary direct = run_closed_loop(s).summary;
+  const RunLog log = record_virtual_bus(s);
+  const RunSummary bus = log.result.summary;
   // Issue #3 asks for 10 % on every figure. Measured: x (-9 %) and theta (+5 %) are within it; sigma_y is
   // 59 % above the in-process loop (6.8e-6 against 4.3e-6 m), and the y means (micrometres) differ by
   // 0.6 um. The in-process loop feeds the controller the true pose at once; over the bus it reads odometry
@@ -60,10 +60,10 @@ TEST(BusLoop, PaperScenarioTracksAsTheInProcessLoopDoesWithinTheMeasuredGap) {
   EXPECT_LT(bus.saturation_fraction, 0.01);
   EXPECT_LE(bus.mean_abs_du, 0.5);
   EXPECT_LE(bus.goal_error, 0.02);
-  ASSERT_TRUE(log.bus);
-  EXPECT_EQ(counter(*log.bus, "controller", "rejected_wrong_crc"), 0u);
-  EXPECT_EQ(counter(*log.bus, "controller", "stale_frames"), 0u);
-  EXPECT_LT(log.bus->load_500k, 0.2);
+  ASSERT_TRUE(log.result.bus);
+  EXPECT_EQ(counter(*log.result.bus, "controller", "rejected_wrong_crc"), 0u);
+  EXPECT_EQ(counter(*log.result.bus, "controller", "stale_frames"), 0u);
+  EXPECT_LT(log.result.bus->load_500k, 0.2);
 }
 
 TEST(BusLoop, IoncToleratesThreeMillisecondsFromSampleToActuation) {
@@ -71,19 +71,19 @@ TEST(BusLoop, IoncToleratesThreeMillisecondsFromSampleToActuation) {
   // chatters at the rails from 4-5 ms on (docs/controllers.md, "Sample-to-actuation delay"); this pins the
   // margin a board integration has to respect.
   const Scenario s = scenario({"bus.controller_phase_us=3000"});
-  const RunSummary m = summarize(run_virtual_bus(s), s.goal);
+  const RunSummary m = run_virtual_bus(s).summary;
   expect_tracking_bars(m, "phase 3 ms");
   EXPECT_LE(m.goal_error, 0.02);
 }
 
 TEST(BusLoop, TenPercentLossAndOnePercentCorruptionStillMeetTheBarsWithinTwiceAndEveryCorruptionIsCaught) {
   const Scenario s = scenario({"bus.loss=0.1", "bus.corruption=0.01"});
-  const RunLog log = run_virtual_bus(s);
-  const RunSummary m = summarize(log, s.goal);
+  const RunLog log = record_virtual_bus(s);
+  const RunSummary m = log.result.summary;
   expect_tracking_bars(m, "10 % loss, 1 % corruption", 2.0);
   EXPECT_LE(m.goal_error, 0.02);
-  ASSERT_TRUE(log.bus);
-  const BusReport& b = *log.bus;
+  ASSERT_TRUE(log.result.bus);
+  const BusReport& b = *log.result.bus;
   EXPECT_GT(b.lost, 1000u);
   ASSERT_GT(b.corrupted, 50u);
   // The controller listens to commands, feedback and references; the driver to motor commands.
@@ -100,7 +100,7 @@ TEST(BusLoop, TenPercentLossAndOnePercentCorruptionStillMeetTheBarsWithinTwiceAn
   EXPECT_EQ(counter(b, "controller", "rejected_wrong_crc"), to_controller)
       << "every corrupted frame detected";
   EXPECT_EQ(counter(b, "driver", "commands_corrupt"), to_driver);
-  for (const auto& [t, state] : b.events)
+  for (const auto& [t, state] : log.result.events)
     EXPECT_FALSE(state.starts_with("fault")) << state << " at " << t << " s";
 }
 
@@ -114,7 +114,7 @@ StopRun run_with_stop(const std::vector<std::string>& extra) {
   o.insert(o.end(), extra.begin(), extra.end());
   const Scenario s = scenario(o);
   std::ostringstream canlog;
-  StopRun r{run_virtual_bus(s, &canlog), canlog.str()};
+  StopRun r{record_virtual_bus(s, &canlog), canlog.str()};
   return r;
 }
 
@@ -141,7 +141,7 @@ TEST(BusLoop, StoppedReferenceStreamBrakesWithinOneTickOfTheDeadlineAndTheRobotS
   const double deadline = last + 300e-6 + 0.25;  // arrival (send + bus latency) plus the timeout
   // The first tick of the fault, from the event list.
   double fault_at = -1;
-  for (const auto& [t, state] : r.log.bus->events)
+  for (const auto& [t, state] : r.log.result.events)
     if (state == "fault 0x0001") fault_at = t;  // reference timeout
   ASSERT_GT(fault_at, 0) << "no fault state";
   const double tick_time = fault_at + 0.0005;  // the task runs half a millisecond after the period boundary
@@ -188,7 +188,7 @@ TEST(BusLoop, HeartbeatReportsTheReferenceTimeout) {
 TEST(BusLoop, ResumesOnlyAfterClearAndFreshFrames) {
   // Fresh frames alone (from 9 s) do not resume; the clear at 10 s does.
   const StopRun r = run_with_stop({"bus.reference_resume_at=9", "bus.clear_at=10", "duration=30"});
-  std::vector<std::pair<double, std::string>> ev = r.log.bus->events;
+  std::vector<std::pair<double, std::string>> ev = r.log.result.events;
   ASSERT_GE(ev.size(), 4u);
   EXPECT_EQ(ev[1].second, "running");
   EXPECT_EQ(ev[2].second, "fault 0x0001");
@@ -202,20 +202,20 @@ TEST(BusLoop, ResumesOnlyAfterClearAndFreshFrames) {
 
 TEST(BusLoop, ClearWithoutFreshFramesIsRefused) {
   const StopRun r = run_with_stop({"bus.clear_at=9"});
-  for (const auto& [t, state] : r.log.bus->events) {
+  for (const auto& [t, state] : r.log.result.events) {
     if (t > 8.3) {
       EXPECT_NE(state, "running") << "at " << t;
     }
   }
-  EXPECT_GE(counter(*r.log.bus, "controller", "commands_refused"), 1u);
+  EXPECT_GE(counter(*r.log.result.bus, "controller", "commands_refused"), 1u);
 }
 
 TEST(BusLoop, BusOffIsRecoveredAndCounted) {
   const Scenario s = scenario({"bus.bus_off_start=5", "bus.bus_off_duration=0.02", "duration=10"});
-  const RunLog log = run_virtual_bus(s);
-  EXPECT_EQ(counter(*log.bus, "controller", "bus_off_events"), 1u);
-  EXPECT_EQ(counter(*log.bus, "controller", "bus_off_recoveries"), 1u);
-  EXPECT_GE(counter(*log.bus, "controller", "bus_off_seen"), 1u);
+  const RunLog log = record_virtual_bus(s);
+  EXPECT_EQ(counter(*log.result.bus, "controller", "bus_off_events"), 1u);
+  EXPECT_EQ(counter(*log.result.bus, "controller", "bus_off_recoveries"), 1u);
+  EXPECT_GE(counter(*log.result.bus, "controller", "bus_off_seen"), 1u);
 }
 
 TEST(BusLoop, SameSeedSameCanLog) {

@@ -9,7 +9,7 @@
 #include <limits>
 #include <sstream>
 
-#include "runner/closed_loop.hpp"
+#include "runner/run.hpp"
 #include "scenario/scenario_keys.hpp"
 
 namespace diffbot::sim {
@@ -84,29 +84,48 @@ TEST(Campaign, SameSeedGivesTheSameRunsWhateverTheThreadCount) {
   EXPECT_NE(csv_of(spec, one), csv_of(other, run_campaign(other, Scenario{}, 2)));
 }
 
+/// A completed run with these figures.
+RunResult result_with(const RunSummary& m, RunOutcome outcome = RunOutcome::kCompleted) {
+  RunResult r;
+  r.summary = m;
+  r.outcome = outcome;
+  return r;
+}
+
 TEST(Campaign, NanFiguresAndRejectedInputsAreFailures) {
   RunSummary m;
   m.goal_error = 0.01;
-  EXPECT_FALSE(classify_run(m, 0, {}).failed());
+  EXPECT_FALSE(classify_run(result_with(m), {}).failed());
   m.tracking[1].std = std::numeric_limits<double>::quiet_NaN();
-  RunVerdict v = classify_run(m, 0, {});
+  RunVerdict v = classify_run(result_with(m), {});
   EXPECT_TRUE(v.non_finite);
   EXPECT_TRUE(v.failed());
   EXPECT_EQ(v.reason(), "nan");
   m = RunSummary{};
-  EXPECT_TRUE(classify_run(m, 3, {}).non_finite);
+  m.invalid_ticks = 3;
+  EXPECT_TRUE(classify_run(result_with(m), {}).non_finite);
+  m = RunSummary{};
   m.goal_error = std::numeric_limits<double>::quiet_NaN();
-  EXPECT_TRUE(classify_run(m, 0, {}).goal);
+  EXPECT_TRUE(classify_run(result_with(m), {}).goal);
 }
 
 TEST(Campaign, GoalAndSaturationCriteriaAreApplied) {
   RunSummary m;
   m.goal_error = 0.2;
   m.saturation_fraction = 0.06;
-  const RunVerdict v = classify_run(m, 0, {});
+  const RunVerdict v = classify_run(result_with(m), {});
   EXPECT_TRUE(v.goal && v.saturation && !v.non_finite);
   EXPECT_EQ(v.reason(), "goal+saturation");
-  EXPECT_FALSE(classify_run(m, 0, {0.3, 0.1}).failed());
+  EXPECT_FALSE(classify_run(result_with(m), {0.3, 0.1}).failed());
+}
+
+TEST(Campaign, ARunThatDidNotDriveToTheEndIsAFailure) {
+  RunSummary m;
+  m.goal_error = 0.01;
+  EXPECT_TRUE(classify_run(result_with(m, RunOutcome::kNeverEnabled), {}).stopped);
+  const RunVerdict v = classify_run(result_with(m, RunOutcome::kStopped), {});
+  EXPECT_TRUE(v.failed());
+  EXPECT_EQ(v.reason(), "stopped");
 }
 
 TEST(Campaign, AHugeTorquePulseMakesARunFail) {
@@ -114,8 +133,7 @@ TEST(Campaign, AHugeTorquePulseMakesARunFail) {
   for (const char* o :
        {"disturbance.pulse_start=2", "disturbance.pulse_duration=20", "disturbance.pulse_torque=300,300"})
     apply_override(s, o);
-  const RunLog log = run_closed_loop(s);
-  const RunVerdict v = classify_run(summarize(log, s.goal), log.invalid_ticks, {});
+  const RunVerdict v = classify_run(run_closed_loop(s), {});
   EXPECT_TRUE(v.failed());
   EXPECT_TRUE(v.saturation);
 }

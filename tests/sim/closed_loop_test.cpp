@@ -1,7 +1,7 @@
 // The paper scenario closed-loop with the truth-fed planner, against the bars of SPEC section 8 and issue #2.
 // (The same with references from the vision pipeline: vision_loop_test.cpp.)
 
-#include "runner/closed_loop.hpp"
+#include "runner/run.hpp"
 
 #include <gtest/gtest.h>
 
@@ -19,7 +19,7 @@ RunSummary run(const std::vector<std::string>& overrides = {}) {
   Scenario s;
   s.references = ReferenceMode::kTruth;
   for (const auto& o : overrides) apply_override(s, o);
-  return summarize(run_closed_loop(s), s.goal);
+  return run_closed_loop(s).summary;
 }
 
 void expect_bars_without_resets(const RunSummary& m, const char* what) {
@@ -71,7 +71,8 @@ std::string csv_of(const std::vector<std::string>& overrides) {
   s.references = ReferenceMode::kTruth;
   for (const auto& o : overrides) apply_override(s, o);
   std::ostringstream out;
-  write_csv(out, run_closed_loop(s));
+  CsvWriter csv(out);
+  (void)run_closed_loop(s, [&](const TickRecord& r) { csv(r); });
   return out.str();
 }
 

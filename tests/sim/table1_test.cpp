@@ -69,8 +69,8 @@ TEST(Table1, OurIoncRowBeatsThePublishedIoncRowOnEveryAxis) {
   for (const Table1Entry& e : full_table()) {
     if (e.controller != ControllerType::kIonc || e.row != "nominal") continue;
     for (unsigned a = 0; a < 3; ++a) {
-      EXPECT_LT(std::abs(e.summary.tracking[a].mean), 0.0034) << "axis " << a;
-      EXPECT_LT(e.summary.tracking[a].std, 0.0398) << "axis " << a;
+      EXPECT_LT(std::abs(e.result.summary.tracking[a].mean), 0.0034) << "axis " << a;
+      EXPECT_LT(e.result.summary.tracking[a].std, 0.0398) << "axis " << a;
     }
   }
 }
@@ -78,9 +78,9 @@ TEST(Table1, OurIoncRowBeatsThePublishedIoncRowOnEveryAxis) {
 TEST(Table1, EveryControllerMeetsTheSmoothnessBarsInTheNominalRow) {
   for (const Table1Entry& e : full_table()) {
     if (e.row != "nominal") continue;
-    EXPECT_LT(e.summary.saturation_fraction, 0.01) << controller_name(e.controller);
-    EXPECT_LE(e.summary.mean_abs_du, 0.5) << controller_name(e.controller);
-    EXPECT_LE(e.summary.goal_error, 0.02) << controller_name(e.controller);
+    EXPECT_LT(e.result.summary.saturation_fraction, 0.01) << controller_name(e.controller);
+    EXPECT_LE(e.result.summary.mean_abs_du, 0.5) << controller_name(e.controller);
+    EXPECT_LE(e.result.summary.goal_error, 0.02) << controller_name(e.controller);
   }
 }
 
@@ -92,7 +92,7 @@ TEST(Table1, ResultsDoNotDependOnTheThreadCount) {
   ASSERT_EQ(one.size(), two.size());
   for (std::size_t i = 0; i < one.size(); ++i) {
     for (unsigned a = 0; a < 3; ++a)
-      EXPECT_EQ(one[i].summary.tracking[a].std, two[i].summary.tracking[a].std);
+      EXPECT_EQ(one[i].result.summary.tracking[a].std, two[i].result.summary.tracking[a].std);
   }
 }
 
@@ -103,7 +103,7 @@ TEST(Table1, SigmaRatioIsIoncOverTheOther) {
     if (e.row != "nominal" || e.controller != ControllerType::kIonc) continue;
     for (const Table1Entry& o : t) {
       if (o.row == "nominal" && o.controller == ControllerType::kPi) {
-        EXPECT_DOUBLE_EQ(r[0], e.summary.tracking[0].std / o.summary.tracking[0].std);
+        EXPECT_DOUBLE_EQ(r[0], e.result.summary.tracking[0].std / o.result.summary.tracking[0].std);
       }
     }
   }

@@ -2,8 +2,7 @@
 
 #include <gtest/gtest.h>
 
-#include "runner/bus_loop.hpp"
-#include "runner/closed_loop.hpp"
+#include "runner/run.hpp"
 #include "runner/metrics.hpp"
 #include "scenario/scenario_keys.hpp"
 #include "tracking_bars.hpp"
@@ -25,8 +24,8 @@ void expect_bars(const RunSummary& m) {
 TEST(VisionLoop, PaperScenarioWithVisionReferencesMeetsTheBars) {
   const Scenario s = scenario();
   ASSERT_EQ(s.references, ReferenceMode::kVision);
-  const RunLog log = run_closed_loop(s);
-  expect_bars(summarize(log, s.goal));
+  const RunLog log = record_closed_loop(s);
+  expect_bars(log.result.summary);
   unsigned frames = 0, estimates = 0;
   for (const auto& r : log.ticks) frames += r.vision_frame, estimates += r.vision_estimate;
   EXPECT_EQ(frames, 900u) << "30 Hz for 30 s";
@@ -35,7 +34,7 @@ TEST(VisionLoop, PaperScenarioWithVisionReferencesMeetsTheBars) {
 
 TEST(VisionLoop, TargetLostForOneSecondBrakesAndRecovers) {
   const Scenario s = scenario({"vision.lost_start=8", "vision.lost_duration=1"});
-  const RunLog log = run_closed_loop(s);
+  const RunLog log = record_closed_loop(s);
   unsigned lost_frames = 0;
   for (const auto& r : log.ticks) {
     if (r.t >= 8.0 && r.t < 9.0 && r.vision_frame) {
@@ -47,23 +46,24 @@ TEST(VisionLoop, TargetLostForOneSecondBrakesAndRecovers) {
   const auto at = [&](double t) { return log.ticks[static_cast<std::size_t>(std::llround(t / s.T))]; };
   EXPECT_EQ(at(8.5).v_cmd, 0.0) << "no reference for longer than the timeout: braking";
   EXPECT_LT(std::abs(at(8.95).plant(3)), 0.05) << "the wheels are at rest";
-  EXPECT_NEAR(at(9.5).v_cmd, 0.2, 1e-9) << "resumes once the target is seen again";
-  expect_bars(summarize(log, s.goal));
+  // The reference frame carries v_r in mm/s and the task reads it as float32.
+  EXPECT_NEAR(at(9.5).v_cmd, 0.2, 1e-6) << "resumes once the target is seen again";
+  expect_bars(log.result.summary);
 }
 
 TEST(VisionLoop, OverTheBusTheFirmwareFaultsBrakesAndIsRearmedByTheVisionNode) {
   const Scenario s = scenario({"vision.lost_start=8", "vision.lost_duration=1", "duration=20"});
-  const RunLog log = run_virtual_bus(s);
-  ASSERT_TRUE(log.bus);
+  const RunLog log = record_virtual_bus(s);
+  ASSERT_TRUE(log.result.bus);
   std::vector<std::string> states;
-  for (const auto& [t, e] : log.bus->events) states.push_back(e);
+  for (const auto& [t, e] : log.result.events) states.push_back(e);
   ASSERT_EQ(states.size(), 4u);
   EXPECT_EQ(states[2], "fault 0x0001");
-  EXPECT_GT(log.bus->events[2].first, 8.0);
-  EXPECT_LT(log.bus->events[2].first, 8.3);
+  EXPECT_GT(log.result.events[2].first, 8.0);
+  EXPECT_LT(log.result.events[2].first, 8.3);
   EXPECT_EQ(states[3], "running");
-  EXPECT_GE(log.bus->events[3].first, 9.0);
-  EXPECT_LT(log.bus->events[3].first, 9.1);
+  EXPECT_GE(log.result.events[3].first, 9.0);
+  EXPECT_LT(log.result.events[3].first, 9.1);
 }
 
 }  // namespace

@@ -1,38 +1,37 @@
 #pragma once
-// The tick benchmark of a controller, on inputs recorded from the paper scenario (the true state, the
-// planner's reference window), so that it sees the real branches and magnitudes.
+// The tick benchmark of a controller, on inputs recorded from the paper scenario (what the task fed its
+// controller), so that it sees the real branches and magnitudes.
 
 #include <benchmark/benchmark.h>
 
 #include <vector>
 
-#include "runner/loop_core.hpp"
+#include "diffbot/core/reference.hpp"
+#include "runner/run.hpp"
 
 namespace diffbot::test {
 
+/// The controller inputs of the paper scenario's run with the truth-fed planner: the state the task saw
+/// (odometry, the sampled wheel speeds and currents) and its reference window, rebuilt from the records.
 template <typename S>
 std::vector<core::IoncInput<S>> recorded_inputs() {
-  sim::LoopCore<double> loop;
-  (void)loop.configure(sim::LoopConfig{});
-  core::ReferenceGenerator<S> ref;
-  ref.reset(core::Vec3<S>::Zero());
-  core::KinematicPlanner<S> planner;
-  const auto planner_settings = core::default_planner_settings<S>();
-  const auto limits = core::default_twist_limits<S>();
+  sim::Scenario s;
+  s.references = sim::ReferenceMode::kTruth;
+  const sim::RunLog log = sim::record_closed_loop(s);
   std::vector<core::IoncInput<S>> inputs;
-  for (int k = 0; k < 3000; ++k) {
-    const auto truth = loop.truth();
-    const auto plan = planner.update(
-        core::relative_pose<S>(core::Vec3<S>(S(3.8), S(-0.8), S(0)), truth.pose.template cast<S>()),
-        planner_settings);
-    ref.update(plan.twist, limits, S(0.01));
+  for (const sim::TickRecord& r : log.ticks) {
     core::IoncInput<S> in;
-    in.chi = truth.template cast<S>();
-    in.reference = ref.window();
-    in.reference_twist = ref.twist();
+    in.chi.pose = r.measured_pose.cast<S>();
+    in.chi.wheel = r.plant.segment<2>(3).cast<S>();
+    in.chi.current = r.plant.segment<2>(5).cast<S>();
+    in.reference_twist = core::Twist<S>{S(r.v_ref), S(r.omega_ref)};
+    in.reference[0] = r.reference.cast<S>();
+    for (int i = 1; i < core::kReferenceWindow; ++i)
+      in.reference[static_cast<unsigned>(i)] =
+          core::unicycle_step(in.reference[static_cast<unsigned>(i - 1)], in.reference_twist, S(s.T));
+    in.twist_ahead = {in.reference_twist, in.reference_twist};
+    in.has_twist_ahead = true;
     inputs.push_back(in);
-    loop.step(truth, core::Vec2<double>::Zero());
-    ref.advance();
   }
   return inputs;
 }

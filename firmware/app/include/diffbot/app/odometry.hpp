@@ -40,7 +40,7 @@ class Odometry {
  public:
   /// Starts at a pose; the next update() only records the counts.
   void reset(const core::Vec3<S>& pose) {
-    pose_ = pose;
+    pose_.reset(pose);
     have_counts_ = false;
   }
 
@@ -50,19 +50,20 @@ class Odometry {
       const S k = S(2) * core::kPi<S> * s.r / s.counts_per_wheel_rev;
       const S ds1 = k * S(count_delta(right, last_right_));
       const S ds2 = k * S(count_delta(left, last_left_));
-      // Constant wheel speeds over the interval trace an arc: the exact unicycle step over a unit "time".
-      pose_ =
-          core::unicycle_step(pose_, core::Twist<S>{S(0.5) * (ds1 + ds2), (ds1 - ds2) / (S(2) * s.R)}, S(1));
+      // Constant wheel speeds over the interval trace an arc: the exact unicycle step over a unit "time",
+      // accumulated with compensation so a float32 pose does not drift by its rounding.
+      pose_.add(core::unicycle_increment(pose_.value()(2),
+                                         core::Twist<S>{S(0.5) * (ds1 + ds2), (ds1 - ds2) / (S(2) * s.R)}, S(1)));
     }
     last_right_ = right;
     last_left_ = left;
     have_counts_ = true;
   }
 
-  [[nodiscard]] const core::Vec3<S>& pose() const { return pose_; }
+  [[nodiscard]] const core::Vec3<S>& pose() const { return pose_.value(); }
 
  private:
-  core::Vec3<S> pose_ = core::Vec3<S>::Zero();
+  core::CompensatedSum<S, 3> pose_{};
   std::uint16_t last_right_ = 0;
   std::uint16_t last_left_ = 0;
   bool have_counts_ = false;

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <numbers>
 
+#include <Eigen/Core>
+
 namespace diffbot::core {
 
 template <typename S>
@@ -32,5 +34,31 @@ template <typename S>
 [[nodiscard]] inline S sigmoid(S v, S beta) {
   return S(1) / (S(1) + std::exp(-beta * v));
 }
+
+/// A running sum of vectors with Kahan's compensation. A pose integrated tick by tick in float32 otherwise
+/// loses the rounding of every increment: micrometres over the 30 s scenario, and more the longer it runs.
+template <typename S, int N>
+class CompensatedSum {
+ public:
+  using Vector = Eigen::Matrix<S, N, 1>;
+
+  void reset(const Vector& v) {
+    sum_ = v;
+    compensation_.setZero();
+  }
+
+  void add(const Vector& increment) {
+    const Vector y = increment - compensation_;
+    const Vector t = sum_ + y;
+    compensation_ = (t - sum_) - y;
+    sum_ = t;
+  }
+
+  [[nodiscard]] const Vector& value() const { return sum_; }
+
+ private:
+  Vector sum_ = Vector::Zero();
+  Vector compensation_ = Vector::Zero();
+};
 
 }  // namespace diffbot::core

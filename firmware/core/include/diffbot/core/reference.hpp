@@ -10,15 +10,22 @@
 
 namespace diffbot::core {
 
-/// One exact step of the unicycle (35) for a twist held constant over T (arc of a circle).
+/// The change of pose over one exact step of the unicycle (35) from heading theta, for a twist held
+/// constant over T (arc of a circle).
 template <typename S>
-[[nodiscard]] Vec3<S> unicycle_step(const Vec3<S>& pose, const Twist<S>& tw, S T) {
+[[nodiscard]] Vec3<S> unicycle_increment(S theta, const Twist<S>& tw, S T) {
   const S half = S(0.5) * tw.omega * T;
   // sin(h)/h, by its series where h is small so the ratio stays exact in float32.
   const S sinc = std::abs(half) < S(1e-3) ? S(1) - half * half / S(6) : std::sin(half) / half;
   const S ds = tw.v * T * sinc;
-  const S mid = pose(2) + half;
-  return {pose(0) + ds * std::cos(mid), pose(1) + ds * std::sin(mid), pose(2) + tw.omega * T};  // (35)
+  const S mid = theta + half;
+  return {ds * std::cos(mid), ds * std::sin(mid), tw.omega * T};  // (35)
+}
+
+/// One exact step of the unicycle (35) for a twist held constant over T.
+template <typename S>
+[[nodiscard]] Vec3<S> unicycle_step(const Vec3<S>& pose, const Twist<S>& tw, S T) {
+  return pose + unicycle_increment(pose(2), tw, T);
 }
 
 /// Limits on the reference twist. Wheel-speed and wheel-acceleration limits scale v and omega by one factor,
@@ -72,7 +79,7 @@ class ReferenceGenerator {
  public:
   /// Starts the reference at a pose with zero twist.
   void reset(const Vec3<S>& pose) {
-    pose_ = pose;
+    pose_.reset(pose);
     twist_ = Twist<S>{};
     twist_ahead_ = {};
   }
@@ -81,17 +88,19 @@ class ReferenceGenerator {
   /// tick before the controller; advance() then moves the reference to k+1. Also predicts the limited twists
   /// of k+1 and k+2 for the command held (twist_ahead()).
   void update(const Twist<S>& command, const TwistLimits<S>& limits, S T) {
+    T_ = T;
     twist_ = limit_twist(command, twist_, limits, T);
-    window_[0] = pose_;
+    window_[0] = pose_.value();
     for (unsigned i = 1; i < kReferenceWindow; ++i) window_[i] = unicycle_step(window_[i - 1], twist_, T);
     twist_ahead_[0] = limit_twist(command, twist_, limits, T);
     twist_ahead_[1] = limit_twist(command, twist_ahead_[0], limits, T);
   }
 
-  void advance() { pose_ = window_[1]; }
+  /// The reference pose accumulates with compensation (CompensatedSum), so float32 keeps its precision.
+  void advance() { pose_.add(unicycle_increment(window_[0](2), twist_, T_)); }
 
   [[nodiscard]] const std::array<Vec3<S>, kReferenceWindow>& window() const { return window_; }
-  [[nodiscard]] const Vec3<S>& pose() const { return pose_; }
+  [[nodiscard]] const Vec3<S>& pose() const { return pose_.value(); }
   [[nodiscard]] const Twist<S>& twist() const { return twist_; }
   /// The limited twists of k+1 and k+2 if the command is held: while the limiter ramps the twist (the start)
   /// they differ from twist(), which the window holds. chi_1delta,k+1 .. k+3 follow from them exactly as long
@@ -99,7 +108,8 @@ class ReferenceGenerator {
   [[nodiscard]] const std::array<Twist<S>, 2>& twist_ahead() const { return twist_ahead_; }
 
  private:
-  Vec3<S> pose_ = Vec3<S>::Zero();
+  CompensatedSum<S, 3> pose_{};
+  S T_ = S(0);
   Twist<S> twist_{};
   std::array<Twist<S>, 2> twist_ahead_{};
   std::array<Vec3<S>, kReferenceWindow> window_{};
