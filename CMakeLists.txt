@@ -25,7 +25,7 @@ if(DIFFBOT_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
-# Components. Each directory owns its targets; optional ones are skipped until they exist.
+# Components. Each directory owns its targets.
 add_subdirectory(firmware)
 add_subdirectory(hal)
 

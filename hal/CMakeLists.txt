@@ -1,8 +1,9 @@
 add_library(diffbot_hal INTERFACE)
 target_include_directories(diffbot_hal INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_compile_features(diffbot_hal INTERFACE cxx_std_20)
-foreach(backend virtual_can socketcan)
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${backend}/CMakeLists.txt AND NOT CMAKE_CROSSCOMPILING)
-    add_subdirectory(${backend})
-  endif()
-endforeach()
+
+# The backends run on the host only: the virtual bus for the simulator and tests, SocketCAN for Linux.
+if(NOT CMAKE_CROSSCOMPILING)
+  add_subdirectory(virtual_can)
+  add_subdirectory(socketcan)
+endif()

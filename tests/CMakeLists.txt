@@ -15,7 +15,7 @@ function(diffbot_add_gtest name)
     return()
   endif()
   add_executable(${name} ${ARG_SOURCES})
-  target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest GTest::gtest_main GTest::gmock)
+  target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest GTest::gtest_main)
   diffbot_host_warnings(${name})
   set(_labels unit ${ARG_LABELS})
   # gtest_discover_tests splits list-valued properties, so the labels are set from an include file instead.

@@ -2,10 +2,8 @@
 # emulated Cortex-M4F image (built by the cortex-m4f preset) against the double host build.
 diffbot_add_gtest(mcu_spsc_ring_test SOURCES spsc_ring_test.cpp LIBS diffbot_board_common LABELS mcu)
 diffbot_add_gtest(mcu_text_format_test SOURCES text_format_test.cpp LIBS diffbot_board_common LABELS mcu)
-if(TARGET diffbot_board_f446_logic)
-  diffbot_add_gtest(mcu_bxcan_test SOURCES bxcan_test.cpp LIBS diffbot_board_f446_logic LABELS mcu)
-  diffbot_add_gtest(mcu_clock_tree_test SOURCES clock_tree_test.cpp LIBS diffbot_board_f446_logic LABELS mcu)
-endif()
+diffbot_add_gtest(mcu_bxcan_test SOURCES bxcan_test.cpp LIBS diffbot_board_f446_logic LABELS mcu)
+diffbot_add_gtest(mcu_clock_tree_test SOURCES clock_tree_test.cpp LIBS diffbot_board_f446_logic LABELS mcu)
 
 if(NOT DIFFBOT_BUILD_TESTS)
   return()
