@@ -12,9 +12,9 @@ option(DIFFBOT_BUILD_BENCHMARKS "Build the Google Benchmark targets" ON)
 option(DIFFBOT_BUILD_FUZZERS "Build the libFuzzer targets (clang only)" OFF)
 option(DIFFBOT_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 
-if(NOT CMAKE_CROSSCOMPILING)
-  set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
-endif()
+# Every executable, firmware images included, in one directory per build tree: tests and scripts find them
+# there whichever folder defines them.
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 include(DiffbotWarnings)
@@ -29,7 +29,12 @@ endif()
 add_subdirectory(firmware)
 add_subdirectory(hal)
 
-if(NOT CMAKE_CROSSCOMPILING)
+if(CMAKE_CROSSCOMPILING)
+  # The emulated Cortex-M4F image; guarded until its sources move here from firmware/board/mps2_an386.
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/sim/emulated_mcu/CMakeLists.txt)
+    add_subdirectory(sim/emulated_mcu)
+  endif()
+else()
   add_subdirectory(sim)
   add_subdirectory(host_tools)
   if(DIFFBOT_BUILD_TESTS OR DIFFBOT_BUILD_BENCHMARKS OR DIFFBOT_BUILD_FUZZERS)

@@ -19,11 +19,13 @@ set(DIFFBOT_BOARD_COMMON_DIR ${CMAKE_CURRENT_LIST_DIR}/common)
 
 # diffbot_add_image(<target> LINKER_SCRIPT <file> [NO_STDIO])
 #   NO_STDIO: the map check also rejects newlib's stdio (printf, puts, FILE streams).
+# The .map, .bin, .hex and .size.txt files go next to the ELF (the build tree's bin/), so tests, scripts and
+# docs find every image in one place whichever folder defines it.
 function(diffbot_add_image target)
   cmake_parse_arguments(ARG "NO_STDIO" "LINKER_SCRIPT" "" ${ARGN})
-  set(map ${CMAKE_CURRENT_BINARY_DIR}/${target}.map)
+  set(out $<TARGET_FILE_DIR:${target}>/${target})
   target_link_options(${target} PRIVATE
-    -T${ARG_LINKER_SCRIPT} -L${DIFFBOT_BOARD_COMMON_DIR} -Wl,-Map=${map} -Wl,--cref -Wl,--print-memory-usage
+    -T${ARG_LINKER_SCRIPT} -L${DIFFBOT_BOARD_COMMON_DIR} -Wl,-Map=${out}.map -Wl,--cref -Wl,--print-memory-usage
     ${DIFFBOT_LINK_GUARD})
   set_target_properties(${target} PROPERTIES LINK_DEPENDS "${ARG_LINKER_SCRIPT};${DIFFBOT_BOARD_COMMON_DIR}/sections.ld")
   set(stdio_flag OFF)
@@ -31,12 +33,12 @@ function(diffbot_add_image target)
     set(stdio_flag ON)
   endif()
   add_custom_command(TARGET ${target} POST_BUILD
-    COMMAND ${CMAKE_OBJCOPY} -O binary $<TARGET_FILE:${target}> ${CMAKE_CURRENT_BINARY_DIR}/${target}.bin
-    COMMAND ${CMAKE_OBJCOPY} -O ihex $<TARGET_FILE:${target}> ${CMAKE_CURRENT_BINARY_DIR}/${target}.hex
-    COMMAND ${CMAKE_COMMAND} -DMAP=${map} -DNO_STDIO=${stdio_flag}
+    COMMAND ${CMAKE_OBJCOPY} -O binary $<TARGET_FILE:${target}> ${out}.bin
+    COMMAND ${CMAKE_OBJCOPY} -O ihex $<TARGET_FILE:${target}> ${out}.hex
+    COMMAND ${CMAKE_COMMAND} -DMAP=${out}.map -DNO_STDIO=${stdio_flag}
             -P ${DIFFBOT_BOARD_COMMON_DIR}/check_link_map.cmake
     COMMAND ${CMAKE_SIZE} $<TARGET_FILE:${target}>
-    COMMAND ${CMAKE_SIZE} $<TARGET_FILE:${target}> > ${CMAKE_CURRENT_BINARY_DIR}/${target}.size.txt
+    COMMAND ${CMAKE_SIZE} $<TARGET_FILE:${target}> > ${out}.size.txt
     COMMENT "image ${target}: .bin, .hex, map check, size"
     VERBATIM)
 endfunction()

@@ -26,7 +26,7 @@ set_tests_properties(mcu.link_map_check.accepts_clean_map mcu.link_map_check.rej
                      PROPERTIES LABELS "unit;mcu")
 
 # The emulated run. The image comes from the cross build tree (CI builds the cortex-m4f preset first).
-set(DIFFBOT_EMULATED_IMAGE ${PROJECT_SOURCE_DIR}/build/cortex-m4f/firmware/board/mps2_an386/diffbot-emulated.elf
+set(DIFFBOT_EMULATED_IMAGE ${PROJECT_SOURCE_DIR}/build/cortex-m4f/bin/diffbot-emulated.elf
     CACHE FILEPATH "the emulated Cortex-M4F image the mcu tests run under QEMU")
 find_program(DIFFBOT_QEMU_SYSTEM_ARM qemu-system-arm)
 set(_emulated_output ${CMAKE_CURRENT_BINARY_DIR}/emulated_output.txt)

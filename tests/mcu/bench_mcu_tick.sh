@@ -7,7 +7,7 @@
 #   tests/mcu/bench_mcu_tick.sh [path/to/diffbot-emulated.elf]
 set -euo pipefail
 root="$(cd "$(dirname "$0")/../.." && pwd)"
-image="${1:-$root/build/cortex-m4f/firmware/board/mps2_an386/diffbot-emulated.elf}"
+image="${1:-$root/build/cortex-m4f/bin/diffbot-emulated.elf}"
 if [ ! -f "$image" ]; then
   echo "bench_mcu_tick: image '$image' not found; build it with: cmake --preset cortex-m4f && cmake --build --preset cortex-m4f" >&2
   exit 2
