@@ -35,6 +35,8 @@ if(CMAKE_CROSSCOMPILING)
     add_subdirectory(sim/emulated_mcu)
   endif()
 else()
+  # The Cortex-M4F images as a nested cross build of this tree; sets DIFFBOT_EMULATED_IMAGE for tests/mcu.
+  include(DiffbotCrossBuild)
   add_subdirectory(sim)
   add_subdirectory(host_tools)
   if(DIFFBOT_BUILD_TESTS OR DIFFBOT_BUILD_BENCHMARKS OR DIFFBOT_BUILD_FUZZERS)

@@ -1,6 +1,7 @@
 # Board support and firmware images.
-#   cross build (cortex-m4f preset): the emulated image for QEMU mps2-an386, the board support library for
-#   NUCLEO-F446RE and, once firmware/app provides diffbot_app, the board image.
+#   cross build (the cortex-m4f preset, or the host build's nested one in <host build>/cortex-m4f): the
+#   emulated image for QEMU mps2-an386, the board support library for NUCLEO-F446RE, the bring-up and the
+#   board images, all in the cross build tree's bin/.
 #   host build: the hardware-independent parts (ring, bxCAN bit timing, filter and mailbox encoding) as
 #   libraries for tests/mcu.
 add_library(diffbot_board_common INTERFACE)

@@ -1,5 +1,6 @@
 # Tests of the MCU layer on the host: the board's hardware-independent code, the link-map check, and the
-# emulated Cortex-M4F image (built by the cortex-m4f preset) against the double host build.
+# emulated Cortex-M4F image (from the host build's nested cross build, see DiffbotCrossBuild) against the
+# double host build.
 diffbot_add_gtest(mcu_spsc_ring_test SOURCES spsc_ring_test.cpp LIBS diffbot_board_common LABELS mcu)
 diffbot_add_gtest(mcu_text_format_test SOURCES text_format_test.cpp LIBS diffbot_board_common LABELS mcu)
 diffbot_add_gtest(mcu_bxcan_test SOURCES bxcan_test.cpp LIBS diffbot_board_f446_logic LABELS mcu)
@@ -25,10 +26,15 @@ set_tests_properties(mcu.link_map_check.accepts_clean_map mcu.link_map_check.rej
                      mcu.link_map_check.rejects_stdio_in_board_image mcu.link_map_check.rejects_exception_handling
                      PROPERTIES LABELS "unit;mcu")
 
-# The emulated run. The image comes from the cross build tree (CI builds the cortex-m4f preset first).
-set(DIFFBOT_EMULATED_IMAGE ${PROJECT_SOURCE_DIR}/build/cortex-m4f/bin/diffbot-emulated.elf
-    CACHE FILEPATH "the emulated Cortex-M4F image the mcu tests run under QEMU")
+# The emulated run under QEMU and its comparison with the host build; only where the image is built.
+if(NOT DIFFBOT_EMULATED_IMAGE)
+  return()
+endif()
 find_program(DIFFBOT_QEMU_SYSTEM_ARM qemu-system-arm)
+if(NOT DIFFBOT_QEMU_SYSTEM_ARM)
+  message(STATUS "tests/mcu: qemu-system-arm not found (Debian: qemu-system-arm), emulated-MCU tests not registered")
+  return()
+endif()
 set(_emulated_output ${CMAKE_CURRENT_BINARY_DIR}/emulated_output.txt)
 add_test(NAME mcu.emulated_run
          COMMAND ${CMAKE_COMMAND} -DQEMU=${DIFFBOT_QEMU_SYSTEM_ARM} -DIMAGE=${DIFFBOT_EMULATED_IMAGE}

@@ -5,11 +5,13 @@
 # scenario for the controller step alone (Ionc<float>::step), planner + reference, the firmware tick (both)
 # and the whole emulated loop tick (with the double-precision plant).
 #   tests/mcu/bench_mcu_tick.sh [path/to/diffbot-emulated.elf]
+# The default image is the host build's (build/host/cortex-m4f/bin/); the cortex-m4f preset's is
+# build/cortex-m4f/bin/diffbot-emulated.elf.
 set -euo pipefail
 root="$(cd "$(dirname "$0")/../.." && pwd)"
-image="${1:-$root/build/cortex-m4f/bin/diffbot-emulated.elf}"
+image="${1:-$root/build/host/cortex-m4f/bin/diffbot-emulated.elf}"
 if [ ! -f "$image" ]; then
-  echo "bench_mcu_tick: image '$image' not found; build it with: cmake --preset cortex-m4f && cmake --build --preset cortex-m4f" >&2
+  echo "bench_mcu_tick: image '$image' not found; build it with: cmake --preset host && cmake --build --preset host" >&2
   exit 2
 fi
 command -v qemu-system-arm >/dev/null || { echo "bench_mcu_tick: qemu-system-arm not installed" >&2; exit 2; }

@@ -1,9 +1,9 @@
 # Runs the emulated Cortex-M4F image under QEMU and keeps its semihosting output for the comparison test.
 #   cmake -DQEMU=<qemu-system-arm> -DIMAGE=<diffbot-emulated.elf> -DOUTPUT=<file> [-DTIMEOUT=<s>] -P run_emulated.cmake
 if(NOT IMAGE OR NOT EXISTS "${IMAGE}")
-  message(FATAL_ERROR "emulated image '${IMAGE}' is missing. Build it first:\n"
-                      "  cmake --preset cortex-m4f && cmake --build --preset cortex-m4f\n"
-                      "(CI builds the cortex-m4f preset before ctest runs.)")
+  message(FATAL_ERROR "emulated image '${IMAGE}' is missing. The host build makes it (a nested Cortex-M4F "
+                      "build in cortex-m4f/ of the host build tree); build first:\n"
+                      "  cmake --build --preset host")
 endif()
 if(NOT QEMU OR NOT EXISTS "${QEMU}")
   message(FATAL_ERROR "qemu-system-arm not found (Debian package qemu-system-arm)")
