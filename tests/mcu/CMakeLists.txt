@@ -45,5 +45,6 @@ add_executable(mcu_emulated_loop_test emulated_loop_test.cpp)
 target_link_libraries(mcu_emulated_loop_test PRIVATE diffbot_sim GTest::gtest GTest::gtest_main)
 target_compile_definitions(mcu_emulated_loop_test PRIVATE DIFFBOT_EMULATED_OUTPUT="${_emulated_output}")
 diffbot_host_warnings(mcu_emulated_loop_test)
-gtest_discover_tests(mcu_emulated_loop_test
+# Named mcu.* like the run it checks, so -R mcu selects both.
+gtest_discover_tests(mcu_emulated_loop_test TEST_PREFIX mcu.
                      PROPERTIES LABELS "mcu" FIXTURES_REQUIRED mcu_emulated DISCOVERY_TIMEOUT 60)
