@@ -12,9 +12,9 @@ option(DIFFBOT_BUILD_BENCHMARKS "Build the Google Benchmark targets" ON)
 option(DIFFBOT_BUILD_FUZZERS "Build the libFuzzer targets (clang only)" OFF)
 option(DIFFBOT_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 
-if(NOT CMAKE_CROSSCOMPILING)
-  set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
-endif()
+# Every executable, firmware images included, in one directory per build tree: tests and scripts find them
+# there whichever folder defines them.
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 include(DiffbotWarnings)
@@ -25,16 +25,16 @@ if(DIFFBOT_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
-# Components. Each directory owns its targets; optional ones are skipped until they exist.
+# Components. Each directory owns its targets.
 add_subdirectory(firmware)
 add_subdirectory(hal)
 
 if(CMAKE_CROSSCOMPILING)
   # The emulated closed-loop images: a test rig of the simulator, built for the emulated Cortex-M4F.
   add_subdirectory(sim/emulated_mcu)
-endif()
-
-if(NOT CMAKE_CROSSCOMPILING)
+else()
+  # The Cortex-M4F images as a nested cross build of this tree; sets DIFFBOT_EMULATED_IMAGE for tests/mcu.
+  include(DiffbotCrossBuild)
   add_subdirectory(sim)
   add_subdirectory(host_tools)
   if(DIFFBOT_BUILD_TESTS OR DIFFBOT_BUILD_BENCHMARKS OR DIFFBOT_BUILD_FUZZERS)
