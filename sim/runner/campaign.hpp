@@ -2,7 +2,7 @@
 /// Robustness campaign: N seeded runs per controller, each drawing the true plant parameters, a torque
 /// pulse, measurement noise and (over the virtual bus) frame loss from stated distributions; a summary per
 /// controller (median and 95th percentile of every figure, failures); CSV and JSON outputs. The file format
-/// is documented in sim/scenarios/campaign.yaml and docs/controllers.md.
+/// is documented in sim/scenarios/campaign.yaml and docs/controller_comparison.md.
 ///
 /// Determinism: run i draws from its own generator seeded by (campaign seed, i), the same draws for every
 /// controller (a paired comparison); the scenario seed of run i (sensor noise, bus faults) comes from the

@@ -15,7 +15,7 @@ namespace diffbot::sim {
 
 enum class Scalar { kDouble, kFloat };
 
-/// Which tracking controller closes the loop (controller.type); the baselines are in docs/controllers.md.
+/// Which tracking controller closes the loop (controller.type); the baselines are in docs/controller_comparison.md.
 enum class ControllerType { kIonc, kNbc, kHosm, kPi };
 
 struct SensorNoise {

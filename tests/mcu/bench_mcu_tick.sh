@@ -1,9 +1,10 @@
 #!/usr/bin/env bash
 # Instructions per control tick on the emulated Cortex-M4F (benchmark, not a test).
 # SysTick (CLKSOURCE = 1) under `-icount shift=0` counts instructions exactly: 40 per count on mps2-an386,
-# calibrated by the image itself. Prints median, p99, max, min and mean over the 3000 ticks of the paper
-# scenario for the controller step alone (Ionc<float>::step), planner + reference, the firmware tick (both)
-# and the whole emulated loop tick (with the double-precision plant).
+# calibrated by the image itself. Prints median, p99, max, min and mean over the ticks of the paper scenario
+# for the controller step alone (Ionc<float>::step, on the ticks that run it), the firmware task's whole tick
+# (ControlTask::tick: frames in, supervisor, odometry, reference, controller, frames out) and the whole loop
+# step of the rig (with the truth-fed planner and the double-precision plant).
 #   tests/mcu/bench_mcu_tick.sh [path/to/diffbot-emulated.elf]
 # The default image is the host build's (build/host/cortex-m4f/bin/); the cortex-m4f preset's is
 # build/cortex-m4f/bin/diffbot-emulated.elf.

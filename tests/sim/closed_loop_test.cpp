@@ -60,7 +60,7 @@ TEST(ClosedLoop, Float32CoreTracksWithinFivePercentOfDouble) {
     EXPECT_NEAR(f.tracking[a].rmse, d.tracking[a].rmse, 0.05 * d.tracking[a].rmse) << "axis " << a;
     // The means are micrometres (y: 0.4 um of a 4 um RMSE), small differences of large sums: their
     // float-vs-double difference is measured on the RMSE's scale, as issue #6 measures figures below 0.01
-    // absolutely. Relative to itself the y mean differs by 18 % (docs/controller.md, "Float32").
+    // absolutely. Relative to itself the y mean differs by 18 % (docs/ionc_design.md, "Float32").
     EXPECT_NEAR(f.tracking[a].mean, d.tracking[a].mean, 0.05 * d.tracking[a].rmse) << "axis " << a;
   }
   expect_bars_without_resets(f, "float");

@@ -1,6 +1,6 @@
 #pragma once
 /// The tuned defaults of the controller, planner and reference limits: one set, used by the firmware image,
-/// the simulator and the tests alike. How they were chosen: docs/controller.md.
+/// the simulator and the tests alike. How they were chosen: docs/ionc_design.md.
 
 #include "diffbot/core/ionc.hpp"
 #include "diffbot/core/planner.hpp"
@@ -11,7 +11,7 @@ namespace diffbot::core {
 template <typename S>
 [[nodiscard]] IoncSettings<S> default_ionc_settings() {
   IoncSettings<S> s;
-  // The baselines' tuning procedure applied to IONC (docs/controllers.md, "Tuning").
+  // The baselines' tuning procedure applied to IONC (docs/controller_comparison.md, "Tuning").
   s.gains.k1 = Vec3<S>(S(0.7), S(0.7), S(0.7));
   s.gains.k2 = Vec2<S>(S(0.7), S(0.7));
   s.gains.k_lateral = S(3200);

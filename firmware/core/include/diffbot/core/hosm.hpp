@@ -1,7 +1,7 @@
 #pragma once
 /// High-order sliding-mode baseline (HOSM): a discrete-time super-twisting algorithm (STA) on the same blocks
 /// as IONC, in two stages, each with the nominal model's equivalent control. Equations, sources and the gain
-/// rule: docs/controllers.md.
+/// rule: docs/controller_comparison.md.
 ///
 /// Wheel stage (pose and wheel-speed blocks). With the pose error in the reference frame (along, lateral,
 /// heading), the steered heading error eps = e_theta + c_lat v_r e_lat and the wheel-frame pose error

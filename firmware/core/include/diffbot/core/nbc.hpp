@@ -3,7 +3,7 @@
 /// robot, each virtual control approximated by high-order neural units trained online by their own EKF, after
 /// Alanis, Sanchez, Loukianov, "Discrete-time adaptive backstepping nonlinear control via high-order neural
 /// networks", IEEE Trans. Neural Networks 18(4), 2007. No plant parameter is used: the units learn the
-/// kinematic, mechanical and electrical inverses. Equations: docs/controllers.md.
+/// kinematic, mechanical and electrical inverses. Equations: docs/controller_comparison.md.
 ///
 /// Blocks: pose <- wheel speeds (alpha_1) <- currents (alpha_2) <- voltages (u = alpha_3), per wheel j.
 /// Desired error dynamics z_i,k+1 = K_i z_i,k give each block a "demand" (what the block's state must change
@@ -35,7 +35,7 @@
 /// as fixed positive weights on the demand terms (w_0 of hon.hpp; defaults 1, 0.01, 0.1 in SI units, against
 /// 6.7, 0.023 and about 0.06 for the robot), with each unit's first demand weight projected onto at least 0.2
 /// w_0. Every weight is learned from there; priors ten times too large make the loop chatter at the supply
-/// (docs/controllers.md).
+/// (docs/controller_comparison.md).
 ///
 /// Contract: step() is O(1), allocation-free, non-blocking and never throws; non-finite inputs yield u = 0
 /// and valid = false. Call from the control task only.

@@ -1,7 +1,7 @@
 #pragma once
 /// The classical baseline: Kanayama's tracking law for (v, omega) and a PI wheel-speed loop per wheel with
 /// back-calculation anti-windup and a nominal-model voltage feed-forward. Equations and tuning:
-/// docs/controllers.md.
+/// docs/controller_comparison.md.
 ///
 /// Kanayama, Kimura, Miyazaki, Noguchi, "A stable tracking control method for an autonomous mobile robot",
 /// ICRA 1990. With e = [e_x, e_y, e_theta] the reference minus the robot, in the robot frame:
