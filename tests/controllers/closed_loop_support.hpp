@@ -39,7 +39,8 @@ inline RunSummary run_bus(const std::string& controller, const std::vector<std::
   return run_virtual_bus(s).summary;
 }
 
-/// The smoothness bars of SPEC section 8 (mean |du| <= du_max, 0.5 V there) and arrival at the goal.
+/// The smoothness bars (saturated on < 1 % of the ticks, mean |du| <= du_max, 0.5 V for IONC) and arrival
+/// at the goal.
 inline void expect_smooth_and_arrives(const RunSummary& m, const char* what, double du_max = 0.5) {
   EXPECT_LT(m.saturation_fraction, 0.01) << what;
   EXPECT_LE(m.mean_abs_du, du_max) << what;

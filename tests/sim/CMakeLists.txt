@@ -5,7 +5,7 @@ diffbot_add_gtest(sim_tests
     scenario_keys_test.cpp
   LIBS diffbot_sim)
 
-# Whole closed-loop runs of the paper scenario: the bars of SPEC section 8.
+# Whole closed-loop runs of the paper scenario against the tracking and smoothness bars.
 diffbot_add_gtest(closed_loop_tests
   SOURCES closed_loop_test.cpp
   LIBS diffbot_sim

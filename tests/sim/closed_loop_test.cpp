@@ -1,4 +1,5 @@
-// The paper scenario closed-loop with the truth-fed planner, against the bars of SPEC section 8 and issue #2.
+// The paper scenario closed-loop with the truth-fed planner, the firmware task with the software plant as
+// its drives, against the tracking and smoothness bars (tracking_bars.hpp).
 // (The same with references from the vision pipeline: vision_loop_test.cpp.)
 
 #include "runner/run.hpp"
@@ -59,8 +60,8 @@ TEST(ClosedLoop, Float32CoreTracksWithinFivePercentOfDouble) {
     EXPECT_NEAR(f.tracking[a].std, d.tracking[a].std, 0.05 * d.tracking[a].std) << "axis " << a;
     EXPECT_NEAR(f.tracking[a].rmse, d.tracking[a].rmse, 0.05 * d.tracking[a].rmse) << "axis " << a;
     // The means are micrometres (y: 0.4 um of a 4 um RMSE), small differences of large sums: their
-    // float-vs-double difference is measured on the RMSE's scale, as issue #6 measures figures below 0.01
-    // absolutely. Relative to itself the y mean differs by 18 % (docs/ionc_design.md, "Float32").
+    // float-vs-double difference is measured on the RMSE's scale, as the emulated-MCU comparison measures
+    // figures below 0.01 absolutely. Relative to itself the y mean differs by 18 % (docs/ionc_design.md, "Float32").
     EXPECT_NEAR(f.tracking[a].mean, d.tracking[a].mean, 0.05 * d.tracking[a].rmse) << "axis " << a;
   }
   expect_bars_without_resets(f, "float");

@@ -24,7 +24,7 @@ const std::vector<Table1Entry>& full_table() {
   return t;
 }
 
-TEST(Table1, HasTheThreeRowsOfTheIssueFirstAndOneOverTheBus) {
+TEST(Table1, HasTheRobustnessRowsFirstAndOneOverTheBus) {
   const auto rows = default_table1_rows();
   ASSERT_GE(rows.size(), 3u);
   EXPECT_FALSE(rows[0].bus || rows[1].bus || rows[2].bus);

@@ -1,5 +1,5 @@
 #pragma once
-// The tracking and smoothness bars of SPEC section 8 (issue #2), shared by the closed-loop test suites.
+// The tracking and smoothness bars the closed loop must meet, shared by the closed-loop test suites.
 
 #include <gtest/gtest.h>
 
@@ -10,8 +10,8 @@
 
 namespace diffbot::sim {
 
-/// sigma <= 0.004 and |mean| <= 0.001 on x, y and theta, each times `tracking_scale` (issue #3's faulted
-/// bus: "within 2x"); saturation < 1 %; mean |du| <= 0.5 V.
+/// sigma <= 0.004 and |mean| <= 0.001 on x, y and theta, each times `tracking_scale` (a faulted bus is
+/// held to twice the bars); saturation < 1 %; mean |du| <= 0.5 V.
 inline void expect_tracking_bars(const RunSummary& m, const std::string& what, double tracking_scale = 1.0) {
   for (unsigned a = 0; a < 3; ++a) {
     EXPECT_LE(m.tracking[a].std, tracking_scale * 0.004) << what << " axis " << a;

@@ -1,4 +1,4 @@
-// The paper scenario with references from the stereo pipeline on rendered images (issue #4).
+// The paper scenario with references from the stereo pipeline on rendered images.
 
 #include <gtest/gtest.h>
 
