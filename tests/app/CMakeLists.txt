@@ -5,7 +5,7 @@ diffbot_add_gtest(app_tests
 # Replaces the global allocation functions, so it is a binary of its own.
 diffbot_add_gtest(app_allocation_tests
   SOURCES control_task_allocation_test.cpp
-  LIBS diffbot_app diffbot_virtual_can diffbot_sim_headers diffbot_alloc_counter)
+  LIBS diffbot_app diffbot_virtual_can diffbot_sim diffbot_alloc_counter)
 if(TARGET app_allocation_tests)
   target_include_directories(app_allocation_tests PRIVATE ${PROJECT_SOURCE_DIR}/sim/emulated_mcu)
 endif()

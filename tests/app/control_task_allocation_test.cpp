@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <memory>
 
 #include "alloc_counter.hpp"
@@ -10,6 +11,7 @@
 #include "diffbot/app/native_drives.hpp"
 #include "diffbot/hal/virtual_can.hpp"
 #include "paper_rig.hpp"
+#include "runner/run.hpp"
 
 namespace diffbot::app {
 namespace {
@@ -74,6 +76,27 @@ TEST(ControlTaskAllocation, TheInProcessClosedLoopAllocatesNothing) {
   EXPECT_EQ(test::stop_counting_allocations(), 0);
   EXPECT_EQ(ticks, 10000u);
   EXPECT_TRUE(running);
+}
+
+TEST(SimulatorMemory, ARunAllocatesTheSameWhateverItsDuration) {
+  // Ticks stream to the sink and the summary accumulates on line: a run ten times as long allocates the same
+  // number of blocks, in process and over the virtual bus.
+  for (const bool virtual_bus : {false, true}) {
+    sim::Scenario s;
+    s.references = sim::ReferenceMode::kTruth;
+    auto allocations = [&](double duration) {
+      s.duration = duration;
+      test::start_counting_allocations();
+      const sim::RunResult r = virtual_bus ? sim::run_virtual_bus(s) : sim::run_closed_loop(s);
+      const long n = test::stop_counting_allocations();
+      EXPECT_EQ(r.outcome, sim::RunOutcome::kCompleted);
+      EXPECT_EQ(r.summary.ticks, static_cast<unsigned>(std::lround(duration / s.T)));
+      return n;
+    };
+    const long short_run = allocations(10.0);
+    EXPECT_GT(short_run, 0);
+    EXPECT_EQ(allocations(100.0), short_run) << (virtual_bus ? "virtual bus" : "in process");
+  }
 }
 
 }  // namespace

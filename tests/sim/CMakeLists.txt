@@ -45,3 +45,9 @@ if(TARGET campaign_tests)
                    sh -c "$<TARGET_FILE:diffbot-sim> --campaign ${PROJECT_SOURCE_DIR}/sim/scenarios/campaign.yaml --runs 10 --csv ${_campaign_out}.csv --json ${_campaign_out}.json && ${DIFFBOT_SYSTEM_PYTHON} ${PROJECT_SOURCE_DIR}/host_tools/plot/campaign_plot.py ${_campaign_out}.csv ${_campaign_out}.png")
   set_tests_properties(campaign_ci_ten_runs PROPERTIES LABELS "unit;closed_loop;campaign" TIMEOUT 300)
 endif()
+
+# diffbot-sim's bad inputs and run outcomes, as a user meets them.
+add_test(NAME sim.cli
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sim_cli_test.sh $<TARGET_FILE:diffbot-sim>
+                 ${PROJECT_SOURCE_DIR}/sim/scenarios/campaign.yaml ${CMAKE_CURRENT_BINARY_DIR}/sim_cli)
+set_tests_properties(sim.cli PROPERTIES LABELS "unit;cli" TIMEOUT 120)
