@@ -1,8 +1,6 @@
-# Every host tool lives in its own folder with its own CMakeLists.txt.
-file(GLOB _tool_dirs LIST_DIRECTORIES true RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/*)
-list(SORT _tool_dirs)
-foreach(dir ${_tool_dirs})
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
-    add_subdirectory(${dir})
-  endif()
-endforeach()
+# The host tools: the companion computer's vision node, the robot's Linux processes, the CAN bench tools and
+# the plots.
+add_subdirectory(vision)
+add_subdirectory(bench_nodes)
+add_subdirectory(canbench)
+add_subdirectory(plot)

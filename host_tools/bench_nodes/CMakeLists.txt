@@ -1,10 +1,6 @@
 # The robot as Linux processes on SocketCAN (docs/bench.md): diffbot-fw (the firmware control task),
 # diffbot-drive-emu (the motor driver emulator with the plant of model (1)), and the code they share with
-# diffbot-vision --can (bus options, time base, periodic loop, SimTruthPose, the CAN reference sink). Linux
-# host only: skipped where the SocketCAN backend is not built.
-if(NOT TARGET diffbot_socketcan)
-  return()
-endif()
+# diffbot-vision --can (bus options, time base, periodic loop, SimTruthPose).
 find_package(CLI11 REQUIRED)
 
 add_library(diffbot_bench_nodes STATIC src/node_cli.cpp src/sim_time.cpp src/lockstep.cpp)

@@ -1,8 +1,5 @@
 # SocketCAN backend and Linux timing, on a host kernel with or without CAN support. The real-kernel
 # counterpart (vcan0 under QEMU) is tests/vm.
-if(NOT TARGET diffbot_socketcan)
-  return()
-endif()
 diffbot_add_gtest(socketcan_error_test SOURCES socketcan_error_test.cpp LIBS diffbot_socketcan)
 diffbot_add_gtest(socketcan_frames_test SOURCES socketcan_frames_test.cpp LIBS diffbot_socketcan)
 diffbot_add_gtest(can_error_frames_test SOURCES can_error_frames_test.cpp LIBS diffbot_socketcan)

@@ -5,7 +5,7 @@
 # Also, without a VM: the host-side parts of the robot's processes (bench_nodes_* unit tests) and their
 # command lines where the host kernel can answer (no CAN support, permission denied).
 # The VM tests are skipped under the sanitizers (no static link) and where QEMU or busybox-static are missing.
-if(NOT DIFFBOT_BUILD_TESTS OR NOT TARGET diffbot_socketcan)
+if(NOT DIFFBOT_BUILD_TESTS)
   return()
 endif()
 
@@ -16,14 +16,11 @@ if(NOT DIFFBOT_SANITIZE)
 endif()
 diffbot_host_warnings(deny_can_socket)
 
-if(TARGET diffbot_bench_nodes)
-  diffbot_add_gtest(bench_nodes_lockstep_test SOURCES lockstep_test.cpp LIBS diffbot_bench_nodes)
-  diffbot_add_gtest(bench_nodes_sim_time_test SOURCES sim_time_test.cpp LIBS diffbot_bench_nodes)
-  diffbot_add_gtest(bench_nodes_node_cli_test SOURCES node_cli_test.cpp LIBS diffbot_bench_nodes)
-  add_test(NAME bench_nodes_cli
-           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/node_cli_test.sh $<TARGET_FILE_DIR:diffbot-fw>)
-  set_tests_properties(bench_nodes_cli PROPERTIES LABELS "unit;cli" TIMEOUT 60)
-endif()
+diffbot_add_gtest(bench_nodes_tests SOURCES lockstep_test.cpp sim_time_test.cpp node_cli_test.cpp
+                  LIBS diffbot_bench_nodes)
+add_test(NAME bench_nodes_cli
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/node_cli_test.sh $<TARGET_FILE_DIR:diffbot-fw>)
+set_tests_properties(bench_nodes_cli PROPERTIES LABELS "unit;cli" TIMEOUT 60)
 
 if(DIFFBOT_SANITIZE)
   return()
@@ -51,9 +48,7 @@ set_tests_properties(vm.harness PROPERTIES LABELS "vm" TIMEOUT 240 RESOURCE_LOCK
                      ENVIRONMENT "DIFFBOT_VM_CACHE=${PROJECT_SOURCE_DIR}/build/vm-cache")
 
 # The robot on vcan0 in lock-step (about 2 minutes on the emulated CPU; the guest is stopped at 200 s).
-if(TARGET diffbot-fw AND TARGET diffbot-drive-emu AND TARGET diffbot-vision AND TARGET diffbot-candecode)
-  add_test(NAME vm.robot
-           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/robot_vm_test.sh $<TARGET_FILE_DIR:diffbot-fw>
-                   --cache ${PROJECT_SOURCE_DIR}/build/vm-cache --timeout 200)
-  set_tests_properties(vm.robot PROPERTIES LABELS "vm" TIMEOUT 300 RESOURCE_LOCK qemu)
-endif()
+add_test(NAME vm.robot
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/robot_vm_test.sh $<TARGET_FILE_DIR:diffbot-fw>
+                 --cache ${PROJECT_SOURCE_DIR}/build/vm-cache --timeout 200)
+set_tests_properties(vm.robot PROPERTIES LABELS "vm" TIMEOUT 300 RESOURCE_LOCK qemu)

@@ -27,13 +27,9 @@ target_compile_options(diffbot-nucleo-f446re-bringup PRIVATE ${DIFFBOT_IMAGE_OPT
 diffbot_firmware_warnings(diffbot-nucleo-f446re-bringup)
 diffbot_add_image(diffbot-nucleo-f446re-bringup LINKER_SCRIPT ${_ld} NO_STDIO)
 
-# The board image with the real control task, once firmware/app provides it.
-if(TARGET diffbot_app)
-  add_executable(diffbot-nucleo-f446re main.cpp)
-  target_link_libraries(diffbot-nucleo-f446re PRIVATE diffbot_board_nucleo_f446re diffbot_board_runtime diffbot_app)
-  target_compile_options(diffbot-nucleo-f446re PRIVATE ${DIFFBOT_IMAGE_OPTIMIZATION})
-  diffbot_firmware_warnings(diffbot-nucleo-f446re)
-  diffbot_add_image(diffbot-nucleo-f446re LINKER_SCRIPT ${_ld} NO_STDIO)
-else()
-  message(STATUS "firmware/app (diffbot_app) not present: building the NUCLEO-F446RE bring-up image only")
-endif()
+# The board image with the real control task.
+add_executable(diffbot-nucleo-f446re main.cpp)
+target_link_libraries(diffbot-nucleo-f446re PRIVATE diffbot_board_nucleo_f446re diffbot_board_runtime diffbot_app)
+target_compile_options(diffbot-nucleo-f446re PRIVATE ${DIFFBOT_IMAGE_OPTIMIZATION})
+diffbot_firmware_warnings(diffbot-nucleo-f446re)
+diffbot_add_image(diffbot-nucleo-f446re LINKER_SCRIPT ${_ld} NO_STDIO)
