@@ -1,7 +1,6 @@
 #pragma once
-/// From the scenario's controller.type to a controller class and its settings in the loop's scalar, so the
-/// in-process loop (LoopCore<S, C>) and the bus loop (ControlTask<Port, C>) instantiate every controller
-/// from one place. Every controller gets the scenario's T and supply limit, and the model-based ones the
+/// From the scenario's controller.type to a controller class and its settings in the run's scalar, so every
+/// run instantiates the control task (ControlTask<Bus, Motors, C>) around every controller from one place. Every controller gets the scenario's T and supply limit, and the model-based ones the
 /// same nominal parameters (controller.nominal.*).
 
 #include <optional>
