@@ -28,8 +28,8 @@ constexpr int kUsageError = 2;
 constexpr int kDidNotDrive = 3;
 
 struct Options {
-  std::string scenario_path, goal, csv_path, json_path, bus_mode = "none", canlog_path, figures_dir,
-      references, duration, seed, controller_type, campaign_path;
+  std::string scenario_path, goal, csv_path, json_path,
+      bus_mode = "none", canlog_path, figures_dir, references, duration, seed, controller_type, campaign_path;
   std::vector<std::string> overrides;
   bool list_keys = false, quiet = false, table1 = false;
   unsigned runs = 0, threads = 2;
@@ -77,7 +77,8 @@ Scenario scenario_from(const Options& o) {
   if (!o.seed.empty()) s.seed = parse_seed("--seed", o.seed);
   // Table 1 and the campaign compare controllers on the same references; the planner fed by the true pose
   // keeps them within their time budgets (--references vision runs the camera for every run).
-  if ((o.table1 || !o.campaign_path.empty()) && o.references.empty()) set_scenario_key(s, "references", "truth");
+  if ((o.table1 || !o.campaign_path.empty()) && o.references.empty())
+    set_scenario_key(s, "references", "truth");
   if (!o.references.empty()) set_scenario_key(s, "references", o.references);
   if (!o.controller_type.empty()) set_scenario_key(s, "controller.type", o.controller_type);
   for (const auto& a : o.overrides) apply_override(s, a);

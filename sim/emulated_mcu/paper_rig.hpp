@@ -22,8 +22,9 @@ using Task = app::ControlTask<World::Port, World::Motors, core::Ionc<float>>;
 struct PaperRig {
   World world{};
   Task task{};
-  TruthReferences<World::Port> references{ReferenceSourceConfig{protocol::NodeIds{}, 10000, core::default_planner_settings<double>()},
-                                          core::Vec3<double>(3.8, -0.8, 0.0)};
+  TruthReferences<World::Port> references{
+      ReferenceSourceConfig{protocol::NodeIds{}, 10000, core::default_planner_settings<double>()},
+      core::Vec3<double>(3.8, -0.8, 0.0)};
   BenchNode<World::Port> bench{BenchSchedule{}, protocol::NodeIds{}};
   LoopSchedule schedule{};
   core::Vec3<double> goal = core::Vec3<double>(3.8, -0.8, 0.0);

@@ -106,9 +106,10 @@ int main() {
     void operator()(diffbot::app::TaskStage s) { timer(s); }
   } probe{board::emulated::StageTimer(counter, counts, stage_hook), counts, controller_counts};
   diffbot_libm_counting = true;
-  diffbot::sim::run_robot(g_rig.world, g_rig.task, g_rig.references, g_rig.bench, g_rig.schedule,
-                          diffbot::sim::emulated::NoDisturbance{},
-                          [](const diffbot::sim::TickRecord&, const diffbot::sim::emulated::Task&) {}, probe);
+  diffbot::sim::run_robot(
+      g_rig.world, g_rig.task, g_rig.references, g_rig.bench, g_rig.schedule,
+      diffbot::sim::emulated::NoDisturbance{},
+      [](const diffbot::sim::TickRecord&, const diffbot::sim::emulated::Task&) {}, probe);
   diffbot_libm_counting = false;
 
   board::TextBuffer<160> line;

@@ -52,7 +52,8 @@ class DriveEmulator {
     d.counts_per_wheel_rev = c.counts_per_wheel_rev;
     d.speed_noise = c.speed_noise;
     d.current_noise = c.current_noise;
-    if (!drive_.configure(d)) throw std::invalid_argument("drive emulator: invalid plant or encoder settings");
+    if (!drive_.configure(d))
+      throw std::invalid_argument("drive emulator: invalid plant or encoder settings");
     (void)e2e_.configure(protocol::E2eConfig{4});
   }
 

@@ -32,7 +32,8 @@ class VisionReferenceNode {
     const protocol::Reference m{static_cast<float>(frame->plan.twist.v),
                                 static_cast<float>(frame->plan.twist.omega)};
     hal::CanFrame f;
-    if (protocol::encode(m, reference_counter_.next(), ids_, f) != protocol::EncodeStatus::kOk) return {true, false};
+    if (protocol::encode(m, reference_counter_.next(), ids_, f) != protocol::EncodeStatus::kOk)
+      return {true, false};
     (void)bus.send(f);
     if (rearm_ && have_sent_ && now_us - last_sent_us_ > timeout_us_ &&
         protocol::encode(protocol::Command{protocol::CommandCode::kClearFaults}, command_counter_.next(),

@@ -116,7 +116,8 @@ class PlantDrive {
 
   /// The encoder reading of a wheel: whole counts of its angle, modulo 2^16.
   [[nodiscard]] std::uint16_t encoder_count(unsigned wheel) const {
-    const double counts = std::floor(wheel_angle_[wheel] / (2.0 * core::kPi<double>) * config_.counts_per_wheel_rev);
+    const double counts =
+        std::floor(wheel_angle_[wheel] / (2.0 * core::kPi<double>)*config_.counts_per_wheel_rev);
     return static_cast<std::uint16_t>(static_cast<std::int64_t>(counts) & 0xFFFF);
   }
 

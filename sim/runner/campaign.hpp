@@ -79,7 +79,7 @@ struct CampaignRun {
   ControllerType controller = ControllerType::kIonc;
   std::uint64_t seed = 0;
   std::vector<double> drawn;  ///< values in the order of the spec's draws (components flattened)
-  RunSummary summary{};  ///< its `seen` figures differ from `tracking` by the odometry's drift
+  RunSummary summary{};       ///< its `seen` figures differ from `tracking` by the odometry's drift
   RunVerdict verdict{};
 };
 

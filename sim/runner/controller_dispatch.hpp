@@ -1,7 +1,8 @@
 #pragma once
 /// From the scenario's controller.type to a controller class and its settings in the run's scalar, so every
-/// run instantiates the control task (ControlTask<Bus, Motors, C>) around every controller from one place. Every controller gets the scenario's T and supply limit, and the model-based ones the
-/// same nominal parameters (controller.nominal.*).
+/// run instantiates the control task (ControlTask<Bus, Motors, C>) around every controller from one place.
+/// Every controller gets the scenario's T and supply limit, and the model-based ones the same nominal
+/// parameters (controller.nominal.*).
 
 #include <optional>
 #include <string>

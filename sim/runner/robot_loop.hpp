@@ -15,9 +15,9 @@
 #include <cmath>
 #include <cstdint>
 
+#include "bus/ideal_bus.hpp"
 #include "diffbot/app/control_task.hpp"
 #include "diffbot/core/planner.hpp"
-#include "bus/ideal_bus.hpp"
 #include "nodes/bench_node.hpp"
 #include "nodes/reference_source.hpp"
 #include "plant/plant_drive.hpp"
@@ -86,7 +86,8 @@ class InProcessWorld {
 };
 
 /// Composes the world pose of the odometry's origin with a pose in the odometry frame.
-[[nodiscard]] inline core::Vec3<double> to_world(const core::Vec3<double>& origin, const core::Vec3<double>& p) {
+[[nodiscard]] inline core::Vec3<double> to_world(const core::Vec3<double>& origin,
+                                                 const core::Vec3<double>& p) {
   const double c = std::cos(origin(2)), s = std::sin(origin(2));
   return {origin(0) + c * p(0) - s * p(1), origin(1) + s * p(0) + c * p(1), origin(2) + p(2)};
 }
@@ -123,7 +124,8 @@ template <class Status>
 }
 
 /// Runs s.ticks control periods. `disturbance(t_us)` gives tau_d for the period starting at t_us;
-/// `sink(record, task)` is called after every tick of the task; `probe` sees the loop's and the task's stages.
+/// `sink(record, task)` is called after every tick of the task; `probe` sees the loop's and the task's
+/// stages.
 template <class World, class Task, class References, class Disturbance, class Sink, class Probe = NoLoopProbe>
 void run_robot(World& world, Task& task, References& references, BenchNode<typename World::Port>& bench,
                const LoopSchedule& s, Disturbance&& disturbance, Sink&& sink, Probe&& probe = Probe{}) {
@@ -144,7 +146,8 @@ void run_robot(World& world, Task& task, References& references, BenchNode<typen
     const bool silent = s.references_stop_us > 0 && t >= s.references_stop_us &&
                         !(s.references_resume_us > 0 && t >= s.references_resume_us);
     if (!silent) {
-      const ReferencePoll p = references.poll(world.reference_port(), t, world.state().template segment<3>(0));
+      const ReferencePoll p =
+          references.poll(world.reference_port(), t, world.state().template segment<3>(0));
       refs.frame = refs.frame || p.frame;
       refs.estimate = refs.estimate || p.estimate;
     }

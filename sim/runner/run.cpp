@@ -201,8 +201,9 @@ RunResult run_in(const Scenario& s, World& world, const typename C::Settings& se
   result.summary = summary.finish(s.goal, controller_covariance_resets(robot->task().controller()));
   outcome.finish(result);
   if constexpr (std::is_same_v<World, VirtualBusWorld>) {
-    result.bus = world.report(robot->task(), robot->schedule().ticks * robot->schedule().period_us,
-                              robot->references().sent(), robot->references().vision(), robot->bench().sent());
+    result.bus =
+        world.report(robot->task(), robot->schedule().ticks * robot->schedule().period_us,
+                     robot->references().sent(), robot->references().vision(), robot->bench().sent());
   }
   return result;
 }

@@ -15,7 +15,8 @@ namespace diffbot::sim {
 
 enum class Scalar { kDouble, kFloat };
 
-/// Which tracking controller closes the loop (controller.type); the baselines are in docs/controller_comparison.md.
+/// Which tracking controller closes the loop (controller.type); the baselines are in
+/// docs/controller_comparison.md.
 enum class ControllerType { kIonc, kNbc, kHosm, kPi };
 
 struct SensorNoise {
@@ -33,15 +34,16 @@ struct Disturbance {
 
 /// The robot over the in-process virtual CAN bus (diffbot-sim --bus virtual): faults and the node schedule.
 struct BusSettings {
-  double loss = 0.0;                       ///< probability a frame is lost, every stream
-  double corruption = 0.0;                 ///< probability one data bit of a frame is flipped
-  double duplication = 0.0;                ///< probability a frame is delivered twice
-  double reorder = 0.0;                    ///< probability a frame is held back so later ones overtake it
-  double latency_us = 300;                 ///< send to delivery, wire time included
-  double jitter_us = 0;                    ///< extra uniform delay
-  double bus_off_start = 0.0;              ///< [s] the controller's CAN goes bus-off at this time ...
-  double bus_off_duration = 0.0;           ///< ... for this long; 0: never
-  double reference_rate = 100.0;  ///< frames per second of the truth-fed planner (references = truth): every tick
+  double loss = 0.0;              ///< probability a frame is lost, every stream
+  double corruption = 0.0;        ///< probability one data bit of a frame is flipped
+  double duplication = 0.0;       ///< probability a frame is delivered twice
+  double reorder = 0.0;           ///< probability a frame is held back so later ones overtake it
+  double latency_us = 300;        ///< send to delivery, wire time included
+  double jitter_us = 0;           ///< extra uniform delay
+  double bus_off_start = 0.0;     ///< [s] the controller's CAN goes bus-off at this time ...
+  double bus_off_duration = 0.0;  ///< ... for this long; 0: never
+  double reference_rate =
+      100.0;  ///< frames per second of the truth-fed planner (references = truth): every tick
   double reference_stop_at = 0.0;          ///< [s] the reference sender goes silent; 0: never
   double reference_resume_at = 0.0;        ///< [s] and comes back; 0: never
   double enable_at = 0.05;                 ///< [s] the bench node sends enable
@@ -67,7 +69,8 @@ struct VisionSettings {
   double baseline = 0.30;      ///< b [m]
   double lost_start = 0.0;     ///< [s] an obstacle hides the target from this time ...
   double lost_duration = 0.0;  ///< ... for this long; 0: never
-  double reference_timeout = 0.25;  ///< the firmware's reference watchdog: no usable reference this long brakes
+  double reference_timeout =
+      0.25;           ///< the firmware's reference watchdog: no usable reference this long brakes
   bool rearm = true;  ///< on the bus: after a gap longer than the timeout the node sends clear-faults
 };
 

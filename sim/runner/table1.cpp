@@ -9,8 +9,8 @@
 #include <iostream>
 #include <thread>
 
-#include "runner/run.hpp"
 #include "runner/report.hpp"
+#include "runner/run.hpp"
 #include "scenario/scenario_keys.hpp"
 
 namespace diffbot::sim {

@@ -10,11 +10,11 @@
 namespace diffbot::sim {
 
 struct TickRecord {
-  double t = 0.0;                                    ///< the period's start: when the drives sampled
-  PlantState<double> plant = PlantState<double>::Zero();  ///< true state chi_k at the sample
-  Eigen::Vector3d reference = Eigen::Vector3d::Zero();    ///< chi_1delta,k (world frame)
+  double t = 0.0;                                           ///< the period's start: when the drives sampled
+  PlantState<double> plant = PlantState<double>::Zero();    ///< true state chi_k at the sample
+  Eigen::Vector3d reference = Eigen::Vector3d::Zero();      ///< chi_1delta,k (world frame)
   Eigen::Vector3d measured_pose = Eigen::Vector3d::Zero();  ///< the task's odometry (world frame)
-  double v_ref = 0.0, omega_ref = 0.0;  ///< limited reference twist
+  double v_ref = 0.0, omega_ref = 0.0;                      ///< limited reference twist
   double v_cmd = 0.0, omega_cmd = 0.0;  ///< twist the task was asked for (vision or truth), before the limits
   bool vision_frame = false;            ///< a camera frame was processed since the last tick
   bool vision_estimate = false;         ///< ... and gave a pose estimate
@@ -22,8 +22,8 @@ struct TickRecord {
   Eigen::Vector2d current_desired = Eigen::Vector2d::Zero();  ///< chi_3delta,k
   Eigen::Vector2d u = Eigen::Vector2d::Zero();                ///< voltage sent to the drives
   bool saturated = false;
-  bool valid = true;                                  ///< the controller accepted its input
-  bool running = false;                               ///< the task was tracking or braking this tick
+  bool valid = true;     ///< the controller accepted its input
+  bool running = false;  ///< the task was tracking or braking this tick
   std::array<double, 7> identification_error{};
   double clf_margin = 0.0;
   bool clf_valid = false;

@@ -313,8 +313,8 @@ void add_ekf(Registry& r, const std::string& prefix, std::function<core::EkfSett
   add_number(r, prefix + "eta", ekf_eta(), [e](Scenario& s) -> double& { return e(s).eta; });
 }
 
-/// The baselines' own tuning (docs/controller_comparison.md); T, u_max and the nominal parameters are shared. The
-/// ranges are those of each controller's configure(); negative steering or PI gains would push the robot
+/// The baselines' own tuning (docs/controller_comparison.md); T, u_max and the nominal parameters are shared.
+/// The ranges are those of each controller's configure(); negative steering or PI gains would push the robot
 /// away from the reference, so they are refused there and here.
 void add_baseline_keys(Registry& r) {
   add_vector<3>(r, "nbc.k1", contraction(), [](Scenario& s) -> Eigen::Vector3d& { return s.nbc.k1; });

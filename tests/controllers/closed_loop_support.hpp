@@ -7,8 +7,8 @@
 #include <string>
 #include <vector>
 
-#include "runner/run.hpp"
 #include "runner/metrics.hpp"
+#include "runner/run.hpp"
 #include "scenario/scenario_keys.hpp"
 
 namespace diffbot::sim::test {

@@ -91,7 +91,8 @@ TEST(Hosm, InvalidSettingsAreRefused) {
   EXPECT_FALSE(c.configure(s));
 }
 
-// Measured with the tuned defaults (docs/controller_comparison.md): sigma x 3.6e-5 m, y 2.7e-6 m, theta 7.8e-5 rad.
+// Measured with the tuned defaults (docs/controller_comparison.md): sigma x 3.6e-5 m, y 2.7e-6 m,
+// theta 7.8e-5 rad.
 TEST(Hosm, TracksThePaperScenario) {
   const sim::RunSummary m = sim::test::run("hosm");
   sim::test::expect_smooth_and_arrives(m, "nominal");

@@ -90,7 +90,8 @@ TEST(Nbc, NoTrainingOnTicksWithoutANewMeasurement) {
   EXPECT_EQ(c.pose_weights(0), before);
 }
 
-// Measured with the tuned defaults (docs/controller_comparison.md): sigma x 4.7e-5 m, y 1.9e-5 m, theta 1.7e-4 rad.
+// Measured with the tuned defaults (docs/controller_comparison.md): sigma x 4.7e-5 m, y 1.9e-5 m,
+// theta 1.7e-4 rad.
 TEST(Nbc, TracksThePaperScenario) {
   const sim::RunSummary m = sim::test::run("nbc");
   sim::test::expect_smooth_and_arrives(m, "nominal");

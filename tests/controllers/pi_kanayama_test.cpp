@@ -99,7 +99,8 @@ TEST(PiKanayama, InvalidSettingsAreRefused) {
   EXPECT_FALSE(c.configure(s));
 }
 
-// Measured with the tuned defaults (docs/controller_comparison.md): sigma x 6.1e-5 m, y 6.0e-6 m, theta 1.6e-4 rad.
+// Measured with the tuned defaults (docs/controller_comparison.md): sigma x 6.1e-5 m, y 6.0e-6 m,
+// theta 1.6e-4 rad.
 TEST(PiKanayama, TracksThePaperScenario) {
   const sim::RunSummary m = sim::test::run("pi");
   sim::test::expect_smooth_and_arrives(m, "nominal");

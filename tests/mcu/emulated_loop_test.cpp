@@ -19,7 +19,6 @@
 
 namespace {
 
-
 struct Emulated {
   std::map<std::string, double> figures;
   std::map<std::string, std::uint64_t> counts;

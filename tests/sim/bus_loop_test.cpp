@@ -68,8 +68,8 @@ TEST(BusLoop, PaperScenarioTracksAsTheInProcessLoopDoesWithinTheMeasuredGap) {
 
 TEST(BusLoop, IoncToleratesThreeMillisecondsFromSampleToActuation) {
   // The task runs 3 ms after the driver's sample instead of 0.5 ms. IONC meets the bars up to 3 ms and
-  // chatters at the rails from 4-5 ms on (docs/controller_comparison.md, "Sample-to-actuation delay"); this pins the
-  // margin a board integration has to respect.
+  // chatters at the rails from 4-5 ms on (docs/controller_comparison.md, "Sample-to-actuation delay"); this
+  // pins the margin a board integration has to respect.
   const Scenario s = scenario({"bus.controller_phase_us=3000"});
   const RunSummary m = run_virtual_bus(s).summary;
   expect_tracking_bars(m, "phase 3 ms");

@@ -61,7 +61,8 @@ TEST(ClosedLoop, Float32CoreTracksWithinFivePercentOfDouble) {
     EXPECT_NEAR(f.tracking[a].rmse, d.tracking[a].rmse, 0.05 * d.tracking[a].rmse) << "axis " << a;
     // The means are micrometres (y: 0.4 um of a 4 um RMSE), small differences of large sums: their
     // float-vs-double difference is measured on the RMSE's scale, as the emulated-MCU comparison measures
-    // figures below 0.01 absolutely. Relative to itself the y mean differs by 18 % (docs/ionc_design.md, "Float32").
+    // figures below 0.01 absolutely. Relative to itself the y mean differs by 18 % (docs/ionc_design.md,
+    // "Float32").
     EXPECT_NEAR(f.tracking[a].mean, d.tracking[a].mean, 0.05 * d.tracking[a].rmse) << "axis " << a;
   }
   expect_bars_without_resets(f, "float");

@@ -2,8 +2,8 @@
 
 #include <gtest/gtest.h>
 
-#include "runner/run.hpp"
 #include "runner/metrics.hpp"
+#include "runner/run.hpp"
 #include "scenario/scenario_keys.hpp"
 #include "tracking_bars.hpp"
 

@@ -1,6 +1,6 @@
 // Instantiates the control task with the native drives, around IONC and around each baseline of Table 1,
-// against a minimal bus with the firmware's warning set, so every host build proves the task compiles under the rules the MCU
-// build enforces.
+// against a minimal bus with the firmware's warning set, so every host build proves the task compiles under
+// the rules the MCU build enforces.
 
 #include "diffbot/app/control_task.hpp"
 #include "diffbot/app/native_drives.hpp"

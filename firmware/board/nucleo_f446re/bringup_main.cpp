@@ -6,7 +6,8 @@
 
 namespace {
 
-diffbot::board::nucleo::BringupTask<diffbot::board::nucleo::CanBus> g_task(diffbot::board::nucleo::board().can);
+diffbot::board::nucleo::BringupTask<diffbot::board::nucleo::CanBus> g_task(
+    diffbot::board::nucleo::board().can);
 
 }  // namespace
 

@@ -102,8 +102,8 @@ class TaskRunner {
         "ticks %u, overruns reported %llu, saturated ticks %u, rejected frames %u, stale %u, unknown "
         "%u, commands refused %u, tx dropped %u, bus-off %u; bus tx %u rx %u rx_overruns %u",
         c.ticks, static_cast<unsigned long long>(overruns_reported_), c.saturated_ticks,
-        c.decode.not_ok() + c.drives.rejected, c.stale_frames + c.drives.stale, c.unknown_frames, c.commands_refused, c.tx_dropped, c.bus_off, bc.tx_frames,
-        bc.rx_frames, bc.rx_overruns);
+        c.decode.not_ok() + c.drives.rejected, c.stale_frames + c.drives.stale, c.unknown_frames,
+        c.commands_refused, c.tx_dropped, c.bus_off, bc.tx_frames, bc.rx_frames, bc.rx_overruns);
     tools::log_line(kProgram, summary);
   }
 

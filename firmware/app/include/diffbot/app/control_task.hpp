@@ -178,7 +178,8 @@ class ControlTask {
     filters[0] = {protocol::frame_id(MessageKind::kCommand, config_.ids), hal::kCanStandardIdMask};
     filters[1] = {protocol::frame_id(MessageKind::kReference, config_.ids), hal::kCanStandardIdMask};
     std::size_t n = 2;
-    if constexpr (hal::CanMotorIo<Motors>) n += std::min(motors.filters(filters + 2), hal::kMaxMotorIoFilters);
+    if constexpr (hal::CanMotorIo<Motors>)
+      n += std::min(motors.filters(filters + 2), hal::kMaxMotorIoFilters);
     filters_set_ = bus.set_filters(filters, n);
   }
 
@@ -351,8 +352,8 @@ class ControlTask {
       reference_.advance();
     }
     status_.pose = odometry_.pose();
-    status_.feedback_age_us = std::max(now_us_ - feedback_[0].value.received_us,
-                                       now_us_ - feedback_[1].value.received_us);
+    status_.feedback_age_us =
+        std::max(now_us_ - feedback_[0].value.received_us, now_us_ - feedback_[1].value.received_us);
     status_.reference_age_us = now_us_ - reference_last_valid_us_;
     status_.measured = feedback_[0].fresh_this_tick && feedback_[1].fresh_this_tick;
     status_.reference = reference_.window()[0];
@@ -407,9 +408,10 @@ class ControlTask {
   void write_telemetry(Bus& bus) {
     const auto& c = status_.control;
     const auto f = [](S v) { return static_cast<float>(v); };
-    send(bus,
-         protocol::TelemetryPose{f(status_.pose(0)), f(status_.pose(1)), f(core::wrap_angle(status_.pose(2)))},
-         telemetry_counters_[0]);
+    send(
+        bus,
+        protocol::TelemetryPose{f(status_.pose(0)), f(status_.pose(1)), f(core::wrap_angle(status_.pose(2)))},
+        telemetry_counters_[0]);
     send(bus,
          protocol::TelemetryTracking{clamp_tel(f(c.z1(0)), protocol::kMaxTrackingPosition),
                                      clamp_tel(f(c.z1(1)), protocol::kMaxTrackingPosition),

@@ -1,6 +1,7 @@
 #pragma once
 /// The motor driver of the native protocol on the task's CAN bus, as the task's motor I/O: MotorCommand out
-/// (both wheels in one frame), MotorFeedbackRight/Left in, each feedback stream E2E-checked (receive_checked).
+/// (both wheels in one frame), MotorFeedbackRight/Left in, each feedback stream E2E-checked
+/// (receive_checked).
 ///
 /// Contract: configure() at init; the task hands every frame it drains to on_frame() and calls take() once
 /// per wheel per tick after the frames of that tick (take() closes the tick of the wheel's E2E checker).
@@ -34,7 +35,8 @@ class NativeDrives {
 
   bool on_frame(const hal::CanRxFrame& rx) {
     const protocol::MessageKind kind = protocol::identify(rx.frame.id, ids_);
-    if (kind != protocol::MessageKind::kMotorFeedbackRight && kind != protocol::MessageKind::kMotorFeedbackLeft)
+    if (kind != protocol::MessageKind::kMotorFeedbackRight &&
+        kind != protocol::MessageKind::kMotorFeedbackLeft)
       return false;
     const unsigned w = kind == protocol::MessageKind::kMotorFeedbackRight ? 0u : 1u;
     protocol::MotorFeedback m;
@@ -47,7 +49,8 @@ class NativeDrives {
     }
     if (r.sequence_error()) ++counters_.sequence_errors;
     if (r.usable && configured_) {
-      sample_[w] = hal::WheelSample{m.wheel_speed, m.current, m.encoder_count, m.enabled, m.fault, rx.timestamp_us};
+      sample_[w] =
+          hal::WheelSample{m.wheel_speed, m.current, m.encoder_count, m.enabled, m.fault, rx.timestamp_us};
       fresh_[w] = true;
       ++counters_.samples;
     }

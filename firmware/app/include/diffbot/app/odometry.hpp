@@ -52,8 +52,8 @@ class Odometry {
       const S ds2 = k * S(count_delta(left, last_left_));
       // Constant wheel speeds over the interval trace an arc: the exact unicycle step over a unit "time",
       // accumulated with compensation so a float32 pose does not drift by its rounding.
-      pose_.add(core::unicycle_increment(pose_.value()(2),
-                                         core::Twist<S>{S(0.5) * (ds1 + ds2), (ds1 - ds2) / (S(2) * s.R)}, S(1)));
+      pose_.add(core::unicycle_increment(
+          pose_.value()(2), core::Twist<S>{S(0.5) * (ds1 + ds2), (ds1 - ds2) / (S(2) * s.R)}, S(1)));
     }
     last_right_ = right;
     last_left_ = left;

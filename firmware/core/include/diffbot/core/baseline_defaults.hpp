@@ -1,8 +1,8 @@
 #pragma once
 /// Tuned defaults of the baseline controllers the paper's Table 1 compares IONC with (NBC, HOSM) and of the
 /// classical PI/Kanayama cascade. Each was tuned on the nominal plant only, by the same procedure and budget
-/// (docs/controller_comparison.md); none knows a perturbed parameter. The model-based ones (HOSM, PI) get the same
-/// nominal parameters IONC's fixed weights come from.
+/// (docs/controller_comparison.md); none knows a perturbed parameter. The model-based ones (HOSM, PI) get the
+/// same nominal parameters IONC's fixed weights come from.
 
 #include "diffbot/core/controller.hpp"
 #include "diffbot/core/hosm.hpp"

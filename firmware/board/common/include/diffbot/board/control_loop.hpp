@@ -25,7 +25,7 @@ class BoundTask {
 };
 
 struct PeriodResult {
-  bool late = false;            ///< the next release arrived before the tick ended
+  bool late = false;           ///< the next release arrived before the tick ended
   bool feed_watchdog = false;  ///< healthy and on time
 };
 
