@@ -91,6 +91,59 @@ OracleCounts compare_with_oracle(const StereoCameraConfig& c, const Eigen::Vecto
   return n;
 }
 
+// Circle coverage read back from one channel of a clean image window where only circle and board show:
+// coverage = (board - value) / (board - circle).
+struct Blob {
+  double area = 0.0, u = 0.0, v = 0.0;  ///< [px^2], coverage-weighted centroid [px]
+  int cols = 0, rows = 0;               ///< extent of the pixels with visible coverage
+  double reach = 0.0;                   ///< bound on the distance of an outline pixel from the centroid
+  bool inside = false;                  ///< the window lies inside the image
+};
+Blob read_blob(const Image& img, const Eigen::Vector2d& around, double half, int channel, double board,
+               double circle) {
+  Blob b;
+  const int x0 = static_cast<int>(std::floor(around.x() - half)), x1 = static_cast<int>(around.x() + half);
+  const int y0 = static_cast<int>(std::floor(around.y() - half)), y1 = static_cast<int>(around.y() + half);
+  b.inside = x0 >= 0 && y0 >= 0 && x1 < img.width && y1 < img.height;
+  if (!b.inside) return b;
+  const auto coverage = [&](int x, int y) { return (board - img.pixel(x, y)[channel]) / (board - circle); };
+  double su = 0.0, sv = 0.0;
+  int cx0 = x1, cx1 = x0, cy0 = y1, cy1 = y0;
+  for (int y = y0; y <= y1; ++y) {
+    for (int x = x0; x <= x1; ++x) {
+      const double a = coverage(x, y);
+      b.area += a;
+      su += a * (x + 0.5);
+      sv += a * (y + 0.5);
+      if (a > 0.0) {
+        cx0 = std::min(cx0, x);
+        cx1 = std::max(cx1, x);
+        cy0 = std::min(cy0, y);
+        cy1 = std::max(cy1, y);
+      }
+    }
+  }
+  b.u = su / b.area;
+  b.v = sv / b.area;
+  b.cols = cx1 - cx0 + 1;
+  b.rows = cy1 - cy0 + 1;
+  // Outline pixels lie within the covered box widened by a pixel (coverage too small to show in 8 bits is
+  // only ever in the outermost column or row; the next one in holds several px^2).
+  for (int y = cy0; y <= cy1; ++y) {
+    for (int x = cx0; x <= cx1; ++x) {
+      if (coverage(x, y) > 0.0) b.reach = std::max(b.reach, std::hypot(x + 0.5 - b.u, y + 0.5 - b.v) + 1.5);
+    }
+  }
+  return b;
+}
+
+// What rounding to 8 bits can do to a blob's area: each pixel on the outline holds up to 0.5 / contrast of
+// misplaced coverage. A convex outline crosses each grid line at most twice, so it passes through at most
+// 2 (cols + 3) + 2 (rows + 3) pixels (its box is at most a pixel wider on each side than the covered one).
+double rounding_area(const Blob& b, double contrast) {
+  return (2.0 * (b.cols + 3) + 2.0 * (b.rows + 3)) * 0.5 / contrast;
+}
+
 // ---------------------------------------------------------------------------------------------------------
 // Configuration and determinism.
 
@@ -273,6 +326,32 @@ TEST(StereoCamera, ShowsTheCircleColourAtProjectedCentresAndTheBackgroundAwayFro
   }
 }
 
+TEST(StereoCamera, CirclesAppearInTheirBoardOrderNotMirrored) {
+  // From the start pose the viewer stands in front of the board: circle 0 (u = -0.5) must be leftmost and
+  // circles with larger v higher in the image; a mirrored board would reverse one of the two.
+  StereoCamera cam(clean());
+  Image l, r;
+  cam.render(kStart, l, r);
+  std::vector<Blob> blobs;
+  const Pinhole ideal(cam.config(), kStart, Eye::kLeft);
+  const Scene scene(cam.config());
+  for (std::size_t i = 0; i < 5; ++i) {
+    blobs.push_back(read_blob(l, *ideal.pixel(scene.circle_centre(i)), 9.0, 1, 230.0, 30.0));
+    ASSERT_TRUE(blobs.back().inside) << i;
+  }
+  for (std::size_t i = 0; i + 1 < 5; ++i) {
+    EXPECT_LT(blobs[i].u + 15.0, blobs[i + 1].u) << i;  // 0.25 m apart at 4.8 m: 21 px
+  }
+  for (std::size_t i = 0; i < 5; ++i) {
+    for (std::size_t j = 0; j < 5; ++j) {
+      const double vi = cam.config().target.circles[i].v, vj = cam.config().target.circles[j].v;
+      if (vi > vj) {
+        EXPECT_LT(blobs[i].v + 3.0, blobs[j].v) << i << " above " << j;  // >= 6 cm apart: >= 5 px
+      }
+    }
+  }
+}
+
 TEST(StereoCamera, EveryPixelIsWhatTheRayCastSceneGives) {
   // Scenes that reach every documented case: pure surfaces, circle edges at several supersampling rates,
   // board outlines and the horizon (4 x 4), the back of the board, a board reaching below the floor,
@@ -367,111 +446,412 @@ TEST(StereoCamera, EveryPixelIsWhatTheRayCastSceneGives) {
               total.circle, total.between, total.ambiguous);
 }
 
-TEST(StereoCamera, NoiseHasTheConfiguredSpread) {
-  StereoCameraConfig c;
-  c.noise_std = 3.0;
-  StereoCamera cam(c);
-  Image l, r;
-  cam.render(kStart, l, r);
-  // The top rows see only the wall.
-  double s = 0, s2 = 0;
-  int n = 0;
-  for (int y = 0; y < 60; ++y) {
-    for (int x = 0; x < l.width; ++x) {
-      const double v = l.pixel(x, y)[1] - c.wall.g;
-      s += v;
-      s2 += v * v;
-      ++n;
-    }
-  }
-  EXPECT_NEAR(s / n, 0.0, 0.05);
-  EXPECT_NEAR(std::sqrt(s2 / n), std::sqrt(9.0 + 1.0 / 12.0), 0.1);  // plus the rounding to 8 bits
+// ---------------------------------------------------------------------------------------------------------
+// Physics of the image: sizes, disparities and motion.
+
+// Fronto-parallel views (the robot heading along +x, the board facing -x): a circle of radius rho at depth
+// Z images as a circle of radius f rho / Z around its projected centre.
+double depth_of_board(const StereoCameraConfig& c, const Eigen::Vector3d& pose) {
+  return c.target.position.x() - pose.x() - c.mount_forward;
 }
 
-TEST(StereoCamera, WallAboveTheHorizonFloorBelow) {
-  StereoCamera cam(clean());
-  Image l, r;
-  cam.render(kStart, l, r);
-  const StereoCameraConfig& c = cam.config();
-  EXPECT_EQ(l.pixel(10, 10)[2], c.wall.b);
-  EXPECT_EQ(l.pixel(10, 470)[2], c.floor.b);
-}
-
-TEST(StereoCamera, GainScalesAndTheGradientTiltsBrightness) {
-  StereoCameraConfig c = clean();
-  c.gain = 0.5;
-  c.gain_gradient = 0.4;
-  StereoCamera cam(c);
-  Image l, r;
-  cam.render(kStart, l, r);
-  const double left_edge = l.pixel(0, 10)[2], right_edge = l.pixel(639, 10)[2];
-  EXPECT_NEAR(left_edge, c.wall.b * 0.5 * (1.0 - 0.2 * 639.0 / 640.0), 0.6);
-  EXPECT_NEAR(right_edge, c.wall.b * 0.5 * (1.0 + 0.2 * 639.0 / 640.0), 0.6);
-}
-
-TEST(StereoCamera, TheSameCircleHasPositiveDisparityBfOverZ) {
-  StereoCamera cam(clean());
-  const Eigen::Vector3d centre = cam.circle_centre(2);
-  const auto l = cam.project(kGoal, Eye::kLeft, centre);
-  const auto r = cam.project(kGoal, Eye::kRight, centre);
-  ASSERT_TRUE(l && r);
-  const double Z = 5.0 - 3.8 - 0.2;  // board plane minus the rig position
-  EXPECT_NEAR(l->x() - r->x(), 0.3 * 400.0 / Z, 1e-9);
-  EXPECT_NEAR(l->y(), r->y(), 1e-12);
-  EXPECT_NEAR(0.5 * (l->x() + r->x()), 320.0, 1e-9);  // straight ahead of the rig centre
-}
-
-TEST(StereoCamera, AntiAliasedCircleCentroidIsTheProjectedCentre) {
-  // Fronto-parallel view: a circle projects to a circle around the projected centre. The coverage read
-  // back from the green channel (30 on the circle, 230 on the board) must put the centroid there.
-  StereoCamera cam(clean());
-  Image l, r;
-  const Eigen::Vector3d pose(2.1, -0.8, 0.0);
-  cam.render(pose, l, r);
-  for (std::size_t i = 0; i < 5; ++i) {
-    for (Eye eye : {Eye::kLeft, Eye::kRight}) {
-      const Image& img = eye == Eye::kLeft ? l : r;
-      const auto c = cam.project(pose, eye, cam.circle_centre(i));
-      ASSERT_TRUE(c.has_value());
-      double sw = 0, sx = 0, sy = 0;
-      for (int y = static_cast<int>(c->y()) - 20; y <= static_cast<int>(c->y()) + 20; ++y) {
-        for (int x = static_cast<int>(c->x()) - 20; x <= static_cast<int>(c->x()) + 20; ++x) {
-          const double a = (230.0 - img.pixel(x, y)[1]) / 200.0;
-          sw += a;
-          sx += a * (x + 0.5);
-          sy += a * (y + 0.5);
+TEST(StereoCamera, CircleAreaIsPiTimesTheImagedRadiusSquaredAndGrowsAsTheRobotNears) {
+  for (int n : {4, 16, 64}) {
+    StereoCameraConfig c = clean();
+    c.supersampling = n;
+    StereoCamera cam(c);
+    const Scene scene(c);
+    double last_area = 0.0;
+    for (double x : {0.0, 1.0, 2.1, 3.0, 3.8}) {
+      const Eigen::Vector3d pose(x, -0.8, 0.0);
+      Image l, r;
+      cam.render(pose, l, r);
+      const double Z = depth_of_board(c, pose), R = c.focal_px * 0.07 / Z;
+      const Pinhole ideal(c, pose, Eye::kLeft);
+      for (std::size_t i = 0; i < 5; ++i) {
+        const Blob b = read_blob(l, *ideal.pixel(scene.circle_centre(i)), R + 3.0, 1, 230.0, 30.0);
+        // Each sub-row's chord is exact; the midpoint rule over sub-rows of height h = 1/n errs by at most h
+        // times the chord's variation within each, which is 4R over the circle (0 -> 2R -> 0).
+        ASSERT_TRUE(b.inside) << "x " << x << " circle " << i;
+        const double tolerance = 4.0 * R / n + rounding_area(b, 200.0);
+        EXPECT_NEAR(b.area, kPi * R * R, tolerance) << "n " << n << " x " << x << " circle " << i;
+        if (i == 2) {
+          EXPECT_GT(b.area, last_area) << "x " << x;
+          last_area = b.area;
         }
       }
-      EXPECT_NEAR(sx / sw, c->x(), 0.005) << i;
-      EXPECT_NEAR(sy / sw, c->y(), 0.005) << i;
-      EXPECT_NEAR(sw, 3.141592653589793 * std::pow(0.07 * 400.0 / 2.7, 2), 0.5);  // area in px
     }
   }
 }
 
-TEST(StereoCamera, TargetVisibilityFollowsTheFieldOfView) {
-  StereoCamera cam(clean());
-  EXPECT_TRUE(cam.target_visible(kStart, 3.0));
-  EXPECT_TRUE(cam.target_visible(kGoal, 3.0));
-  EXPECT_FALSE(cam.target_visible(Eigen::Vector3d(0, 0, 1.2), 3.0));   // looking away
-  EXPECT_FALSE(cam.target_visible(Eigen::Vector3d(6, -0.8, 0), 3.0));  // behind the board
+TEST(StereoCamera, DisparityIsFocalTimesBaselineOverDepthAndRowsAgree) {
+  StereoCameraConfig c = clean();
+  StereoCamera cam(c);
+  const Scene scene(c);
+  for (const Eigen::Vector3d& pose : {kStart, Eigen::Vector3d(2.1, -0.4, 0.0), kGoal}) {
+    Image l, r;
+    cam.render(pose, l, r);
+    const double Z = depth_of_board(c, pose), R = c.focal_px * 0.07 / Z;
+    const Pinhole left(c, pose, Eye::kLeft), right(c, pose, Eye::kRight);
+    for (std::size_t i = 0; i < 5; ++i) {
+      const Blob bl = read_blob(l, *left.pixel(scene.circle_centre(i)), R + 3.0, 1, 230.0, 30.0);
+      const Blob br = read_blob(r, *right.pixel(scene.circle_centre(i)), R + 3.0, 1, 230.0, 30.0);
+      ASSERT_TRUE(bl.inside && br.inside) << "Z " << Z << " circle " << i;
+      // Each sub-row's chord is centred on the circle's u, but pixels hold their coverage at their centres:
+      // an end pixel holding a fraction a of a sub-row sits (1 - a) / 2 px off that part's centre, a moment
+      // of at most 1/8; two ends per sub-row over 2R of rows give at most (2R / 4) / area. Rounding adds
+      // the misplaced coverage of the outline pixels times their lever.
+      const auto centroid_error = [&](const Blob& b) {
+        return (2.0 * R / 4.0 + rounding_area(b, 200.0) * b.reach) / b.area;
+      };
+      const auto rounding_shift = [&](const Blob& b) { return rounding_area(b, 200.0) * b.reach / b.area; };
+      EXPECT_NEAR(bl.u - br.u, c.focal_px * c.baseline / Z, centroid_error(bl) + centroid_error(br))
+          << "Z " << Z << " circle " << i;
+      // Both eyes see the same rows with the same chords: only the rounding differs.
+      EXPECT_NEAR(bl.v, br.v, rounding_shift(bl) + rounding_shift(br)) << "Z " << Z << " circle " << i;
+    }
+  }
 }
 
-TEST(StereoCamera, AnOccluderHidesWhatIsBehindIt) {
+// Centroid, area and height of a circle's image by the oracle's chords: exact in u, on the camera's sub-rows
+// in v, each row's coverage held at the row's centre as the image holds it.
+struct ChordBlob {
+  double u = 0.0, v = 0.0, area = 0.0, height = 0.0;
+};
+ChordBlob chord_blob(const StereoCameraConfig& c, const Eigen::Vector3d& pose, Eye eye, std::size_t i) {
+  const Scene scene(c);
+  const Pinhole cam(c, pose, eye);
+  const int n = c.supersampling;
+  ChordBlob b;
+  double su = 0.0, sv = 0.0;
+  for (int y = 0; y < c.height; ++y) {
+    for (int j = 0; j < n; ++j) {
+      const auto s = scene.circle_span(cam, i, y + (j + 0.5) / n);
+      if (!s) continue;
+      const double len = (s->second - s->first) / n;
+      b.area += len;
+      b.height += 1.0 / n;
+      su += len * 0.5 * (s->first + s->second);
+      sv += len * (y + 0.5);
+    }
+  }
+  b.u = su / b.area;
+  b.v = sv / b.area;
+  return b;
+}
+
+TEST(StereoCamera, TurningOrSteppingLeftMovesTheTargetRightByTheProjectedAmount) {
   StereoCameraConfig c = clean();
-  const Eigen::Vector3d centre = StereoCamera(c).circle_centre(4);
-  // On the left camera's line of sight to circle 4, 0.5 m in front of the board.
-  const Eigen::Vector2d eye(c.mount_forward, 0.5 * c.baseline);
-  const double x = 4.5, y = eye.y() + (centre.y() - eye.y()) * (x - eye.x()) / (centre.x() - eye.x());
-  c.occluders.push_back({{x, y}, 3.141592653589793, 0.3, 0.0, 1.5, {60, 60, 70}});
+  StereoCamera cam(c);
+  const Scene scene(c);
+  const Eigen::Vector3d base(2.1, -0.8, 0.0);
+  Image l0, r0;
+  cam.render(base, l0, r0);
+  const Pinhole ideal0(c, base, Eye::kLeft);
+  const double R = c.focal_px * 0.07 / depth_of_board(c, base);
+  const Blob still = read_blob(l0, *ideal0.pixel(scene.circle_centre(2)), R + 3.0, 1, 230.0, 30.0);
+  // Turning left (theta > 0) or moving left (+y) moves what is ahead to the right of the image, and the
+  // other way round; 0.1 rad or 0.2 m are tens of pixels here.
+  const std::vector<std::pair<Eigen::Vector3d, double>> moves = {
+      {{2.1, -0.8, 0.1}, +1.0},  {{2.1, -0.8, 0.2}, +1.0}, {{2.1, -0.8, -0.1}, -1.0},
+      {{2.1, -0.8, -0.2}, -1.0}, {{2.1, -0.6, 0.0}, +1.0}, {{2.1, -1.0, 0.0}, -1.0}};
+  for (const auto& [pose, side] : moves) {
+    Image l, r;
+    cam.render(pose, l, r);
+    const Pinhole ideal(c, pose, Eye::kLeft);
+    const Blob b = read_blob(l, *ideal.pixel(scene.circle_centre(2)), 1.3 * R + 3.0, 1, 230.0, 30.0);
+    ASSERT_TRUE(b.inside) << pose.transpose();
+    EXPECT_GT(side * (b.u - still.u), 10.0) << pose.transpose();
+    // Oblique views image the circle as an ellipse, whose centroid is not the projected centre: compare
+    // with the oracle's chords. In u the pixel binning adds a moment of at most 1/4 per row of the ellipse
+    // (as for the disparity); everything else is the rounding of outline pixels.
+    const ChordBlob want = chord_blob(c, pose, Eye::kLeft, 2);
+    const double rounding = rounding_area(b, 200.0);
+    EXPECT_NEAR(b.area, want.area, rounding) << pose.transpose();
+    EXPECT_NEAR(b.u, want.u, (want.height / 4.0 + rounding * b.reach) / b.area) << pose.transpose();
+    EXPECT_NEAR(b.v, want.v, rounding * b.reach / b.area) << pose.transpose();
+  }
+}
+
+// ---------------------------------------------------------------------------------------------------------
+// Image formation: noise and gain.
+
+// The colours of a scene's surfaces.
+std::vector<Eigen::Vector3d> palette(const StereoCameraConfig& c) {
+  const Scene scene(c);
+  std::vector<Eigen::Vector3d> out;
+  for (std::size_t k = 0; k < scene.class_count(); ++k) out.push_back(scene.colour(static_cast<int>(k)));
+  return out;
+}
+
+// Whether pixel (x, y) and its eight neighbours hold one and the same colour of `colours`.
+bool flat_surface(const Image& img, int x, int y, const std::vector<Eigen::Vector3d>& colours) {
+  if (x < 1 || y < 1 || x + 1 >= img.width || y + 1 >= img.height) return false;
+  const std::uint8_t* p = img.pixel(x, y);
+  for (int dy = -1; dy <= 1; ++dy) {
+    for (int dx = -1; dx <= 1; ++dx) {
+      const std::uint8_t* q = img.pixel(x + dx, y + dy);
+      if (q[0] != p[0] || q[1] != p[1] || q[2] != p[2]) return false;
+    }
+  }
+  return std::any_of(colours.begin(), colours.end(),
+                     [&](const Eigen::Vector3d& s) { return s(0) == p[0] && s(1) == p[1] && s(2) == p[2]; });
+}
+
+// Residuals noisy - clean, per channel sample, where the clean image shows one surface (flat_surface) and is
+// far enough from 0 and 255 that no noise sample is clamped.
+std::vector<double> flat_residuals(const Image& noisy, const Image& clean_img,
+                                   const std::vector<Eigen::Vector3d>& colours, double margin) {
+  std::vector<double> out;
+  for (int y = 1; y + 1 < clean_img.height; ++y) {
+    for (int x = 1; x + 1 < clean_img.width; ++x) {
+      if (!flat_surface(clean_img, x, y, colours)) continue;
+      const std::uint8_t* p = clean_img.pixel(x, y);
+      for (int k = 0; k < 3; ++k) {
+        if (p[k] < margin || p[k] > 255.0 - margin) continue;
+        out.push_back(static_cast<double>(noisy.pixel(x, y)[k]) - p[k]);
+      }
+    }
+  }
+  return out;
+}
+
+double mean_of(const std::vector<double>& r) {
+  double s = 0.0;
+  for (double v : r) s += v;
+  return s / static_cast<double>(r.size());
+}
+double std_of(const std::vector<double>& r) {
+  const double m = mean_of(r);
+  double s = 0.0;
+  for (double v : r) s += (v - m) * (v - m);
+  return std::sqrt(s / static_cast<double>(r.size()));
+}
+double correlation(const std::vector<double>& a, const std::vector<double>& b) {
+  const double ma = mean_of(a), mb = mean_of(b);
+  double sab = 0.0, saa = 0.0, sbb = 0.0;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    sab += (a[i] - ma) * (b[i] - mb);
+    saa += (a[i] - ma) * (a[i] - ma);
+    sbb += (b[i] - mb) * (b[i] - mb);
+  }
+  return sab / std::sqrt(saa * sbb);
+}
+
+// The renderer draws its noise from a seeded table of 65536 N(0, 1) samples: a statistic of N rendered
+// samples scatters like one of N independent samples plus one of the table's 65536. Five standard errors.
+double five_sigma(double per_sample_sd, std::size_t n) {
+  return 5.0 * per_sample_sd * std::sqrt(1.0 / static_cast<double>(n) + 1.0 / 65536.0);
+}
+
+TEST(StereoCamera, NoiseIsZeroMeanGaussianWithTheConfiguredStdAfterTheGain) {
+  for (const double sigma : {2.0, 8.0}) {
+    for (const double gain : {1.0, 0.6}) {  // 0.6 keeps every scaled colour an integer
+      StereoCameraConfig c = clean();
+      c.gain = gain;
+      StereoCamera quiet(c);
+      c.noise_std = sigma;
+      c.seed = 7;
+      StereoCamera noisy(c);
+      Image ql, qr, nl, nr;
+      quiet.render(kStart, ql, qr);
+      noisy.render(kStart, nl, nr);
+      // The maximum of 65536 normal samples is below 5 sigma: no clamping within that margin.
+      std::vector<Eigen::Vector3d> colours = palette(c);
+      for (Eigen::Vector3d& k : colours) k *= gain;
+      const std::vector<double> res = flat_residuals(nl, ql, colours, 5.0 * sigma + 1.0);
+      ASSERT_GT(res.size(), 300000u);
+      // Rounding integer levels plus N(0, s^2) to integers adds 1/12 to the variance (Sheppard) for s >= 1.
+      // The gain applies to the scene, not to the noise added after it.
+      const double sd = std::sqrt(sigma * sigma + 1.0 / 12.0);
+      EXPECT_NEAR(mean_of(res), 0.0, five_sigma(sd, res.size())) << sigma << " " << gain;
+      // The sample std scatters by sd / sqrt(2 N).
+      EXPECT_NEAR(std_of(res), sd, five_sigma(sd, res.size()) / std::sqrt(2.0)) << sigma << " " << gain;
+      // Gaussian, not merely of that spread: |round(e)| <= k exactly when |e| < k + 1/2.
+      const double k = std::floor(sigma);
+      const double p = std::erf((k + 0.5) / (sigma * std::sqrt(2.0)));
+      double inside = 0.0;
+      for (double v : res) inside += std::abs(v) <= k;
+      EXPECT_NEAR(inside / static_cast<double>(res.size()), p,
+                  five_sigma(std::sqrt(p * (1.0 - p)), res.size()))
+          << sigma << " " << gain;
+    }
+  }
+}
+
+TEST(StereoCamera, NoiseIsIndependentAcrossChannelsPixelsEyesAndFrames) {
+  StereoCameraConfig c = clean();
+  StereoCamera quiet(c);
+  c.noise_std = 3.0;
+  StereoCamera noisy(c);
+  Image ql, qr, l1, r1, l2, r2;
+  quiet.render(kStart, ql, qr);
+  noisy.render(kStart, l1, r1);
+  noisy.render(kStart, l2, r2);
+  // Residuals over the top rows, which see only the wall (its channels 125..145: no clamping).
+  const auto residual = [&](const Image& img, const Image& base, int channel, int dx) {
+    std::vector<double> out;
+    for (int y = 0; y < 150; ++y) {
+      for (int x = 0; x + 1 < c.width; ++x) {
+        out.push_back(static_cast<double>(img.pixel(x + dx, y)[channel]) - base.pixel(x + dx, y)[channel]);
+      }
+    }
+    return out;
+  };
+  const std::vector<double> red = residual(l1, ql, 0, 0);
+  // The sample correlation of N independent pairs scatters by 1 / sqrt(N): five of that.
+  const double bound = 5.0 / std::sqrt(static_cast<double>(red.size()));
+  EXPECT_NEAR(correlation(red, residual(l1, ql, 1, 0)), 0.0, bound);  // the next channel
+  EXPECT_NEAR(correlation(red, residual(l1, ql, 0, 1)), 0.0, bound);  // the next pixel
+  EXPECT_NEAR(correlation(red, residual(r1, qr, 0, 0)), 0.0, bound);  // the other eye
+  EXPECT_NEAR(correlation(red, residual(l2, ql, 0, 0)), 0.0, bound);  // the next frame
+  EXPECT_NE(l1.data, l2.data);                                        // a fresh draw per frame
+}
+
+TEST(StereoCamera, GainScalesBrightnessLinearlyAcrossTheImageAndClamps) {
+  const StereoCameraConfig nominal_config = clean();
+  const std::vector<Eigen::Vector3d> colours = palette(nominal_config);
+  StereoCamera nominal(nominal_config);
+  Image nl, nr;
+  nominal.render(kStart, nl, nr);
+  for (const auto& [gain, gradient] :
+       std::vector<std::pair<double, double>>{{0.5, 0.0}, {1.6, 0.0}, {0.8, 0.4}, {1.2, -0.3}, {3.0, 0.0}}) {
+    StereoCameraConfig c = clean();
+    c.gain = gain;
+    c.gain_gradient = gradient;
+    StereoCamera cam(c);
+    Image l, r;
+    cam.render(kStart, l, r);
+    int checked = 0, clamped = 0;
+    for (int y = 1; y + 1 < c.height; ++y) {
+      for (int x = 1; x + 1 < c.width; ++x) {
+        // Pixels of one surface in the nominal image (3 x 3 alike, a scene colour) hold an exact integer
+        // colour c: the scaled image must hold round(g(x) c), with g linear in x from gain (1 - gradient / 2)
+        // at the left image edge to gain (1 + gradient / 2) at the right one.
+        const std::uint8_t* p = nl.pixel(x, y);
+        if (!flat_surface(nl, x, y, colours)) continue;
+        const double g = gain * (1.0 + gradient * ((x + 0.5) / c.width - 0.5));
+        for (int k = 0; k < 3; ++k) {
+          const double want = std::min(255.0, g * p[k]);
+          EXPECT_NEAR(l.pixel(x, y)[k], want, kRounding) << x << "," << y << " gain " << gain;
+          clamped += want == 255.0;
+          ++checked;
+        }
+      }
+    }
+    EXPECT_GT(checked, 500000);
+    if (gain == 3.0) {
+      EXPECT_GT(clamped, checked / 2);  // saturates at 255 instead of wrapping
+    }
+  }
+}
+
+// ---------------------------------------------------------------------------------------------------------
+// The scene's surfaces and visibility.
+
+TEST(StereoCamera, SurfaceAtIsTheNearestSurfaceAlongTheRay) {
+  std::vector<StereoCameraConfig> scenes(3, clean());
+  scenes[1].occluders.push_back({{3.0, -0.6}, kPi, 0.2, 0.0, 0.7, {60, 60, 70}});
+  scenes[1].occluders.push_back({{4.2, -0.5}, kPi + 0.7, 0.8, 0.2, 0.9, {20, 90, 70}});
+  scenes[1].occluders.push_back({{4.3, -0.9}, kPi - 0.6, 0.8, 0.3, 0.7, {90, 20, 70}});  // crossing the last
+  scenes[1].occluders.push_back({{5.5, -0.8}, kPi, 2.0, 0.0, 1.5, {10, 10, 10}});        // behind the board
+  scenes[2].target.centre_height = 0.2;  // partly below the floor
+  std::mt19937_64 gen(3);
+  std::uniform_real_distribution<double> pu(0.0, 640.0), pv(0.0, 480.0), px(-1.0, 4.6), py(-2.5, 1.0),
+      pt(-1.0, 1.0);
+  std::vector<Eigen::Vector3d> poses = {
+      kStart, kGoal, {2.0, -0.1, -0.3}, {4.55, -0.3, 0.9}, {6.5, -0.8, 3.0}};
+  for (int i = 0; i < 5; ++i) poses.emplace_back(px(gen), py(gen), pt(gen));
+  int checked = 0, skipped = 0;
+  std::vector<int> classes(16, 0);
+  for (const StereoCameraConfig& c : scenes) {
+    StereoCamera cam(c);
+    const Scene scene(c);
+    for (const Eigen::Vector3d& pose : poses) {
+      for (Eye eye : {Eye::kLeft, Eye::kRight}) {
+        const Pinhole ideal(c, pose, eye);
+        for (int k = 0; k < 400; ++k) {
+          const double u = pu(gen), v = pv(gen);
+          const int want = scene.robust_class(ideal, u, v);
+          if (want < 0) {
+            ++skipped;
+            continue;
+          }
+          ++checked;
+          ++classes[static_cast<std::size_t>(want)];
+          EXPECT_EQ(cam.surface_at(pose, eye, u, v), want) << pose.transpose() << " at " << u << "," << v;
+        }
+      }
+    }
+  }
+  EXPECT_LT(skipped, checked / 1000);
+  // Every kind of surface was met: wall, floor, both sides of the board, circles, each occluder.
+  for (int k : {0, 1, 2, 3, 9, 10, 11, 12}) EXPECT_GT(classes[static_cast<std::size_t>(k)], 0) << k;
+  EXPECT_GT(classes[4] + classes[5] + classes[6] + classes[7] + classes[8], 10);
+}
+
+TEST(StereoCamera, TargetIsVisibleWhenEveryRimProjectsInsideBothImages) {
+  const StereoCameraConfig c = clean();
+  StereoCamera cam(c);
+  const Scene scene(c);
+  const double margin = 3.0;
+  std::mt19937_64 gen(5);
+  std::uniform_real_distribution<double> px(-1.0, 4.6), py(-2.5, 1.0), pt(-1.2, 1.2);
+  int agreed = 0, visible = 0;
+  for (int k = 0; k < 300; ++k) {
+    const Eigen::Vector3d pose(px(gen), py(gen), pt(gen));
+    // Clearance: how far inside the margin the worst rim point of any circle is, in either image.
+    double clearance = std::numeric_limits<double>::infinity(), radius = 0.0;
+    for (Eye eye : {Eye::kLeft, Eye::kRight}) {
+      const Pinhole ideal(c, pose, eye);
+      if (!scene.in_front_of_board(ideal.centre())) clearance = -std::numeric_limits<double>::infinity();
+      for (std::size_t i = 0; i < 5; ++i) {
+        const TargetCircle& t = c.target.circles[i];
+        for (int a = 0; a < 720; ++a) {
+          const double phi = 2.0 * kPi * a / 720.0;
+          const auto uv =
+              ideal.pixel(scene.board_point(t.u + t.radius * std::cos(phi), t.v + t.radius * std::sin(phi)));
+          if (!uv) {
+            clearance = -std::numeric_limits<double>::infinity();
+            continue;
+          }
+          clearance = std::min({clearance, uv->x() - margin, uv->y() - margin, c.width - margin - uv->x(),
+                                c.height - margin - uv->y()});
+          if (const auto mid = ideal.pixel(scene.circle_centre(i)))
+            radius = std::max(radius, (*uv - *mid).norm());
+        }
+      }
+    }
+    // A camera may test fewer rim points: a polygon of m >= 32 of them sags inside the rim by at most
+    // R (1 - cos(pi / m)) < 0.005 R. Poses that close to the margin may go either way.
+    if (std::abs(clearance) < 0.005 * radius + 1e-6) continue;
+    ++agreed;
+    visible += clearance > 0.0;
+    EXPECT_EQ(cam.target_visible(pose, margin), clearance > 0.0) << pose.transpose() << " " << clearance;
+  }
+  EXPECT_GT(agreed, 280);
+  EXPECT_GT(visible, 20);
+  EXPECT_GT(agreed - visible, 20);
+  EXPECT_TRUE(cam.target_visible(kStart, margin));
+  EXPECT_TRUE(cam.target_visible(kGoal, margin));
+}
+
+TEST(StereoCamera, AnOccluderHidesWhatIsBehindItAndNothingInFront) {
+  StereoCameraConfig c = clean();
+  const Scene plain(c);
+  const Eigen::Vector3d centre = plain.circle_centre(4);
+  // A post on the left camera's line of sight to circle 4, 3 m in front of the board; the right camera's
+  // line of sight passes 14 cm beside it (~30 px).
+  const Pinhole left(c, kStart, Eye::kLeft), right(c, kStart, Eye::kRight);
+  const Eigen::Vector3d eye = left.centre();
+  const double x = 2.0, y = eye.y() + (centre.y() - eye.y()) * (x - eye.x()) / (centre.x() - eye.x());
+  c.occluders.push_back({{x, y}, kPi, 0.1, 0.0, 1.5, {60, 60, 70}});
   StereoCamera cam(c);
   Image l, r;
   cam.render(kStart, l, r);
-  const auto p = cam.project(kStart, Eye::kLeft, centre);
-  ASSERT_TRUE(p.has_value());
-  const std::uint8_t* px = l.pixel(static_cast<int>(p->x()), static_cast<int>(p->y()));
-  EXPECT_EQ(px[0], 60);
-  EXPECT_EQ(px[2], 70);
+  const Eigen::Vector2d p = *left.pixel(centre), q = *right.pixel(centre);
+  EXPECT_EQ(rgb_text(l.pixel(static_cast<int>(p.x()), static_cast<int>(p.y()))), "60,60,70");
+  EXPECT_EQ(rgb_text(r.pixel(static_cast<int>(q.x()), static_cast<int>(q.y()))), "200,30,40");
 }
 
 // ---------------------------------------------------------------------------------------------------------
