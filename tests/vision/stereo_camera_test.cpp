@@ -854,6 +854,42 @@ TEST(StereoCamera, AnOccluderHidesWhatIsBehindItAndNothingInFront) {
   EXPECT_EQ(rgb_text(r.pixel(static_cast<int>(q.x()), static_cast<int>(q.y()))), "200,30,40");
 }
 
+TEST(StereoCamera, AHiddenOccluderChangesNoPixel) {
+  // A panel behind the board, smaller than the board as seen from the start: no ray reaches it, so every
+  // byte must stay as it was (the pixels on circle edges included, which the camera computes exactly
+  // when only one circle and the board front are in the pixel).
+  StereoCameraConfig c = clean();
+  StereoCamera plain(c);
+  c.occluders.push_back({{5.5, -0.8}, kPi, 0.3, 0.3, 0.7, {20, 90, 70}});
+  StereoCamera behind(c);
+  const Scene scene(c);
+  for (Eye eye : {Eye::kLeft, Eye::kRight}) {
+    const Pinhole ideal(c, kStart, eye);
+    for (int k = 0; k < 4; ++k) {
+      const double a = k % 2 == 0 ? -0.15 : 0.15, b = k < 2 ? -0.2 : 0.2;  // its corners, 0.5 m behind
+      const auto uv = ideal.pixel(Eigen::Vector3d(5.5, -0.8 - a, 0.5 + b));
+      ASSERT_TRUE(uv.has_value());
+      ASSERT_EQ(scene.classify(ideal, uv->x(), uv->y()), Scene::kFront) << "the panel must be hidden";
+    }
+  }
+  Image pl, pr, bl, br;
+  plain.render(kStart, pl, pr);
+  behind.render(kStart, bl, br);
+  for (const auto& [a, b] : {std::pair{&pl, &bl}, std::pair{&pr, &br}}) {
+    int differ = 0;
+    for (int y = 0; y < a->height; ++y) {
+      for (int x = 0; x < a->width; ++x) {
+        if (rgb_text(a->pixel(x, y)) != rgb_text(b->pixel(x, y)) && ++differ <= 3) {
+          ADD_FAILURE() << (a == &pl ? "left" : "right") << " pixel " << x << "," << y << ": "
+                        << rgb_text(a->pixel(x, y)) << " without the panel, " << rgb_text(b->pixel(x, y))
+                        << " with it";
+        }
+      }
+    }
+    EXPECT_EQ(differ, 0) << (a == &pl ? "left" : "right");
+  }
+}
+
 // ---------------------------------------------------------------------------------------------------------
 // The renderer's own fast paths against its slow ones (test hooks), its bytes, its row kernels.
 
