@@ -25,6 +25,10 @@ double affine(const Eigen::Vector3d& c, double u, double v) { return c(0) + c(1)
 // terms: a million times the rounding error of classify(), which can therefore decide only inside it.
 constexpr double kRobust = 1e-9;
 constexpr int kRunPixels = 16;  // length of the per-class colour runs copied into uniform spans
+// How far beyond the image the occluder parts' boxes are kept: past every point the image formation asks
+// about (pixel corners and samples lie in [0, W] x [0, H]).
+constexpr double kFrustumMargin = 2.0;
+constexpr double kBoxMargin = 1e-6;  // of the occluder parts' images against rounding at their edges [px]
 
 // Byte loops over whole rows: vectorised, and on x86-64 with GCC also built for AVX2 (picked at load time;
 // integer code, so every variant gives the same bytes). The floating-point loops below have one build only.
@@ -237,10 +241,31 @@ void StereoCamera::build_quads(const View& view) {
   board.cls = board.front ? kBoardFront : kBoardBack;
   quads_.push_back(with_box(board, rect_box(board_centre, t.facing, 0.5 * t.width, 0.5 * t.height)));
   int cls = kFirstCircle + static_cast<int>(t.circles.size());
+  // The board's plane splits each occluder: what lies beyond it cannot be in front of the board, so only the
+  // near part can hide a pixel the board fills. The camera's side is where side * n.(P - centre) + |k| >= 0.
+  const Eigen::Vector3d bn = board_normal(t.facing);
+  const double side = board.k < 0.0 ? 1.0 : -1.0, bk = std::abs(board.k);
   for (const Occluder& o : config_.occluders) {
     const Eigen::Vector3d c(o.position.x(), o.position.y(), 0.5 * (o.z_min + o.z_max));
     const double hu = 0.5 * o.width, hv = 0.5 * (o.z_max - o.z_min);
-    quads_.push_back(with_box(make(c, o.facing, hu, hv, cls++), rect_box(c, o.facing, hu, hv)));
+    Quad q = with_box(make(c, o.facing, hu, hv, cls++), rect_box(c, o.facing, hu, hv));
+    const Eigen::Vector3d eu = board_right(o.facing), ev(0.0, 0.0, 1.0);
+    const Eigen::Vector3d corners[4] = {c - hu * eu - hv * ev, c + hu * eu - hv * ev, c + hu * eu + hv * ev,
+                                        c - hu * eu + hv * ev};
+    if (board.k == 0.0) {
+      // The camera in the board's plane sees no board: all of the occluder counts as near.
+      q.near_image = clip_to_view(view, corners, 4, Eigen::Vector3d::Zero(), 1.0);
+      q.far = clip_to_view(view, corners, 4, Eigen::Vector3d::Zero(), -1.0).box();
+    } else {
+      // The slab both parts share leaves classify()'s depth comparison only points well beyond the plane.
+      double scale = 0.0;
+      for (const Eigen::Vector3d& p : corners) scale = std::max(scale, (p - view.centre).norm());
+      const double tol = 1e-9 * (1.0 + bk + scale);
+      q.near_image = clip_to_view(view, corners, 4, side * bn, bk + tol);
+      q.far = clip_to_view(view, corners, 4, -side * bn, tol - bk).box();
+    }
+    q.near = q.near_image.box();
+    quads_.push_back(q);
   }
   circle_forms_.clear();
   const Quad& front = quads_.front();
@@ -283,6 +308,98 @@ StereoCamera::Box StereoCamera::image_box(const View& view, const Eigen::Vector3
   b.u_max += 1e-6;
   b.v_max += 1e-6;
   return b;
+}
+
+StereoCamera::ImagePolygon StereoCamera::clip_to_view(const View& view, const Eigen::Vector3d* corners, int n,
+                                                      const Eigen::Vector3d& h, double h0) const {
+  constexpr int kMax = ImagePolygon::kMax;
+  ImagePolygon out;
+  if (n > 4) {
+    out.everywhere = true;
+    return out;
+  }
+  // In camera coordinates (X right, Y down, Z forward), each bound is a half-space a.P + a0 >= 0: the
+  // given one, then the image widened by the margin (the planes through the optical centre and its edges,
+  // which together keep Z >= 0).
+  const double f = config_.focal_px, m = kFrustumMargin;
+  const double W = config_.width, H = config_.height, cx = config_.cx, cy = config_.cy;
+  const Eigen::Vector3d a[5] = {{h.dot(view.x_axis), h.dot(view.y_axis), h.dot(view.z_axis)},
+                                {f, 0.0, cx + m},
+                                {-f, 0.0, W + m - cx},
+                                {0.0, f, cy + m},
+                                {0.0, -f, H + m - cy}};
+  const double a0[5] = {h0, 0.0, 0.0, 0.0, 0.0};
+  Eigen::Vector3d poly[kMax], next[kMax];
+  double scale = 0.0;
+  for (int i = 0; i < n; ++i) {
+    const Eigen::Vector3d d = corners[i] - view.centre;
+    poly[i] = {d.dot(view.x_axis), d.dot(view.y_axis), d.dot(view.z_axis)};
+    scale = std::max(scale, poly[i].norm());
+  }
+  // Sutherland-Hodgman: keep the corners inside each bound and add the crossings of the edges.
+  for (int k = 0; k < 5 && n > 0; ++k) {
+    int kept = 0;
+    for (int i = 0; i < n; ++i) {
+      const Eigen::Vector3d& p = poly[i];
+      const Eigen::Vector3d& q = poly[(i + 1) % n];
+      const double sp = a[k].dot(p) + a0[k], sq = a[k].dot(q) + a0[k];
+      if (sp >= 0.0) next[kept++] = p;
+      if ((sp >= 0.0) != (sq >= 0.0)) next[kept++] = p + (sp / (sp - sq)) * (q - p);
+    }
+    n = kept;
+    std::copy(next, next + n, poly);
+  }
+  for (int i = 0; i < n; ++i) {
+    const Eigen::Vector3d& p = poly[i];
+    // A corner at the optical centre has no direction; near it, rounding would move its image too far.
+    if (!(p.z() > 1e-6 * scale)) {
+      out.everywhere = true;
+      return out;
+    }
+    // Inside the widened image up to rounding: clamp to it.
+    out.u[i] = std::clamp(cx + f * p.x() / p.z(), -m, W + m);
+    out.v[i] = std::clamp(cy + f * p.y() / p.z(), -m, H + m);
+  }
+  out.n = n;
+  return out;
+}
+
+StereoCamera::Box StereoCamera::ImagePolygon::box() const {
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  if (everywhere) return {-kInf, kInf, -kInf, kInf};
+  Box b{kInf, -kInf, kInf, -kInf};
+  for (int i = 0; i < n; ++i) {
+    b.u_min = std::min(b.u_min, u[i] - kBoxMargin);
+    b.u_max = std::max(b.u_max, u[i] + kBoxMargin);
+    b.v_min = std::min(b.v_min, v[i] - kBoxMargin);
+    b.v_max = std::max(b.v_max, v[i] + kBoxMargin);
+  }
+  return b;
+}
+
+std::pair<double, double> StereoCamera::ImagePolygon::strip(double y0, double y1) const {
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  if (everywhere) return {-kInf, kInf};
+  // The polygon is convex, so is its part in the strip: its corners are the polygon's corners in the strip
+  // and the crossings of the polygon's edges with the strip's two lines.
+  y0 -= kBoxMargin;
+  y1 += kBoxMargin;
+  double lo = kInf, hi = -kInf;
+  for (int i = 0; i < n; ++i) {
+    const int j = (i + 1) % n;
+    if (v[i] >= y0 && v[i] <= y1) {
+      lo = std::min(lo, u[i]);
+      hi = std::max(hi, u[i]);
+    }
+    for (double t : {y0, y1}) {
+      if ((v[i] < t && v[j] > t) || (v[i] > t && v[j] < t)) {
+        const double x = u[i] + (t - v[i]) / (v[j] - v[i]) * (u[j] - u[i]);
+        lo = std::min(lo, x);
+        hi = std::max(hi, x);
+      }
+    }
+  }
+  return {lo - kBoxMargin, hi + kBoxMargin};
 }
 
 int StereoCamera::classify(const View& view, double u, double v) const {
@@ -486,16 +603,38 @@ void StereoCamera::classify_row(const View& view, int y, std::uint8_t* row) {
   const double v = y;
   std::fill(row, row + W + 1, static_cast<std::uint8_t>(v > config_.cy ? kFloor : kWall));
   const PlanarTarget& t = config_.target;
-  // General path where an occluder may be in the row, or where the board reaches below the floor (then the
-  // floor can hide part of it).
-  bool general = t.centre_height - 0.5 * t.height < 0.0;
+  const Quad& b = quads_.front();
+  // Along the row: n.d = ad + bd u, N_u = au + bu u, N_v = av + bv u. The hit is in front of the camera
+  // where k (n.d) > 0; there n.d has the sign of k, and |N / (n.d)| <= half becomes two linear inequalities.
+  const double ad = b.dn(0) + b.dn(2) * v, bd = b.dn(1);
+  const double au = b.nu(0) + b.nu(2) * v, bu = b.nu(1);
+  const double av = b.nv(0) + b.nv(2) * v, bv = b.nv(1);
+  double lo = std::numeric_limits<double>::infinity(), hi = -lo;  // the corners on the board: none yet
+  if (!(v < b.v_min || v > b.v_max || b.k == 0.0)) {
+    const double sg = b.k > 0.0 ? 1.0 : -1.0;
+    lo = -1.0;
+    hi = W + 1.0;
+    clip_half_line(-b.k * ad, -b.k * bd, lo, hi);
+    clip_half_line(sg * (au - b.half_u * ad), sg * (bu - b.half_u * bd), lo, hi);
+    clip_half_line(-sg * (au + b.half_u * ad), -sg * (bu + b.half_u * bd), lo, hi);
+    clip_half_line(sg * (av - b.half_v * ad), sg * (bv - b.half_v * bd), lo, hi);
+    clip_half_line(-sg * (av + b.half_v * ad), -sg * (bv + b.half_v * bd), lo, hi);
+  }
+  // General path where an occluder may be seen on the row, or where the board reaches below the floor (then
+  // the floor can hide part of it). An occluder part beyond the board's plane is hidden at the corners on the
+  // board, so it needs the general path only where its box reaches past them.
+  bool general = !board_over_floor_;
   double lo_box = std::numeric_limits<double>::infinity(), hi_box = -lo_box;
   for (std::size_t i = 0; i < quads_.size(); ++i) {
     const Quad& q = quads_[i];
     if (v < q.v_min || v > q.v_max) continue;
-    general = general || i > 0;
     lo_box = std::min(lo_box, q.u_min);
     hi_box = std::max(hi_box, q.u_max);
+    if (i == 0) continue;
+    if (!(v < q.near.v_min || v > q.near.v_max)) general = true;
+    if (!(v < q.far.v_min || v > q.far.v_max) &&
+        !(q.far.u_min > lo + kBoxMargin && q.far.u_max < hi - kBoxMargin))
+      general = true;
   }
   if (general) {
     const int x0 = std::max(0, static_cast<int>(std::floor(std::max(lo_box, -1.0))));
@@ -516,20 +655,6 @@ void StereoCamera::classify_row(const View& view, int y, std::uint8_t* row) {
     }
     return;
   }
-  const Quad& b = quads_.front();
-  if (v < b.v_min || v > b.v_max || b.k == 0.0) return;
-  // Along the row: n.d = ad + bd u, N_u = au + bu u, N_v = av + bv u. The hit is in front of the camera
-  // where k (n.d) > 0; there n.d has the sign of k, and |N / (n.d)| <= half becomes two linear inequalities.
-  const double ad = b.dn(0) + b.dn(2) * v, bd = b.dn(1);
-  const double au = b.nu(0) + b.nu(2) * v, bu = b.nu(1);
-  const double av = b.nv(0) + b.nv(2) * v, bv = b.nv(1);
-  const double sg = b.k > 0.0 ? 1.0 : -1.0;
-  double lo = -1.0, hi = W + 1.0;
-  clip_half_line(-b.k * ad, -b.k * bd, lo, hi);
-  clip_half_line(sg * (au - b.half_u * ad), sg * (bu - b.half_u * bd), lo, hi);
-  clip_half_line(-sg * (au + b.half_u * ad), -sg * (bu + b.half_u * bd), lo, hi);
-  clip_half_line(sg * (av - b.half_v * ad), sg * (bv - b.half_v * bd), lo, hi);
-  clip_half_line(-sg * (av + b.half_v * ad), -sg * (bv + b.half_v * bd), lo, hi);
   if (!(lo <= hi)) return;
   fill_interval(row, W, lo, hi, b.cls);
   if (b.cls != kBoardFront) return;
@@ -794,7 +919,7 @@ Eigen::Vector3f StereoCamera::supersample(const View& view, int x, int y, int n)
   const double v_first = y + 0.5 * step, v_last = y + (n - 0.5) * step;
   const bool off_board = u_last < b.u_min || u_first > b.u_max || v_last < b.v_min || v_first > b.v_max;
   bool simple = off_board || board_over_floor_;
-  for (const Quad* q : row_occluders_) simple = simple && !(x + 1 >= q->u_min && x <= q->u_max);
+  for (const Box* o : row_occluders_) simple = simple && !o->reaches_column(x);
   if (!off_board) {
     for (std::size_t k : row_circles_) {
       simple = simple && !(x + 1 >= circle_boxes_[k].u_min && x <= circle_boxes_[k].u_max);
@@ -930,15 +1055,15 @@ void StereoCamera::colour_row(const View& view, int y, const std::uint8_t* level
   const auto is_circle = [n_circles](int c) { return c >= kFirstCircle && c < kFirstCircle + n_circles; };
   // The circle whose exact coverage gives pixel (x, y), or -1: all four corners on the board front or on that
   // one circle (the board is convex in the image, so the whole pixel is on it), exactly one circle box and no
-  // occluder box touching the pixel.
+  // occluder's near part reaching into the pixel (a far part is behind the board all over it).
   const auto single_circle = [&](int x) {
     const int cs[4] = {corners[x], corners[x + 1], corners[cw + static_cast<std::size_t>(x)],
                        corners[cw + static_cast<std::size_t>(x) + 1]};
     for (int c : cs) {
       if (c != kBoardFront && !is_circle(c)) return -1;
     }
-    for (const Quad* q : row_occluders_) {
-      if (x + 1 >= q->u_min && x <= q->u_max) return -1;
+    for (const auto& [lo, hi] : row_near_occluders_) {
+      if (x + 1 >= lo && x <= hi) return -1;
     }
     int found = -1;
     for (std::size_t k : row_circles_) {
@@ -957,14 +1082,20 @@ void StereoCamera::colour_row(const View& view, int y, const std::uint8_t* level
     fill_run(0, W, corners[0]);
     return;
   }
-  // The occluder and circle boxes reaching into this row.
+  // The occluder parts and circle boxes reaching into this row.
   row_occluders_.clear();
+  row_near_occluders_.clear();
   row_circles_.clear();
   for (std::size_t k = 1; k < quads_.size(); ++k) {
-    if (y + 1 >= quads_[k].v_min && y <= quads_[k].v_max) row_occluders_.push_back(&quads_[k]);
+    const Quad& q = quads_[k];
+    if (q.near.reaches_row(y)) {
+      row_occluders_.push_back(&q.near);
+      row_near_occluders_.push_back(q.near_image.strip(y, y + 1.0));
+    }
+    if (q.far.reaches_row(y)) row_occluders_.push_back(&q.far);
   }
   for (std::size_t k = 0; k < circle_boxes_.size(); ++k) {
-    if (y + 1 >= circle_boxes_[k].v_min && y <= circle_boxes_[k].v_max) row_circles_.push_back(k);
+    if (circle_boxes_[k].reaches_row(y)) row_circles_.push_back(k);
   }
   int x = 0;
   while (x < W) {

@@ -16,19 +16,25 @@
 ///   - on a circle edge (the usual case: a pixel on the board front touching one circle), the covered
 ///     fraction is computed exactly along each of n = supersampling sub-rows: a circle on a plane is a conic
 ///     in the image, so along a row "inside" is a quadratic inequality in u, solved in closed form; the
-///     sub-rows are averaged (midpoint rule in v);
-///   - anywhere else (board and occluder outlines, the horizon, two circles or an occluder in one pixel) the
-///     pixel is supersampled on an n x n grid (4 x 4 away from circles).
+///     sub-rows are averaged (midpoint rule in v). This applies when all four corners see the board front or
+///     that circle, the image box of no other circle touches the pixel, and no occluder can be in front of
+///     the board in it: the image of the part of each occluder on the camera's side of the board's plane
+///     (or within a hair beyond it, against rounding) does not reach into the pixel. So an occluder wholly
+///     behind the board, behind the camera or out of view changes none of these pixels;
+///   - anywhere else (board and occluder outlines, the horizon, two circles in one pixel, an occluder that
+///     may be in front of the board in it) the pixel is supersampled on an n x n grid (4 x 4 away from
+///     circles).
 /// Then a brightness gain (optionally varying linearly across the image), seeded Gaussian noise per channel,
 /// and rounding to 8 bits.
 ///
-/// Cost. The image is formed row by row, and the work is where the edges are: corner classes by intervals,
-/// edge levels and their 3 x 3 dilation in a ring of three rows, uniform runs left as they were in the row
-/// above when their class is the same, each circle's quadratic solved once per sub-row for the whole row, a
-/// supersampled pixel decided at once when the board's half-plane residuals have one sign over it beyond a
-/// tolerance far above rounding (point tests only inside that band, occluders and circle boxes). The last
-/// stage runs in SSE2 / AVX2 / AVX-512 kernels picked at run time (camera/row_output.hpp). All of it gives
-/// the bytes of the direct per-pixel formulation (tested against it).
+/// Cost. The image is formed row by row, and the work is where the edges are: corner classes by intervals
+/// (by segments on rows where an occluder may be seen), edge levels and their 3 x 3 dilation in a ring of
+/// three rows, uniform runs left as they were in the row above when their class is the same, each circle's
+/// quadratic solved once per sub-row for the whole row, a supersampled pixel decided at once when the
+/// board's half-plane residuals have one sign over it beyond a tolerance far above rounding (point tests
+/// only inside that band, occluders and circle boxes). The last stage runs in SSE2 / AVX2 / AVX-512 kernels
+/// picked at run time (camera/row_output.hpp). All of it gives the bytes of the direct per-pixel formulation
+/// (tested against it).
 
 #include <Eigen/Core>
 #include <cstdint>
@@ -137,6 +143,29 @@ class StereoCamera {
   struct View {
     Eigen::Vector3d centre, x_axis, y_axis, z_axis;
   };
+  /// An image bounding box: of a circle on the board from its bounding square's projection, of a plane
+  /// rectangle, or of the part of an occluder on one side of the board's plane (empty when there is none).
+  struct Box {
+    double u_min = 0.0, u_max = 0.0, v_min = 0.0, v_max = 0.0;
+    [[nodiscard]] bool contains(double u, double v) const {
+      return u >= u_min && u <= u_max && v >= v_min && v <= v_max;
+    }
+    /// Whether it reaches into pixel row y, or pixel column x.
+    [[nodiscard]] bool reaches_row(int y) const { return y + 1 >= v_min && y <= v_max; }
+    [[nodiscard]] bool reaches_column(int x) const { return x + 1 >= u_min && x <= u_max; }
+  };
+  /// The image of a convex plane polygon clipped to the view: its corners in pixel coordinates, in order, or
+  /// `everywhere` when it reaches the optical centre (then it could be seen anywhere).
+  struct ImagePolygon {
+    static constexpr int kMax = 16;  ///< a quadrilateral gains at most one corner per clipping plane
+    int n = 0;
+    bool everywhere = false;
+    double u[kMax] = {}, v[kMax] = {};
+    /// Its bounding box, widened by a margin against rounding (empty when it is empty).
+    [[nodiscard]] Box box() const;
+    /// The range of u where it meets the strip y0 <= v <= y1, widened as the box (lo > hi: nowhere).
+    [[nodiscard]] std::pair<double, double> strip(double y0, double y1) const;
+  };
   /// A rectangle seen from one view. For the ray d(u, v) through pixel coordinates (u, v), the denominator
   /// n.d and the numerators of the in-plane coordinates are affine in (u, v): a plane is a homography.
   struct Quad {
@@ -146,22 +175,27 @@ class StereoCamera {
     double u_min = 0.0, u_max = 0.0, v_min = 0.0, v_max = 0.0;  ///< image bounding box (can be the image)
     int cls = 0;
     bool front = true;
-  };
-  /// Image bounding box of a circle on the board, from its bounding square's projection.
-  struct Box {
-    double u_min = 0.0, u_max = 0.0, v_min = 0.0, v_max = 0.0;
-    [[nodiscard]] bool contains(double u, double v) const {
-      return u >= u_min && u <= u_max && v >= v_min && v <= v_max;
-    }
+    /// Occluders: where the parts on the camera's side of the board's plane (which can hide the board) and
+    /// beyond it (which the board hides wherever it is seen) can be seen in the image, each within a margin
+    /// of the image; the near part also as its image. A slab of a tolerance far above rounding around the
+    /// plane belongs to both parts.
+    ImagePolygon near_image;
+    Box near, far;
   };
   [[nodiscard]] View make_view(const Eigen::Vector3d& pose, Eye eye) const;
   void build_quads(const View& view);
   /// Image bounding box of world points (all of the image if one is behind the camera).
   [[nodiscard]] Box image_box(const View& view, const Eigen::Vector3d* points, int n) const;
+  /// The image of the part of a convex plane polygon (world corners in order around it, at most four) where
+  /// h.(P - centre) + h0 >= 0 and in front of the camera within the image widened by a margin: where the
+  /// image can show that part.
+  [[nodiscard]] ImagePolygon clip_to_view(const View& view, const Eigen::Vector3d* corners, int n,
+                                          const Eigen::Vector3d& h, double h0) const;
   [[nodiscard]] int classify(const View& view, double u, double v) const;
   /// classify() for the W + 1 corners of image row y, by intervals: a plane rectangle and a circle on it
-  /// each cover one interval of a row, found in closed form; where occluders are (or the board reaches below
-  /// the floor), by segments.
+  /// each cover one interval of a row, found in closed form; where an occluder may be seen (any part of it
+  /// in front of the board's plane, or a part beyond it that reaches past the board's interval) or the board
+  /// reaches below the floor, by segments.
   void classify_row(const View& view, int y, std::uint8_t* row);
   /// classify() along one image row v, by segments: every test classify() makes is linear in u (the planes'
   /// half-planes, their depth order and the floor's) or quadratic (circles), so between the roots, widened by
@@ -264,10 +298,13 @@ class StereoCamera {
   std::vector<float> noise_table_;  ///< Gaussian samples already scaled by noise_std
   bool noisy_ = false;
   bool board_over_floor_ = true;  ///< the board never reaches below the floor, which cannot then hide it
-  std::vector<CircleRow> circle_rows_;      ///< per circle
-  std::vector<CircleForm> circle_forms_;    ///< per circle, per view
-  std::vector<const Quad*> row_occluders_;  ///< occluders whose box reaches the pixel row being coloured
-  std::vector<std::size_t> row_circles_;    ///< circles whose box reaches it
+  std::vector<CircleRow> circle_rows_;    ///< per circle
+  std::vector<CircleForm> circle_forms_;  ///< per circle, per view
+  /// The boxes of the occluder parts (Quad::near, Quad::far) reaching the pixel row being coloured, and
+  /// where on it the near parts, which can hide the board, are (their images' u ranges over the row).
+  std::vector<const Box*> row_occluders_;
+  std::vector<std::pair<double, double>> row_near_occluders_;
+  std::vector<std::size_t> row_circles_;  ///< circles whose box reaches it
   SubRows edge_sub_rows_, circle_sub_rows_;
   Segments row_segments_;
   double view_height_ = 0.0;              ///< of the current view's optical centre
