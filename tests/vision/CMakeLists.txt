@@ -1,29 +1,27 @@
 # Vision pipeline and rendered camera: one test file per header, plus the benchmarks. Each test links only
 # the library it exercises: the image type, the pipeline, or the rendered camera with its glue to the
 # pipeline (sim/camera).
-foreach(t image png_io)
-  diffbot_add_gtest(vision_${t}_test SOURCES ${t}_test.cpp LIBS diffbot_image)
-endforeach()
+diffbot_add_gtest(vision_image_tests SOURCES image_test.cpp png_io_test.cpp LIBS diffbot_image)
 
-set(_library_tests
-  hsv colour_mask segmentation moore_trace shape centroid circle_detector stereo_match triangulation
-  correspondence rigid_fit pose_conversion reference_sink can_reference_sink)
-foreach(t ${_library_tests})
-  diffbot_add_gtest(vision_${t}_test SOURCES ${t}_test.cpp LIBS diffbot_vision)
-endforeach()
+find_package(nlohmann_json 3 REQUIRED)
+diffbot_add_gtest(vision_library_tests
+  SOURCES hsv_test.cpp colour_mask_test.cpp segmentation_test.cpp moore_trace_test.cpp shape_test.cpp
+          centroid_test.cpp circle_detector_test.cpp stereo_match_test.cpp triangulation_test.cpp
+          correspondence_test.cpp rigid_fit_test.cpp pose_conversion_test.cpp can_reference_sink_test.cpp
+          report_format_test.cpp
+  LIBS diffbot_vision nlohmann_json::nlohmann_json)
 
 # These render their input.
-foreach(t stereo_camera camera_bridge vision_node)
-  diffbot_add_gtest(vision_${t}_test SOURCES ${t}_test.cpp LIBS diffbot_camera)
-endforeach()
+diffbot_add_gtest(vision_render_tests
+  SOURCES stereo_camera_test.cpp camera_bridge_test.cpp reference_sink_test.cpp
+  LIBS diffbot_camera)
+
+# The vision node on rendered frames, over the whole paper scenario.
+diffbot_add_gtest(vision_node_tests SOURCES vision_node_test.cpp LIBS diffbot_camera LABELS closed_loop)
 
 # The pose grid renders ~170 stereo pairs: slow under the sanitizers.
 diffbot_add_gtest(vision_stereo_pipeline_test SOURCES stereo_pipeline_test.cpp LIBS diffbot_camera
                   LABELS slow)
-
-find_package(nlohmann_json 3 REQUIRED)
-diffbot_add_gtest(vision_report_format_test SOURCES report_format_test.cpp
-                  LIBS diffbot_vision nlohmann_json::nlohmann_json)
 
 # The command-line node, run as a process.
 diffbot_add_gtest(vision_cli_test SOURCES vision_cli_test.cpp LIBS nlohmann_json::nlohmann_json)

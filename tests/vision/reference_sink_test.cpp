@@ -8,8 +8,8 @@
 #include <type_traits>
 #include <vector>
 
+#include "camera/camera_bridge.hpp"
 #include "camera/stereo_camera.hpp"
-#include "diffbot/vision/camera_bridge.hpp"
 #include "diffbot/vision/vision_node.hpp"
 
 namespace diffbot::vision {
