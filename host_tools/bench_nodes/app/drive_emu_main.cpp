@@ -15,6 +15,8 @@
 
 #include <cmath>
 #include <cstdio>
+#include <optional>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -60,12 +62,205 @@ class Follower {
   bool present_ = false;
 };
 
+/// The command line.
+struct Options {
+  tools::BusOptions bus;
+  std::string scenario_path;
+  std::vector<std::string> overrides;
+  std::uint32_t step_us = 1000;
+  std::uint32_t feedback_period_us = 10000;
+  double truth_rate = 100.0;
+  double time_scale = 1.0;
+  double lockstep_timeout_s = 5.0;
+  bool lockstep = false;
+  std::string lockstep_fifo;
+  std::uint32_t controller_phase_us = 2000;
+};
+
+void define_options(CLI::App& app, Options& o) {
+  tools::add_bus_options(app, o.bus, protocol::NodeRole::kDriver);
+  app.add_option("--scenario", o.scenario_path,
+                 "scenario YAML: plant.*, start, seed, noise.*, bus.counts_per_rev");
+  app.add_option("--set", o.overrides, "override a scenario key: key=value (repeatable)");
+  app.add_option("--step-us", o.step_us, "plant integration step and command polling period [us]")
+      ->check(CLI::Range(100u, 10000u))
+      ->capture_default_str();
+  app.add_option("--feedback-period-us", o.feedback_period_us, "wheel feedback period [us]")
+      ->check(CLI::Range(1000u, 1000000u))
+      ->capture_default_str();
+  app.add_option("--truth-rate", o.truth_rate, "SimTruthPose frames per second (0: none)")
+      ->check(CLI::Range(0.0, 1000.0))
+      ->capture_default_str();
+  app.add_option("--time-scale", o.time_scale,
+                 "run in slow motion: simulated time = S x CLOCK_MONOTONIC (0 < S <= 1)")
+      ->check(CLI::Range(0.01, 1.0))
+      ->capture_default_str();
+  app.add_flag(
+      "--lockstep", o.lockstep,
+      "be the clock of a lock-step run (docs/bench.md): one feedback period per step, each step waits for "
+      "the controller's motor command (diffbot-fw --lockstep) and the vision node's acknowledgement");
+  app.add_option(
+      "--lockstep-fifo", o.lockstep_fifo,
+      "with --lockstep: FIFO on which diffbot-vision --lockstep-fifo acknowledges each step (created if "
+      "missing)");
+  app.add_option("--lockstep-timeout", o.lockstep_timeout_s,
+                 "with --lockstep: wall-clock seconds to wait for a process before counting it absent")
+      ->check(CLI::Range(0.01, 600.0))
+      ->capture_default_str();
+  app.add_option("--controller-phase-us", o.controller_phase_us,
+                 "with --lockstep: the controller's tick offset after the feedback (its --phase-us)")
+      ->capture_default_str();
+}
+
+/// Fills `o` from the command line. Returns the exit status when there is nothing to run: --help (0) or a
+/// parse error, which CLI11 has already reported (kExitUsage).
+std::optional<int> parse_command_line(int argc, char** argv, Options& o) {
+  CLI::App app{
+      "diffbot-drive-emu: motor driver emulator with the plant of model (1) on a SocketCAN interface"};
+  define_options(app, o);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    (void)app.exit(e);
+    return tools::kExitUsage;
+  }
+  return std::nullopt;
+}
+
+/// What CLI11's checks cannot see: options that constrain each other. Reports the first bad one.
+bool options_valid(const Options& o) {
+  if (o.feedback_period_us % o.step_us != 0) {
+    std::fprintf(stderr, "%s: --feedback-period-us %u must be a multiple of --step-us %u\n", kProgram,
+                 o.feedback_period_us, o.step_us);
+    return false;
+  }
+  return true;
+}
+
+/// The lock-step constraint on --controller-phase-us. Checked after the bus and the FIFO are opened: their
+/// errors are reported first.
+bool lockstep_options_valid(const Options& o) {
+  if (o.lockstep && o.controller_phase_us >= o.feedback_period_us) {
+    std::fprintf(stderr, "%s: --controller-phase-us must be below --feedback-period-us\n", kProgram);
+    return false;
+  }
+  return true;
+}
+
+/// The SimTruthPose period: --truth-rate rounded to whole steps, at least one step; 0 for none.
+std::uint64_t truth_period_us(const Options& o) {
+  std::uint64_t period = 0;
+  if (o.truth_rate > 0.0) {  // false for NaN too, which the range check lets through
+    period = static_cast<std::uint64_t>(std::llround(1e6 / o.truth_rate / o.step_us)) * o.step_us;
+    if (period == 0) period = o.step_us;
+  }
+  return period;
+}
+
+/// The scenario of --scenario and --set, validated. A bad one is reported (the key it names) and gives
+/// nothing.
+std::optional<sim::Scenario> load_scenario(const Options& o) {
+  sim::Scenario s;
+  try {
+    if (!o.scenario_path.empty()) sim::load_scenario_file(s, o.scenario_path);
+    for (const auto& override_text : o.overrides) sim::apply_override(s, override_text);
+    sim::validate_scenario(s);
+  } catch (const sim::ScenarioError& e) {
+    std::fprintf(stderr, "%s: %s\n", kProgram, e.what());
+    return std::nullopt;
+  }
+  return s;
+}
+
+/// The scenario's emulator stepped at --step-us, with the ids and the feedback period of the command line.
+sim::DriveEmulatorConfig build_emulator_config(const Options& o, const sim::Scenario& s) {
+  sim::DriveEmulatorConfig config = sim::drive_emulator_config(s, static_cast<double>(o.step_us));
+  config.ids = o.bus.ids;
+  config.feedback_period_us = o.feedback_period_us;
+  return config;
+}
+
+/// The emulator at the scenario's start pose, at rest. A plant it refuses is reported and gives nothing.
+std::optional<sim::DriveEmulator<Bus>> make_drive(const sim::DriveEmulatorConfig& config,
+                                                  const sim::Scenario& s) {
+  std::optional<sim::DriveEmulator<Bus>> drive;
+  try {
+    drive.emplace(config);
+  } catch (const std::invalid_argument& e) {
+    std::fprintf(stderr, "%s: %s\n", kProgram, e.what());
+    return std::nullopt;
+  }
+  sim::State7 x0 = sim::State7::Zero();
+  x0.segment<3>(0) = s.start;
+  drive->set_state(x0);
+  return drive;
+}
+
+/// Only motor commands addressed to this driver reach the process.
+void receive_own_commands_only(Bus& bus, const protocol::NodeIds& ids) {
+  const hal::CanFilter filter{protocol::frame_id(protocol::MessageKind::kMotorCommand, ids),
+                              hal::kCanStandardIdMask};
+  (void)bus.set_filters(&filter, 1);
+}
+
+/// Stop signals and the optional real-time scheduling. False (reported) when the handlers cannot be
+/// installed.
+bool set_up_process(const tools::BusOptions& bus) {
+  if (!hal::install_stop_signal_handlers()) {
+    std::fprintf(stderr, "%s: cannot install the SIGINT/SIGTERM handlers\n", kProgram);
+    return false;
+  }
+  if (const std::string err = tools::apply_realtime(bus.rt_priority); !err.empty())
+    tools::log_line(kProgram, "warning: " + err + "; running with normal scheduling");
+  return true;
+}
+
+/// With --lockstep and --lockstep-fifo: the vision node's acknowledgements. False (reported) when the FIFO
+/// cannot be made or opened. (The reader can be neither copied nor moved, hence the out-parameter.)
+bool open_acks(const Options& o, std::optional<tools::LockstepAckReader>& acks) {
+  if (!o.lockstep || o.lockstep_fifo.empty()) return true;
+  acks.emplace(o.lockstep_fifo);
+  if (!acks->error().empty()) {
+    std::fprintf(stderr, "%s: %s\n", kProgram, acks->error().c_str());
+    return false;
+  }
+  return true;
+}
+
+/// Releases on multiples of the step; the feedback starts on the first multiple of its period. In lock-step
+/// one release is one whole feedback period (and only paces a run without followers). Reports a timer
+/// failure.
+std::optional<tools::PeriodicLoop> make_loop(const Options& o, const tools::ScaledTime& time) {
+  std::string error;
+  auto loop = tools::PeriodicLoop::create(o.lockstep ? o.feedback_period_us : o.step_us, 0, time,
+                                          hal::stop_requested(), error);
+  if (!loop) std::fprintf(stderr, "%s: timer: %s\n", kProgram, error.c_str());
+  return loop;
+}
+
+void log_start(const Options& o, std::uint64_t truth_period, const tools::ScaledTime& time,
+               const sim::Scenario& s) {
+  char start[240];
+  std::snprintf(start, sizeof start,
+                "driver node %u on %s (controller %u), step %u us, feedback every %u us, SimTruthPose every "
+                "%llu us, time scale %g; start pose %s",
+                o.bus.ids.driver, o.bus.iface.c_str(), o.bus.ids.controller, o.step_us, o.feedback_period_us,
+                static_cast<unsigned long long>(truth_period), time.scale(), pose_text(s.start).c_str());
+  tools::log_line(kProgram, start);
+}
+
+/// Lock-step: this process is the clock. Each step samples the feedback, sends the SimTruthPose, waits for
+/// the controller's command and the vision node's acknowledgement, and advances the plant by one period.
 int run_lockstep(tools::PeriodicLoop& loop, Bus& bus, sim::DriveEmulator<Bus>& drive,
-                 tools::TruthPoseSender& truth, tools::LockstepAckReader* acks, std::uint64_t period_us,
-                 std::uint64_t phase_us, int timeout_ms, double duration_s) {
+                 tools::TruthPoseSender& truth, tools::LockstepAckReader* acks, const Options& o) {
+  const std::uint64_t period_us = o.feedback_period_us;
+  const std::uint64_t phase_us = o.controller_phase_us;
+  const int timeout_ms = static_cast<int>(o.lockstep_timeout_s * 1000.0);
   Follower controller("controller"), vision("vision");
   tools::ReleaseStats stats;
-  const auto end_us = static_cast<std::uint64_t>(duration_s * 1e6);
+  const auto end_us = static_cast<std::uint64_t>(o.bus.duration_s * 1e6);
   const double phase_s = static_cast<double>(phase_us) * 1e-6;
   const double rest_s = static_cast<double>(period_us - phase_us) * 1e-6;
   std::uint64_t truth_failed = 0;
@@ -102,192 +297,89 @@ int run_lockstep(tools::PeriodicLoop& loop, Bus& bus, sim::DriveEmulator<Bus>& d
   return loop.error_errno() != 0 ? tools::kExitFailure : tools::kExitOk;
 }
 
-int run(int argc, char** argv) {
-  CLI::App app{
-      "diffbot-drive-emu: motor driver emulator with the plant of model (1) on a SocketCAN interface"};
-  tools::BusOptions bus_options;
-  tools::add_bus_options(app, bus_options, protocol::NodeRole::kDriver);
-  std::string scenario_path;
-  std::vector<std::string> overrides;
-  std::uint32_t step_us = 1000, feedback_period_us = 10000;
-  double truth_rate = 100.0, time_scale = 1.0, lockstep_timeout_s = 5.0;
-  bool lockstep = false;
-  std::string lockstep_fifo;
-  std::uint32_t controller_phase_us = 2000;
-  app.add_option("--scenario", scenario_path,
-                 "scenario YAML: plant.*, start, seed, noise.*, bus.counts_per_rev");
-  app.add_option("--set", overrides, "override a scenario key: key=value (repeatable)");
-  app.add_option("--step-us", step_us, "plant integration step and command polling period [us]")
-      ->check(CLI::Range(100u, 10000u))
-      ->capture_default_str();
-  app.add_option("--feedback-period-us", feedback_period_us, "wheel feedback period [us]")
-      ->check(CLI::Range(1000u, 1000000u))
-      ->capture_default_str();
-  app.add_option("--truth-rate", truth_rate, "SimTruthPose frames per second (0: none)")
-      ->check(CLI::Range(0.0, 1000.0))
-      ->capture_default_str();
-  app.add_option("--time-scale", time_scale,
-                 "run in slow motion: simulated time = S x CLOCK_MONOTONIC (0 < S <= 1)")
-      ->check(CLI::Range(0.01, 1.0))
-      ->capture_default_str();
-  app.add_flag(
-      "--lockstep", lockstep,
-      "be the clock of a lock-step run (docs/bench.md): one feedback period per step, each step waits for "
-      "the controller's motor command (diffbot-fw --lockstep) and the vision node's acknowledgement");
-  app.add_option(
-      "--lockstep-fifo", lockstep_fifo,
-      "with --lockstep: FIFO on which diffbot-vision --lockstep-fifo acknowledges each step (created if "
-      "missing)");
-  app.add_option("--lockstep-timeout", lockstep_timeout_s,
-                 "with --lockstep: wall-clock seconds to wait for a process before counting it absent")
-      ->check(CLI::Range(0.01, 600.0))
-      ->capture_default_str();
-  app.add_option("--controller-phase-us", controller_phase_us,
-                 "with --lockstep: the controller's tick offset after the feedback (its --phase-us)")
-      ->capture_default_str();
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::CallForHelp& e) {
-    return app.exit(e);
-  } catch (const CLI::ParseError& e) {
-    (void)app.exit(e);
-    return tools::kExitUsage;
-  }
-  if (feedback_period_us % step_us != 0) {
-    std::fprintf(stderr, "%s: --feedback-period-us %u must be a multiple of --step-us %u\n", kProgram,
-                 feedback_period_us, step_us);
-    return tools::kExitUsage;
-  }
-  std::uint64_t truth_period_us = 0;
-  if (truth_rate > 0.0) {
-    truth_period_us = static_cast<std::uint64_t>(std::llround(1e6 / truth_rate / step_us)) * step_us;
-    if (truth_period_us == 0) truth_period_us = step_us;
-  }
-
-  sim::Scenario s;
-  try {
-    if (!scenario_path.empty()) sim::load_scenario_file(s, scenario_path);
-    for (const auto& o : overrides) sim::apply_override(s, o);
-    sim::validate_scenario(s);
-  } catch (const sim::ScenarioError& e) {
-    std::fprintf(stderr, "%s: %s\n", kProgram, e.what());
-    return tools::kExitUsage;
-  }
-  sim::DriveEmulatorConfig config = sim::drive_emulator_config(s, static_cast<double>(step_us));
-  config.ids = bus_options.ids;
-  config.feedback_period_us = feedback_period_us;
-  std::optional<sim::DriveEmulator<Bus>> drive;
-  try {
-    drive.emplace(config);
-  } catch (const std::invalid_argument& e) {
-    std::fprintf(stderr, "%s: %s\n", kProgram, e.what());
-    return tools::kExitUsage;
-  }
-  sim::State7 x0 = sim::State7::Zero();
-  x0.segment<3>(0) = s.start;
-  drive->set_state(x0);
-
-  std::optional<hal::SocketCanBus> socket = tools::open_bus_or_report(kProgram, bus_options.iface);
-  if (!socket) return tools::kExitUsage;
-  const tools::ScaledTime time(time_scale);
-  Bus bus(*socket, time);
-  // Only motor commands addressed to this driver reach the process.
-  const hal::CanFilter filter{protocol::frame_id(protocol::MessageKind::kMotorCommand, bus_options.ids),
-                              hal::kCanStandardIdMask};
-  (void)bus.set_filters(&filter, 1);
-  tools::TruthPoseSender truth(bus_options.ids);
-
-  if (!hal::install_stop_signal_handlers()) {
-    std::fprintf(stderr, "%s: cannot install the SIGINT/SIGTERM handlers\n", kProgram);
-    return tools::kExitFailure;
-  }
-  if (const std::string err = tools::apply_realtime(bus_options.rt_priority); !err.empty())
-    tools::log_line(kProgram, "warning: " + err + "; running with normal scheduling");
-  std::string error;
-  std::optional<tools::LockstepAckReader> acks;
-  if (lockstep && !lockstep_fifo.empty()) {
-    acks.emplace(lockstep_fifo);
-    if (!acks->error().empty()) {
-      std::fprintf(stderr, "%s: %s\n", kProgram, acks->error().c_str());
-      return tools::kExitUsage;
-    }
-  }
-  if (lockstep && controller_phase_us >= feedback_period_us) {
-    std::fprintf(stderr, "%s: --controller-phase-us must be below --feedback-period-us\n", kProgram);
-    return tools::kExitUsage;
-  }
-  // Releases on multiples of the step; the feedback starts on the first multiple of its period. In lock-step
-  // one release is one whole feedback period (and only paces a run without followers).
-  auto loop = tools::PeriodicLoop::create(lockstep ? feedback_period_us : step_us, 0, time,
-                                          hal::stop_requested(), error);
-  if (!loop) {
-    std::fprintf(stderr, "%s: timer: %s\n", kProgram, error.c_str());
-    return tools::kExitFailure;
-  }
-  char start[240];
-  std::snprintf(start, sizeof start,
-                "driver node %u on %s (controller %u), step %u us, feedback every %u us, SimTruthPose every "
-                "%llu us, time scale %g; start pose %s",
-                bus_options.ids.driver, bus_options.iface.c_str(), bus_options.ids.controller, step_us,
-                feedback_period_us, static_cast<unsigned long long>(truth_period_us), time.scale(),
-                pose_text(s.start).c_str());
-  tools::log_line(kProgram, start);
-
-  const std::uint64_t end_us = bus_options.duration_s > 0.0
-                                   ? time.now_us() + static_cast<std::uint64_t>(bus_options.duration_s * 1e6)
-                                   : 0;
-  if (lockstep) {
-    return run_lockstep(*loop, bus, *drive, truth, acks ? &*acks : nullptr, feedback_period_us,
-                        controller_phase_us, static_cast<int>(lockstep_timeout_s * 1000.0),
-                        bus_options.duration_s);
-  }
+/// Timer-released: the plant is integrated every --step-us on CLOCK_MONOTONIC (scaled by --time-scale), the
+/// feedback and the SimTruthPose go out on multiples of their periods.
+int run_timer_released(tools::PeriodicLoop& loop, Bus& bus, sim::DriveEmulator<Bus>& drive,
+                       tools::TruthPoseSender& truth, std::uint32_t command_timeout_us,
+                       std::uint64_t truth_period, const tools::ScaledTime& time, const Options& o) {
+  const std::uint64_t end_us =
+      o.bus.duration_s > 0.0 ? time.now_us() + static_cast<std::uint64_t>(o.bus.duration_s * 1e6) : 0;
   std::uint64_t next_truth_us = 0, truth_failed = 0;
   std::uint32_t last_applied = 0, last_timeouts = 0;
   bool started = false;
-  while (loop->wait()) {
-    const std::uint64_t now = loop->release_us();
+  while (loop.wait()) {
+    const std::uint64_t now = loop.release_us();
     // Feedback and truth go out on multiples of their periods: wait for the first such instant.
     if (!started) {
-      if (now % feedback_period_us != 0) {
-        loop->body_done();
+      if (now % o.feedback_period_us != 0) {
+        loop.body_done();
         continue;
       }
       started = true;
       next_truth_us = now;
     }
-    drive->poll(bus, now);
-    if (truth_period_us != 0 && now >= next_truth_us) {
-      if (!truth.send(bus, drive->state().segment<3>(0))) ++truth_failed;
-      next_truth_us += truth_period_us;
+    drive.poll(bus, now);
+    if (truth_period != 0 && now >= next_truth_us) {
+      if (!truth.send(bus, drive.state().segment<3>(0))) ++truth_failed;
+      next_truth_us += truth_period;
     }
-    const sim::DriveEmulatorCounters& c = drive->counters();
+    const sim::DriveEmulatorCounters& c = drive.counters();
     if (c.commands_applied > 0 && last_applied == 0) tools::log_line(kProgram, "first motor command applied");
     if (c.timeouts != last_timeouts)
-      tools::log_line(kProgram, "no usable motor command for " +
-                                    std::to_string(config.command_timeout_us / 1000) +
+      tools::log_line(kProgram, "no usable motor command for " + std::to_string(command_timeout_us / 1000) +
                                     " ms: 0 V on both motors");
     last_applied = c.commands_applied;
     last_timeouts = c.timeouts;
     // Missed releases still pass in the plant: it integrates the whole time since the last release.
-    drive->advance(static_cast<double>(step_us * (1 + loop->missed())) * 1e-6);
-    loop->body_done();
+    drive.advance(static_cast<double>(o.step_us * (1 + loop.missed())) * 1e-6);
+    loop.body_done();
     if (end_us != 0 && now >= end_us) break;
   }
-  const sim::DriveEmulatorCounters& c = drive->counters();
+  const sim::DriveEmulatorCounters& c = drive.counters();
   char summary[400];
   std::snprintf(
       summary, sizeof summary,
       "stopping: 0 V on both motors; commands applied %u, corrupt %u, stale %u, timeouts %u, feedback "
       "sent %u, tx dropped %u, truth frames failed %llu; final pose %s",
       c.commands_applied, c.commands_corrupt, c.commands_stale, c.timeouts, c.feedback_sent, c.tx_dropped,
-      static_cast<unsigned long long>(truth_failed), pose_text(drive->state().segment<3>(0)).c_str());
+      static_cast<unsigned long long>(truth_failed), pose_text(drive.state().segment<3>(0)).c_str());
   tools::log_line(kProgram, summary);
-  tools::log_line(kProgram, "timing: " + loop->stats().summary());
-  if (loop->error_errno() != 0) {
-    std::fprintf(stderr, "%s: timer failed (errno %d)\n", kProgram, loop->error_errno());
+  tools::log_line(kProgram, "timing: " + loop.stats().summary());
+  if (loop.error_errno() != 0) {
+    std::fprintf(stderr, "%s: timer failed (errno %d)\n", kProgram, loop.error_errno());
     return tools::kExitFailure;
   }
   return tools::kExitOk;
+}
+
+int run(int argc, char** argv) {
+  Options o;
+  if (const std::optional<int> done = parse_command_line(argc, argv, o)) return *done;
+  if (!options_valid(o)) return tools::kExitUsage;
+  const std::uint64_t truth_period = truth_period_us(o);
+  const std::optional<sim::Scenario> s = load_scenario(o);
+  if (!s) return tools::kExitUsage;
+  const sim::DriveEmulatorConfig config = build_emulator_config(o, *s);
+  std::optional<sim::DriveEmulator<Bus>> drive = make_drive(config, *s);
+  if (!drive) return tools::kExitUsage;
+
+  std::optional<hal::SocketCanBus> socket = tools::open_bus_or_report(kProgram, o.bus.iface);
+  if (!socket) return tools::kExitUsage;
+  const tools::ScaledTime time(o.time_scale);
+  Bus bus(*socket, time);
+  receive_own_commands_only(bus, o.bus.ids);
+  tools::TruthPoseSender truth(o.bus.ids);
+
+  if (!set_up_process(o.bus)) return tools::kExitFailure;
+  std::optional<tools::LockstepAckReader> acks;
+  if (!open_acks(o, acks)) return tools::kExitUsage;
+  if (!lockstep_options_valid(o)) return tools::kExitUsage;
+  std::optional<tools::PeriodicLoop> loop = make_loop(o, time);
+  if (!loop) return tools::kExitFailure;
+  log_start(o, truth_period, time, *s);
+
+  if (o.lockstep) return run_lockstep(*loop, bus, *drive, truth, acks ? &*acks : nullptr, o);
+  return run_timer_released(*loop, bus, *drive, truth, config.command_timeout_us, truth_period, time, o);
 }
 
 }  // namespace

@@ -11,6 +11,7 @@
 #include <CLI/CLI.hpp>
 
 #include <cstdio>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -102,8 +103,8 @@ class TaskRunner {
         "ticks %u, overruns reported %llu, saturated ticks %u, rejected frames %u, stale %u, unknown "
         "%u, commands refused %u, tx dropped %u, bus-off %u; bus tx %u rx %u rx_overruns %u",
         c.ticks, static_cast<unsigned long long>(overruns_reported_), c.saturated_ticks,
-        c.decode.not_ok() + c.drives.rejected, c.stale_frames + c.drives.stale, c.unknown_frames, c.commands_refused, c.tx_dropped, c.bus_off, bc.tx_frames,
-        bc.rx_frames, bc.rx_overruns);
+        c.decode.not_ok() + c.drives.rejected, c.stale_frames + c.drives.stale, c.unknown_frames,
+        c.commands_refused, c.tx_dropped, c.bus_off, bc.tx_frames, bc.rx_frames, bc.rx_overruns);
     tools::log_line(kProgram, summary);
   }
 
@@ -117,19 +118,137 @@ class TaskRunner {
   std::uint16_t last_info_ = 0;
 };
 
+/// The command line.
+struct Options {
+  tools::BusOptions bus;
+  std::string scenario_path;
+  std::vector<std::string> overrides;
+  std::uint32_t period_us = 10000;
+  std::uint32_t phase_us = 2000;
+  double reference_timeout_ms = 250.0;
+  double feedback_timeout_ms = 100.0;
+  double time_scale = 1.0;
+  unsigned overrun_limit = 0;
+  bool lockstep = false;
+};
+
+void define_options(CLI::App& app, Options& o) {
+  tools::add_bus_options(app, o.bus, protocol::NodeRole::kController);
+  app.add_option("--scenario", o.scenario_path,
+                 "scenario YAML: controller.*, limits.*, bus.counts_per_rev keys");
+  app.add_option("--set", o.overrides, "override a scenario key: key=value (repeatable)");
+  app.add_option("--period-us", o.period_us, "control period [us]")
+      ->check(CLI::Range(1000u, 1000000u))
+      ->capture_default_str();
+  app.add_option("--phase-us", o.phase_us,
+                 "release at this offset after each multiple of the period on CLOCK_MONOTONIC; the driver "
+                 "emulator sends its feedback at offset 0")
+      ->capture_default_str();
+  app.add_option("--reference-timeout-ms", o.reference_timeout_ms,
+                 "no usable reference this long: active brake")
+      ->check(CLI::Range(1.0, 60000.0))
+      ->capture_default_str();
+  app.add_option("--feedback-timeout-ms", o.feedback_timeout_ms,
+                 "no usable wheel feedback this long: motors off")
+      ->check(CLI::Range(1.0, 60000.0))
+      ->capture_default_str();
+  app.add_option(
+         "--overrun-limit", o.overrun_limit,
+         "releases a tick may miss in a row before the task is told of an overrun (task-overrun fault, "
+         "motors off); 0 = every missed release, as on the board")
+      ->capture_default_str();
+  app.add_option("--time-scale", o.time_scale,
+                 "run in slow motion: simulated time = S x CLOCK_MONOTONIC (0 < S <= 1)")
+      ->check(CLI::Range(0.01, 1.0))
+      ->capture_default_str();
+  app.add_flag(
+      "--lockstep", o.lockstep,
+      "tick once per SimTruthPose of diffbot-drive-emu --lockstep instead of on the timer (simulated time "
+      "advances only when every process is done with the period)");
+}
+
+/// Fills `o` from the command line. Returns the exit status when there is nothing to run: --help (0) or a
+/// parse error, which CLI11 has already reported (kExitUsage).
+std::optional<int> parse_command_line(int argc, char** argv, Options& o) {
+  CLI::App app{"diffbot-fw: the firmware control task on a SocketCAN interface, 100 Hz"};
+  define_options(app, o);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    (void)app.exit(e);
+    return tools::kExitUsage;
+  }
+  return std::nullopt;
+}
+
+/// What CLI11's checks cannot see: options that constrain each other. Reports the first bad one.
+bool options_valid(const Options& o) {
+  if (o.phase_us >= o.period_us) {
+    std::fprintf(stderr, "%s: --phase-us %u must be below --period-us %u\n", kProgram, o.phase_us,
+                 o.period_us);
+    return false;
+  }
+  return true;
+}
+
+/// The scenario's task configuration at the period of --period-us, with the ids and watchdogs of the command
+/// line. A bad scenario is reported (the key it names) and gives nothing.
+std::optional<app::TaskConfig<>> build_task_config(const Options& o) {
+  app::TaskConfig<> config;
+  try {
+    sim::Scenario s;
+    if (!o.scenario_path.empty()) sim::load_scenario_file(s, o.scenario_path);
+    for (const auto& override_text : o.overrides) sim::apply_override(s, override_text);
+    s.T = static_cast<double>(o.period_us) * 1e-6;  // the task's period, for the odometry check
+    sim::validate_scenario(s);
+    config = sim::task_config<float>(s);  // inside the try: the odometry check throws ScenarioError
+  } catch (const sim::ScenarioError& e) {
+    std::fprintf(stderr, "%s: %s\n", kProgram, e.what());
+    return std::nullopt;
+  }
+  config.ids = o.bus.ids;
+  config.reference_timeout_us = static_cast<std::uint32_t>(o.reference_timeout_ms * 1000.0);
+  config.feedback_timeout_us = static_cast<std::uint32_t>(o.feedback_timeout_ms * 1000.0);
+  return config;
+}
+
+/// Stop signals and the optional real-time scheduling. False (reported) when the handlers cannot be
+/// installed.
+bool set_up_process(const tools::BusOptions& bus) {
+  if (!hal::install_stop_signal_handlers()) {
+    std::fprintf(stderr, "%s: cannot install the SIGINT/SIGTERM handlers\n", kProgram);
+    return false;
+  }
+  if (const std::string err = tools::apply_realtime(bus.rt_priority); !err.empty())
+    tools::log_line(kProgram, "warning: " + err + "; running with normal scheduling");
+  return true;
+}
+
+void log_start(const Options& o, const tools::ScaledTime& time) {
+  char start[240];
+  std::snprintf(
+      start, sizeof start,
+      "controller node %u on %s (driver %u, vision %u), period %u us, phase %u us, %s; waiting for an "
+      "enable command",
+      o.bus.ids.controller, o.bus.iface.c_str(), o.bus.ids.driver, o.bus.ids.vision, o.period_us, o.phase_us,
+      o.lockstep ? "lock-step on SimTruthPose" : ("time scale " + std::to_string(time.scale())).c_str());
+  tools::log_line(kProgram, start);
+}
+
 /// Lock-step: one tick per SimTruthPose of the driver emulator (lockstep.hpp), at its time plus the phase.
-int run_lockstep(hal::SocketCanBus& socket, const app::TaskConfig<>& config, std::uint32_t phase_us,
-                 unsigned overrun_limit, double duration_s) {
+int run_lockstep(hal::SocketCanBus& socket, const app::TaskConfig<>& config, const Options& o) {
   using Runner = TaskRunner<tools::LockstepFollowerBus>;
   tools::LockstepFollowerBus bus(socket, config.ids, config.period_us);
   static Runner::Task task;  // large (the identifier's covariances): not on the stack
-  Runner runner(task, bus, overrun_limit);
+  Runner runner(task, bus, o.overrun_limit);
   if (!runner.configure(config)) return tools::kExitUsage;
   tools::ReleaseStats stats;
-  const auto end_us = static_cast<std::uint64_t>(duration_s * 1e6);
+  const auto end_us = static_cast<std::uint64_t>(o.bus.duration_s * 1e6);
   while (bus.wait_step(hal::stop_requested())) {
     const std::uint64_t start = hal::LinuxMonotonicClock{}.now_us();
-    const std::uint64_t now = bus.now_us() + phase_us;
+    const std::uint64_t now = bus.now_us() + o.phase_us;
     runner.tick(bus, now, 0);
     stats.record(0, hal::LinuxMonotonicClock{}.now_us() - start, 0);
     if (end_us != 0 && now >= end_us) break;
@@ -139,112 +258,24 @@ int run_lockstep(hal::SocketCanBus& socket, const app::TaskConfig<>& config, std
   return tools::kExitOk;
 }
 
-int run(int argc, char** argv) {
-  CLI::App app{"diffbot-fw: the firmware control task on a SocketCAN interface, 100 Hz"};
-  tools::BusOptions bus_options;
-  tools::add_bus_options(app, bus_options, protocol::NodeRole::kController);
-  std::string scenario_path;
-  std::vector<std::string> overrides;
-  std::uint32_t period_us = 10000, phase_us = 2000;
-  double reference_timeout_ms = 250.0, feedback_timeout_ms = 100.0, time_scale = 1.0;
-  unsigned overrun_limit = 0;
-  bool lockstep = false;
-  app.add_option("--scenario", scenario_path,
-                 "scenario YAML: controller.*, limits.*, bus.counts_per_rev keys");
-  app.add_option("--set", overrides, "override a scenario key: key=value (repeatable)");
-  app.add_option("--period-us", period_us, "control period [us]")
-      ->check(CLI::Range(1000u, 1000000u))
-      ->capture_default_str();
-  app.add_option("--phase-us", phase_us,
-                 "release at this offset after each multiple of the period on CLOCK_MONOTONIC; the driver "
-                 "emulator sends its feedback at offset 0")
-      ->capture_default_str();
-  app.add_option("--reference-timeout-ms", reference_timeout_ms,
-                 "no usable reference this long: active brake")
-      ->check(CLI::Range(1.0, 60000.0))
-      ->capture_default_str();
-  app.add_option("--feedback-timeout-ms", feedback_timeout_ms,
-                 "no usable wheel feedback this long: motors off")
-      ->check(CLI::Range(1.0, 60000.0))
-      ->capture_default_str();
-  app.add_option(
-         "--overrun-limit", overrun_limit,
-         "releases a tick may miss in a row before the task is told of an overrun (task-overrun fault, "
-         "motors off); 0 = every missed release, as on the board")
-      ->capture_default_str();
-  app.add_option("--time-scale", time_scale,
-                 "run in slow motion: simulated time = S x CLOCK_MONOTONIC (0 < S <= 1)")
-      ->check(CLI::Range(0.01, 1.0))
-      ->capture_default_str();
-  app.add_flag(
-      "--lockstep", lockstep,
-      "tick once per SimTruthPose of diffbot-drive-emu --lockstep instead of on the timer (simulated time "
-      "advances only when every process is done with the period)");
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::CallForHelp& e) {
-    return app.exit(e);
-  } catch (const CLI::ParseError& e) {
-    (void)app.exit(e);
-    return tools::kExitUsage;
-  }
-  if (phase_us >= period_us) {
-    std::fprintf(stderr, "%s: --phase-us %u must be below --period-us %u\n", kProgram, phase_us, period_us);
-    return tools::kExitUsage;
-  }
-
-  app::TaskConfig<> config;
-  try {
-    sim::Scenario s;
-    if (!scenario_path.empty()) sim::load_scenario_file(s, scenario_path);
-    for (const auto& o : overrides) sim::apply_override(s, o);
-    s.T = static_cast<double>(period_us) * 1e-6;  // the task's period, for the odometry check
-    sim::validate_scenario(s);
-    config = sim::task_config<float>(s);
-  } catch (const sim::ScenarioError& e) {
-    std::fprintf(stderr, "%s: %s\n", kProgram, e.what());
-    return tools::kExitUsage;
-  }
-  config.ids = bus_options.ids;
-  config.reference_timeout_us = static_cast<std::uint32_t>(reference_timeout_ms * 1000.0);
-  config.feedback_timeout_us = static_cast<std::uint32_t>(feedback_timeout_ms * 1000.0);
-
-  std::optional<hal::SocketCanBus> socket = tools::open_bus_or_report(kProgram, bus_options.iface);
-  if (!socket) return tools::kExitUsage;
-  if (!hal::install_stop_signal_handlers()) {
-    std::fprintf(stderr, "%s: cannot install the SIGINT/SIGTERM handlers\n", kProgram);
-    return tools::kExitFailure;
-  }
-  if (const std::string err = tools::apply_realtime(bus_options.rt_priority); !err.empty())
-    tools::log_line(kProgram, "warning: " + err + "; running with normal scheduling");
-  const tools::ScaledTime time(time_scale);
-  char start[240];
-  std::snprintf(
-      start, sizeof start,
-      "controller node %u on %s (driver %u, vision %u), period %u us, phase %u us, %s; waiting for an "
-      "enable command",
-      bus_options.ids.controller, bus_options.iface.c_str(), bus_options.ids.driver, bus_options.ids.vision,
-      period_us, phase_us,
-      lockstep ? "lock-step on SimTruthPose" : ("time scale " + std::to_string(time.scale())).c_str());
-  tools::log_line(kProgram, start);
-  if (lockstep) return run_lockstep(*socket, config, phase_us, overrun_limit, bus_options.duration_s);
-
-  Bus bus(*socket, time);
+/// Timer-released: one tick per period at the phase on CLOCK_MONOTONIC (scaled by --time-scale).
+int run_timer_released(hal::SocketCanBus& socket, const app::TaskConfig<>& config,
+                       const tools::ScaledTime& time, const Options& o) {
+  Bus bus(socket, time);
   static TaskRunner<Bus>::Task task;  // large (the identifier's covariances): not on the stack
-  TaskRunner<Bus> runner(task, bus, overrun_limit);
+  TaskRunner<Bus> runner(task, bus, o.overrun_limit);
   if (!runner.configure(config)) {
     std::fprintf(stderr, "%s: invalid controller configuration (scenario controller.* keys)\n", kProgram);
     return tools::kExitUsage;
   }
   std::string error;
-  auto loop = tools::PeriodicLoop::create(period_us, phase_us, time, hal::stop_requested(), error);
+  auto loop = tools::PeriodicLoop::create(o.period_us, o.phase_us, time, hal::stop_requested(), error);
   if (!loop) {
     std::fprintf(stderr, "%s: timer: %s\n", kProgram, error.c_str());
     return tools::kExitFailure;
   }
-  const std::uint64_t end_us = bus_options.duration_s > 0.0
-                                   ? time.now_us() + static_cast<std::uint64_t>(bus_options.duration_s * 1e6)
-                                   : 0;
+  const std::uint64_t end_us =
+      o.bus.duration_s > 0.0 ? time.now_us() + static_cast<std::uint64_t>(o.bus.duration_s * 1e6) : 0;
   while (loop->wait()) {
     runner.tick(bus, loop->release_us(), loop->missed());
     loop->body_done();
@@ -258,6 +289,20 @@ int run(int argc, char** argv) {
     return tools::kExitFailure;
   }
   return tools::kExitOk;
+}
+
+int run(int argc, char** argv) {
+  Options o;
+  if (const std::optional<int> done = parse_command_line(argc, argv, o)) return *done;
+  if (!options_valid(o)) return tools::kExitUsage;
+  const std::optional<app::TaskConfig<>> config = build_task_config(o);
+  if (!config) return tools::kExitUsage;
+  std::optional<hal::SocketCanBus> socket = tools::open_bus_or_report(kProgram, o.bus.iface);
+  if (!socket) return tools::kExitUsage;
+  if (!set_up_process(o.bus)) return tools::kExitFailure;
+  const tools::ScaledTime time(o.time_scale);
+  log_start(o, time);
+  return o.lockstep ? run_lockstep(*socket, *config, o) : run_timer_released(*socket, *config, time, o);
 }
 
 }  // namespace
