@@ -13,10 +13,10 @@
 /// Current stage. s_3 = z_3 = i - chi_3delta and u = R_a i + N K_E nu + L_a (dchi_3delta/dt + w_3), w_3 the
 /// STA output on s_3, so that s_3_dot = w_3 on the nominal model.
 ///
-/// STA, discretised by Euler with the sampling time T (Levant 1993; the form the issue specifies):
+/// STA (Levant 1993), discretised by Euler with the sampling time T:
 ///   w = -k_1 |s|^(1/2) sign(s) + v,   v <- v - T k_2 sign(s),   |v| <= v_max (anti-windup).
 /// Gains from Levant's rule for a perturbation whose derivative is bounded by L: k_1 = 1.5 sqrt(L),
-/// k_2 = 1.1 L; each stage has its own bound L (the settings), the one knob tuned per stage.
+/// k_2 = 1.1 L; each stage has its own bound L (wheel_bound, current_bound).
 ///
 /// Contract: step() is O(1), allocation-free, non-blocking and never throws; non-finite inputs yield u = 0
 /// and valid = false. Call from the control task only.

@@ -1,8 +1,9 @@
 #pragma once
-/// Where the vision node's references go. A CAN sender (the reference frame of SPEC section 9) implements
-/// ReferenceSink; the node calls send() once per frame that produced a pose estimate, and never for a bad
-/// frame: a missing reference is how the firmware learns that vision has no estimate (its reference watchdog
-/// then brakes), so the node must not fill the gap with an old or a made-up value.
+/// Where the vision node's references go. The CAN sender (CanReferenceSink: one Reference frame per
+/// reference, docs/protocol.md) implements ReferenceSink; the node calls send() once per frame that produced
+/// a pose estimate, and never for a bad frame: a missing reference is how the firmware learns that vision has
+/// no estimate (it brakes once no usable reference has arrived for its reference timeout, 250 ms by default),
+/// so the node must not fill the gap with an old or a made-up value.
 
 #include <cstdint>
 #include <functional>
