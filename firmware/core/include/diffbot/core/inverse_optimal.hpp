@@ -13,9 +13,8 @@ struct InverseOptimalWeights {
   Mat2<S> R = Mat2<S>::Identity() * S(1e-3);  ///< R = R^T > 0
 };
 
-/// u = -1/2 (R + 1/2 g^T P g)^-1 g^T P f: the minimiser of V(z_k+1) + u^T R u for z_k+1 = f + g u.
-/// The seed's (8) and (33) print the inner factor inconsistently ((R g^T P g)^-1 and (R + g^T P g)^-1); this
-/// is the form that follows from setting the gradient 2 R u + g^T P (f + g u) to zero.  (33)
+/// u = -1/2 (R + 1/2 g^T P g)^-1 g^T P f: the minimiser of V(z_k+1) + u^T R u for z_k+1 = f + g u, i.e. the
+/// root of the gradient 2 R u + g^T P (f + g u) (docs/ionc_design.md, "Inverse optimal law").  (33)
 template <typename S>
 [[nodiscard]] Vec2<S> inverse_optimal_law(const Vec2<S>& f, const Mat2<S>& g,
                                           const InverseOptimalWeights<S>& w) {

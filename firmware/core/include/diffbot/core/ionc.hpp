@@ -1,6 +1,7 @@
 #pragma once
 /// Inverse optimal neural controller (IONC): the RHONN identifier (24) trained by EKF (17)-(20), the block
-/// transform (25)-(32) and the inverse optimal law (33) on the current block.
+/// transform (25)-(32) and the inverse optimal law (33) on the current block. The choices the paper leaves
+/// open, and the measurements behind them: docs/ionc_design.md.
 ///
 /// One-step-ahead desired values. chi_1delta,k+1.. come from the reference generator's window. The desired
 /// wheel speeds one tick ahead, chi_2delta,k+1, are the block-1 law evaluated at the neural prediction of the
@@ -9,14 +10,11 @@
 /// the current at k+1 taken as chi_3delta,k (the value the current loop drives to); LookAhead::kHold instead
 /// uses chi_3delta,k+1 = chi_3delta,k.
 ///
-/// Reference look-ahead. The generator's window integrates chi_1delta,k+2 and k+3 with the limited twist
-/// held. While the limiter ramps the twist (the start: up to 20 rad/s^2 per wheel) the twists of k+1 and k+2
-/// are not the twist of k, so chi_2delta,k+2 and with it chi_3delta,k+1 lag by one tick of reference
-/// acceleration: at the start of the paper scenario chi_3delta,k+1 came out 0.3 A below the chi_3delta,k+1 of
-/// the next tick, and the feedforward withheld about 1.4 V every tick of the ramp. With `twist_ahead`
-/// (default) and when the input carries them, chi_1delta,k+2 and k+3 are integrated from chi_1delta,k+1 with
-/// the generator's predicted twists of k+1 and k+2 (the limiter applied to the command held), which are exact
-/// as long as the command does not change. chi_1delta,k and k+1 are the window's.
+/// Reference look-ahead. With `twist_ahead` (default) and when the input carries them, chi_1delta,k+2 and k+3
+/// are integrated from chi_1delta,k+1 with the generator's predicted twists of k+1 and k+2 (the limiter
+/// applied to the command held) instead of the window's held twist, so that the look-ahead does not lag by
+/// one tick of reference acceleration while the limiter ramps the twist (the start). They are exact as long
+/// as the command does not change. chi_1delta,k and k+1 are the window's.
 ///
 /// Tracking form of (33). Model (2) assumes f(0) = 0. The current block's drift does not vanish at zero
 /// tracking error: holding a current takes a voltage. With `feedforward` (default) the law is applied to the
@@ -51,7 +49,9 @@ struct IoncSettings {
   bool feedforward = true;         ///< tracking form of (33), see above
   LookAhead look_ahead = LookAhead::kPredict;
   bool twist_ahead = true;  ///< reference look-ahead from IoncInput::twist_ahead, see above
-  InputGainModel input_gains = InputGainModel::kEuler;  // see rhonn.hpp: the ZOH gains chattered
+  /// Fixed weights w'_2, w'_3: Euler, because with the exact ZOH gains the current loop chatters at the
+  /// start (docs/ionc_design.md, "Fixed weights").
+  InputGainModel input_gains = InputGainModel::kEuler;
 };
 
 template <typename S>

@@ -35,8 +35,9 @@ template <typename S>
   return S(1) / (S(1) + std::exp(-beta * v));
 }
 
-/// A running sum of vectors with Kahan's compensation. A pose integrated tick by tick in float32 otherwise
-/// loses the rounding of every increment: micrometres over the 30 s scenario, and more the longer it runs.
+/// A running sum of vectors with Kahan's compensation, so that a pose integrated tick by tick in float32 does
+/// not lose the rounding of every increment (a drift that grows with the run: docs/ionc_design.md,
+/// "Float32"). add() is O(N), no allocation.
 template <typename S, int N>
 class CompensatedSum {
  public:

@@ -1,10 +1,9 @@
 #pragma once
 /// Series-parallel RHONN identifier of model (1): seven neurons (24), each trained by its own EKF (17)-(20).
 ///
-/// Structure. The paper's neurons (24) carry only sigmoid terms plus fixed input weights w'. Literally
-/// transcribed, their one-step prediction is too coarse for the block inversion (the pose block divides by
-/// r T / 2 = 0.00075). The known part of the Euler-discretised system (2) is therefore kept in each neuron
-/// and the adapted weights learn the unknown rest:
+/// Each neuron keeps the known part of the Euler-discretised system (2) and its adapted weights learn the
+/// unknown rest (why the paper's sigmoid-only neurons are not enough: docs/ionc_design.md, "Identifier
+/// structure"):
 ///
 ///   x_i,k+1 = chi_i,k + w'_i u_i,k + w_i^T phi_i(chi_k)
 ///
@@ -12,12 +11,12 @@
 ///   neurons 4-5 (nu_1, nu_2):   phi = [S(x), S(y), S(nu_j), S(i_j)],  w' u = (w'_2 chi_3)_j
 ///   neurons 6-7 (i_1, i_2):     phi = [S(x), S(y), S(nu_j), S(i_j)],  w' u = w'_3,j u_j
 ///
-/// The fixed weights (see nominal_input_gains): w'_1 = T J(theta) with the -1/R sign of J. w'_2 (current to
-/// wheel speed, both wheels coupled through M) and w'_3 (voltage to current) are the one-tick gains of the
-/// exact zero-order-hold discretisation of the nominal linear drive: the electrical time constant
-/// L_a / R_a = 19 ms is only two sampling periods, and the Euler gains T M^-1 N K_T and T / L_a overstate the
-/// true one-tick response by 31 % and 28 %. The Euler gains remain selectable.
-/// Neurons read the measured plant state chi_k, never their own state (series-parallel).
+/// The fixed weights (nominal_input_gains): w'_1 = T J(theta) with the -1/R sign of J. w'_2 (current to
+/// wheel speed, both wheels coupled through M) and w'_3 (voltage to current) come from the nominal linear
+/// drive, either as the Euler gains T M^-1 N K_T and T / L_a or as the one-tick gains of its exact
+/// zero-order-hold discretisation (InputGainModel). IONC uses the Euler gains by default
+/// (docs/ionc_design.md, "Fixed weights"). Neurons read the measured plant state chi_k, never their own state
+/// (series-parallel).
 ///
 /// All calls: O(1), no allocation, non-blocking.
 
@@ -51,8 +50,8 @@ struct InputGains {
 
 /// How the nominal fixed weights w'_2, w'_3 are derived from the nominal parameters.
 enum class InputGainModel : std::uint8_t {
-  kZeroOrderHold,  ///< exact ZOH discretisation of the linear drive (default)
-  kEuler,          ///< Euler: w'_2 = T M^-1 N K_T, w'_3 = T / L_a
+  kZeroOrderHold,  ///< exact ZOH discretisation of the linear drive (nominal_input_gains' default)
+  kEuler,          ///< Euler: w'_2 = T M^-1 N K_T, w'_3 = T / L_a (IoncSettings' default)
 };
 
 /// Nominal fixed weights from the nominal robot parameters and the sampling time T.
