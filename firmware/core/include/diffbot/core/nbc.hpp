@@ -1,41 +1,34 @@
 #pragma once
 /// Neural backstepping baseline (NBC): discrete-time backstepping on the block-strict-feedback form of the
-/// robot, each virtual control approximated by high-order neural units trained online by their own EKF, after
-/// Alanis, Sanchez, Loukianov, "Discrete-time adaptive backstepping nonlinear control via high-order neural
-/// networks", IEEE Trans. Neural Networks 18(4), 2007. No plant parameter is used: the units learn the
-/// kinematic, mechanical and electrical inverses. Equations: docs/controller_comparison.md.
+/// robot, each virtual control approximated by a high-order neural unit (hon.hpp) trained online by its own
+/// EKF, after Alanis, Sanchez, Loukianov, "Discrete-time adaptive backstepping nonlinear control via
+/// high-order neural networks", IEEE Trans. Neural Networks 18(4), 2007. No plant parameter is used: the
+/// units learn the kinematic, mechanical and electrical inverses. Equations, the derivation of the training
+/// error and the effect of the prior: docs/controller_comparison.md, "NBC".
 ///
 /// Blocks: pose <- wheel speeds (alpha_1) <- currents (alpha_2) <- voltages (u = alpha_3), per wheel j.
-/// Desired error dynamics z_i,k+1 = K_i z_i,k give each block a "demand" (what the block's state must change
-/// by per second), computed from measurements and the reference only:
+/// Desired error dynamics z_i,k+1 = K_i z_i,k give each block a demand per second:
 ///   block 1: the pose target chi_1delta,k+1 + K_1 z_1,k (heading steered by the lateral error as in IONC),
 ///            minus the pose, in the robot frame: a = (a_v, a_omega) [m/s, rad/s];
 ///   block 2: b_j = (alpha_1j,k+1 + K_2 z_2j - nu_j) / T [rad/s^2];   block 3: c_j = (alpha_2j,k+1 + K_3 z_3j
 ///            - i_j) / T [A/s].
-/// The units (w: adapted weights, phi: high-order terms; sigma_1 = +1, sigma_2 = -1, o: the other wheel):
+/// The units (w: adapted weights plus prior; sigma_1 = +1, sigma_2 = -1, o: the other wheel), whose terms
+/// make the ideal virtual controls of model (1) exactly representable:
 ///   alpha_1j = w^T [a_v, sigma_j a_omega]
 ///   alpha_2j = w^T [b_j, b_o, nu_j, sigma_j (nu_1 - nu_2) nu_o, 1]      (inertia, damping, Coriolis, load)
 ///   u_j      = w^T [c_j, i_j, nu_j, 1]                                  (inductance, resistance, back-EMF)
-/// so that the ideal virtual controls of model (1) are exactly representable.
 ///
-/// Training. The ideal virtual control alpha_i* is the one that would have met the block's demand. At tick k
-/// the block's achieved change over the last tick (d_k-1) is measured, and alpha_i*(d_k-1) is what the
-/// block's input actually was over that tick (the average wheel speed and current, the voltage applied); for
-/// a unit linear in its demand this error equals
-///   alpha_i* - alpha_i = z_i+1,k-1 + G_i^-1 (demand_k-1 - d_k-1),
-/// the next block's tracking error plus the unit's own estimate of the shortfall. So each unit trains on
-/// e = x_i+1 - alpha_i(phi(d_k-1, chi_k-1)) with H = phi(d_k-1, chi_k-1). Ticks without a new measurement
-/// (and the one after) train nothing.
+/// Training: at tick k each unit trains on what the last tick achieved, e = x_i+1 - alpha_i(phi(d_k-1,
+/// chi_k-1)) with H = phi(d_k-1, chi_k-1), where d_k-1 is the block's measured change over the last tick and
+/// x_i+1 the input that acted over it (the tick's average wheel speed and current, the voltage applied).
+/// Ticks without a new measurement (and the one after) train nothing.
 ///
 /// One step ahead: alpha_1,k+1 and alpha_2,k+1 are the units evaluated at the pose and wheel speeds one tick
-/// ahead that the units themselves predict: the block-1 and block-2 units, solved for the twist and the
-/// accelerations that the present wheel speeds and currents produce (certainty equivalence, no model).
+/// ahead that the units themselves predict (certainty equivalence, no model).
 ///
-/// Prior: the only prior knowledge is the sign of each control direction and its order of magnitude, given
-/// as fixed positive weights on the demand terms (w_0 of hon.hpp; defaults 1, 0.01, 0.1 in SI units, against
-/// 6.7, 0.023 and about 0.06 for the robot), with each unit's first demand weight projected onto at least 0.2
-/// w_0. Every weight is learned from there; priors ten times too large make the loop chatter at the supply
-/// (docs/controller_comparison.md).
+/// Prior: the sign and order of magnitude of each control direction, as fixed positive weights w_0 on the
+/// demand terms (NbcSettings::prior_*), with each unit's first demand weight projected onto at least
+/// floor x w_0 (hon.hpp).
 ///
 /// Contract: step() is O(1), allocation-free, non-blocking and never throws; non-finite inputs yield u = 0
 /// and valid = false. Call from the control task only.
