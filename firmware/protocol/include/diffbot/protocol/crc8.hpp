@@ -3,10 +3,9 @@
 /// the ASCII bytes "123456789" is 0x4B. This is the CRC of AUTOSAR E2E profile 1 (Crc_CalculateCRC8).
 ///
 /// Table-driven, MSB first: a 256-byte constexpr table (placed in flash on the MCU) and, per byte, one XOR
-/// and one table load. Measured on the Cortex-M4F (-Os, QEMU instruction count): 64 instructions for the 9
-/// bytes an E2E frame CRC covers, against about 8 shift/XOR steps per byte for the bitwise form, which is
-/// kept as the reference the tests compare against. Every function is constexpr, O(n) in the byte count,
-/// allocation-free, pure and reentrant.
+/// and one table load instead of the bitwise form's eight shift/XOR steps; the bitwise form is kept as the
+/// reference the tests compare against (measured cost: docs/protocol.md, "Cost"). Every function is
+/// constexpr, O(n) in the byte count, allocation-free, pure and reentrant.
 
 #include <array>
 #include <cstddef>

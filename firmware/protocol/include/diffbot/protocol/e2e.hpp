@@ -13,17 +13,15 @@
 ///      (`passed_crc()` in messages.hpp, also true when the payload was then rejected) call
 ///      on_frame(counter, true), on a CRC mismatch on_frame(counter, false); use the data only when the
 ///      returned status is `e2e_usable()` and the decoder returned kOk;
-///   2. then call on_tick(): kNoNewData when no frame at all arrived since the previous on_tick(), otherwise
-///   the
-///      status of the most recent usable frame of this tick, or of the most recent frame when none was
-///      usable.
+///   2. then call on_tick(): kNoNewData when no frame at all arrived since the previous on_tick(),
+///      otherwise the status of the most recent usable frame of this tick, or of the most recent frame when
+///      none was usable.
 /// "No new data" is therefore decided per tick and is normal on most ticks of a stream slower than the task
 /// (the 30 Hz reference seen by the 100 Hz task). Timeouts are not decided here: the task measures the age of
 /// the last usable frame on its own clock.
 ///
-/// Contract: every call is O(1), allocation-free, non-blocking and never fails (on_frame + on_tick: 44
-/// instructions on the Cortex-M4F); one checker per stream (48 bytes), owned by the control task (not
-/// thread-safe).
+/// Contract: every call is O(1), allocation-free, non-blocking and never fails (measured cost:
+/// docs/protocol.md, "Cost"); one checker per stream, owned by the control task (not thread-safe).
 
 #include <cstddef>
 #include <cstdint>

@@ -23,8 +23,8 @@
 ///
 /// Contract: every function is O(1), allocation-free, non-blocking, reentrant and never throws. Encoders
 /// write `out` only on kOk. Decoders write `out` only on kOk and write `counter` whenever the CRC matched
-/// (kOk and the payload rejections), so the E2E checker sees every intact frame. Cost on the Cortex-M4F at
-/// -Os: about 180..280 instructions per decode and 270 per encode, a third of it the CRC (docs/protocol.md).
+/// (kOk and the payload rejections), so the E2E checker sees every intact frame. Measured cost on the
+/// Cortex-M4F and on the host: docs/protocol.md, "Cost".
 
 #include <array>
 #include <cstddef>
@@ -68,8 +68,7 @@ enum class MessageKind : std::uint8_t {
   kTelemetryIdentPose,
   kTelemetryIdentDrive,
   kTelemetryClf,
-  kSimTruthPose,  ///< simulation only: the emulated plant's true pose (diffbot-drive-emu), never real
-                  ///< hardware
+  kSimTruthPose,  ///< simulation only: the emulated plant's true pose (diffbot-drive-emu), never hardware
   kUnknown,       ///< not a frame of this protocol (identify() only)
 };
 inline constexpr std::size_t kMessageKindCount = 13;  ///< every kind but kUnknown
@@ -240,8 +239,8 @@ using EncodeCounters = StatusCounters<EncodeStatus, kEncodeStatusCount>;
 using DecodeCounters = StatusCounters<DecodeStatus, kDecodeStatusCount>;
 
 // ---- Signal limits (physical units)
-// --------------------------------------------------------------------------- Each is the largest magnitude a
-// signal carries; the resolution is in the comment. The DBC has the same min/max.
+// Each is the largest magnitude a signal carries; the resolution is in the comment. The DBC has the same
+// min/max.
 
 inline constexpr float kMaxVoltage = 32.0f;             ///< u1, u2 [V]; 1 mV
 inline constexpr float kMaxWheelSpeed = 30.0f;          ///< wheel speed [rad/s]; 1 mrad/s
@@ -284,13 +283,12 @@ enum class Wheel : std::uint8_t { kRight = 0, kLeft = 1 };  ///< 1 = right, 2 = 
 
 /// Feedback of one wheel (driver -> controller), 100 Hz per wheel: two frames, MotorFeedbackRight/Left.
 struct MotorFeedback {
-  Wheel wheel = Wheel::kRight;  ///< selects the frame (encode) / set from the identifier (decode)
-  float wheel_speed = 0.0f;     ///< nu [rad/s]
-  float current = 0.0f;         ///< i [A]
-  std::uint16_t encoder_count =
-      0;                 ///< raw encoder position, wraps modulo 2^16 (take differences modulo 2^16)
-  bool enabled = false;  ///< power stage on
-  bool fault = false;    ///< driver-side fault (overcurrent, overtemperature, undervoltage)
+  Wheel wheel = Wheel::kRight;      ///< selects the frame (encode) / set from the identifier (decode)
+  float wheel_speed = 0.0f;         ///< nu [rad/s]
+  float current = 0.0f;             ///< i [A]
+  std::uint16_t encoder_count = 0;  ///< raw encoder position, wraps modulo 2^16 (differences modulo 2^16)
+  bool enabled = false;             ///< power stage on
+  bool fault = false;               ///< driver-side fault (overcurrent, overtemperature, undervoltage)
 };
 
 /// Velocity reference (vision -> controller), 30 Hz.
@@ -430,8 +428,7 @@ struct SimTruthPose {
                                   hal::CanFrame& out);
 
 // ---- Decoders: frame -> struct
-// -------------------------------------------------------------------------------- Checks, in order: format
-// (standard id, no RTR), identifier, dlc, CRC, reserved bits, signal values.
+// Checks, in order: format (standard id, no RTR), identifier, dlc, CRC, reserved bits, signal values.
 
 [[nodiscard]] DecodeStatus decode(const hal::CanFrame& f, const NodeIds& ids, Command& out,
                                   std::uint8_t& counter);
