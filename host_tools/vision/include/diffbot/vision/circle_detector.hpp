@@ -21,9 +21,9 @@ struct DetectorConfig {
   HsvRange colour{};
   int min_area = 12;      ///< [px] smaller blobs are noise (a 5 m circle of the default target is ~90 px)
   int max_area = 200000;  ///< [px]
-  /// Digital discs of radius >= 3 px measure 0.88..1.03 and ellipses of axis ratio 0.7 (a circle seen 45
-  /// degrees off its normal) >= 0.855 with the estimators of shape.hpp; a large square measures 0.83, a line
-  /// < 0.3.
+  /// Accepts digital discs from a radius of 3 px and circles seen up to 45 degrees off their normal (ellipses
+  /// of axis ratio 0.7); rejects squares and lines. What shape.hpp measures for such shapes: docs/vision.md,
+  /// step 5 of the pipeline.
   double min_circularity = 0.85;
   double max_circularity = 1.15;
   int border_margin = 1;  ///< [px] blobs within this of the image border are cut off: rejected

@@ -1,6 +1,6 @@
 #pragma once
-/// The colour mask of section 6: an HSV box (hue window on the circle, saturation and value bounds) learned
-/// from a reference patch of the target colour, then applied to every pixel of an HSV image.
+/// The colour mask of the paper's section 6: an HSV box (hue window on the circle, saturation and value
+/// bounds) learned from a reference patch of the target colour, then applied to every pixel of an HSV image.
 
 #include <optional>
 

@@ -1,7 +1,7 @@
 #pragma once
-/// RGB -> HSV, the first step of the pipeline of section 6. Hue is stored in 1.5-degree steps (kHueSteps =
-/// 240 per turn, 40 per 60-degree sector) so that it fits a byte; S and V are 0..255 with V = max(R, G, B)
-/// and S = 255 (max - min) / max, rounded. Achromatic pixels (max == min) get H = 0 and S = 0.
+/// RGB -> HSV, the first step of the pipeline of the paper's section 6. Hue is stored in 1.5-degree steps
+/// (kHueSteps = 240 per turn, 40 per 60-degree sector) so that it fits a byte; S and V are 0..255 with
+/// V = max(R, G, B) and S = 255 (max - min) / max, rounded. Achromatic pixels (max == min) get H = 0, S = 0.
 
 #include <algorithm>
 #include <cstdint>
@@ -59,7 +59,8 @@ inline void hsv_lanes(int r, int g, int b, int& h_out, int& s_out, int& v_out) {
   return {static_cast<std::uint8_t>(h), static_cast<std::uint8_t>(s), static_cast<std::uint8_t>(v)};
 }
 
-/// Converts a whole image into `out` (resized; allocates only when it grows). O(pixels), about 1 ns a pixel.
+/// Converts a whole image into `out` (resized; allocates only when it grows). O(pixels); measured throughput:
+/// docs/vision.md, "Throughput".
 void rgb_to_hsv(const Image& in, HsvImage& out);
 
 /// Signed shortest difference a - b between two hues, in steps, in [-120, 120).

@@ -1,14 +1,13 @@
 #pragma once
-/// Shape measures of a blob for the circle test m = 4 pi area / perimeter^2 of section 6.
+/// Shape measures of a blob for the circle test m = 4 pi area / perimeter^2 of the paper's section 6.
 ///
-/// Area: the pixel count. It is the unbiased estimate of the area of a shape sampled at pixel centres.
-/// Perimeter: the Moore chain runs through the centres of the boundary pixels, i.e. along a curve about half
-/// a pixel inside the region the pixel count measures. Its length is estimated with the corner-count formula
-/// of Vossepoel and Smeulders (1982), L = 0.980 n_e + 1.406 n_o - 0.091 n_c (even steps, odd steps, direction
-/// changes), which removes most of the orientation bias of the plain 1 / sqrt(2) chain length (up to 8 %
-/// long on a disc). Offsetting a closed convex curve outwards by half a pixel lengthens it by exactly pi, so
-/// pi is added to describe the same region as the pixel count: then a digital disc of radius r has
-/// perimeter ~ 2 pi r and m ~ 1 from r ~ 3 px up, instead of m ~ (r / (r - 0.5))^2.
+/// Area: the pixel count, the unbiased estimate of the area of a shape sampled at pixel centres.
+/// Perimeter: the length of the Moore chain through the boundary-pixel centres by the corner-count formula of
+/// Vossepoel and Smeulders (1982), L = 0.980 n_e + 1.406 n_o - 0.091 n_c (even steps, odd steps, direction
+/// changes), plus pi: the chain runs about half a pixel inside the region the pixel count measures, and
+/// offsetting a closed convex curve outwards by half a pixel lengthens it by exactly pi. A digital disc of
+/// radius r then has m ~ 1 from r ~ 3 px up (the estimators' bias and measured values: docs/vision.md, step 5
+/// of the pipeline).
 
 #include "diffbot/vision/moore_trace.hpp"
 

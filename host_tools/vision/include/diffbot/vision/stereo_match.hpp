@@ -7,8 +7,8 @@
 ///     pairs, e.g. several circles on one image row) are paired in left-to-right order, and pairs on
 ///     overlapping rows must keep their order in both images;
 ///   - consistency: the disparity of points on one plane is an affine function of (x, y), so with four or
-///   more
-///     pairs the residual of the least-squares plane d = a + b x + c y must stay within max_plane_residual.
+///     more pairs the residual of the least-squares plane d = a + b x + c y must stay within
+///     max_plane_residual.
 
 #include <cstdint>
 #include <vector>
@@ -19,7 +19,7 @@ namespace diffbot::vision {
 
 struct MatchConfig {
   double max_row_difference = 1.5;  ///< [px]
-  double min_disparity = 1.0;       ///< [px] > 0; 1 px is 36 m of depth on the default rig
+  double min_disparity = 1.0;       ///< [px] > 0; 1 px is 120 m of depth on the default rig
   double max_disparity = 400.0;     ///< [px] 0.3 m on the default rig
   double max_area_ratio = 1.6;
   double max_plane_residual = 0.5;   ///< [px] 0 disables the planarity check

@@ -1,6 +1,6 @@
 #pragma once
-/// The pipeline of section 6 for one stereo pair: circles in both images -> left/right matching ->
-/// triangulation (42)-(44) -> floor-plane points Q = (Z, X) -> identification against the desired feature
+/// The pipeline of the paper's section 6 for one stereo pair: circles in both images -> left/right matching
+/// -> triangulation (42)-(44) -> floor-plane points Q = (Z, X) -> identification against the desired feature
 /// set -> rigid fit (46) -> the robot's RelativePose in the desired frame, for core::KinematicPlanner.
 ///
 /// A frame that cannot be trusted gives ok = false and a reason, never a pose: no target, too few circles,
