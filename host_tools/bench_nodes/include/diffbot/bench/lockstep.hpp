@@ -1,21 +1,17 @@
 #pragma once
 /// Lock-step mode of the robot's Linux processes: simulated time advances one control period at a time, only
-/// when every process has done its share of the period, however slow the machine is.
+/// when every process has done its share of the period, however slow the machine is (a run, its options and
+/// its timeouts: docs/bench.md, "Lock-step and slow motion").
 ///
 /// The driver emulator is the clock. Each step k it sends the wheel feedback and the SimTruthPose of the
-/// plant at t = k T, integrates the plant to the controller's phase (2 ms), waits for the controller's motor
+/// plant at t = k T, integrates the plant to the controller's phase, waits for the controller's motor
 /// command, applies it, waits for the vision node's acknowledgement of step k, and integrates the rest of the
-/// period. The controller ticks once per SimTruthPose (the frames before it are this period's input), at
-/// t = k T + phase; the vision node counts SimTruthPose frames as its clock, renders and processes a pair
-/// whenever a camera period has passed, sends its reference (or nothing) and then acknowledges the step by
-/// writing the frame's alive counter into a FIFO the emulator reads. No frame is added to the protocol: the
-/// clock is the SimTruthPose stream and the controller's acknowledgement is its motor command, which it
-/// sends every tick anyway.
-///
-/// A process that stops acknowledging (killed, not started yet) is waited for until it has been silent for
-/// the timeout, then counted absent until it is heard from again; meanwhile the emulator paces itself at
-/// --time-scale of real time, so that a bus without followers does not fill with frames. With every follower
-/// present it runs as fast as they allow. Host only (Linux).
+/// period. The followers take the SimTruthPose stream as their clock (LockstepFollowerBus): the controller
+/// ticks once per SimTruthPose (the frames that arrived before it are that period's input) and acknowledges
+/// with the motor command it sends anyway; the vision node acknowledges by writing the frame's alive counter
+/// into a FIFO (LockstepAckWriter, LockstepAckReader). No frame is added to the protocol. A follower that
+/// stops acknowledging is waited for until it has been silent for the timeout, then counted absent until it
+/// is heard from again. Host only (Linux).
 
 #include <atomic>
 #include <cstdint>

@@ -6,8 +6,8 @@
 /// so do every timeout, feedback period and camera period, while every number the nodes see (periods, ages,
 /// rates) stays in simulated time. Processes on one machine share CLOCK_MONOTONIC, so with the same S they
 /// agree on the simulated time without exchanging anything, and their loops keep fixed phases (the driver
-/// emulator at phase 0, the firmware task after it). This is how the VM test runs the vision pipeline at its
-/// full camera rate on an emulated CPU that renders a frame 10-60 times slower than the host.
+/// emulator at phase 0, the firmware task after it). For machines too slow for real time; when and how to use
+/// it, and the lock-step alternative: docs/bench.md, "Lock-step and slow motion".
 ///
 /// ScaledTimeBus maps the receive timestamps of any CanBus (CLOCK_MONOTONIC for SocketCanBus) to the same
 /// simulated time. PeriodicLoop releases a loop on a grid of simulated time through a timerfd and measures
