@@ -71,8 +71,8 @@ using CanBus = f446::BxCan<MicrosecondClock>;
 /// What a fault left behind in .noinit RAM (kept across the watchdog reset); see fault.cpp.
 struct FaultRecord {
   std::uint32_t magic = 0;
-  std::uint32_t kind =
-      0;                 ///< 1 HardFault, 2 MemManage, 3 BusFault, 4 UsageFault, 5 NMI, 6 unexpected, 7 panic
+  /// 1 HardFault, 2 MemManage, 3 BusFault, 4 UsageFault, 5 NMI, 6 unexpected, 7 panic
+  std::uint32_t kind = 0;
   std::uint32_t pc = 0;  ///< stacked PC of the faulting code (0 for a panic)
   std::uint32_t lr = 0;
   std::uint32_t cfsr = 0;

@@ -8,7 +8,7 @@
 ///   0x7F1 counters: rx frames (u16), tx dropped (u16), error frames (u16), bus-off events (u8), state (u8)
 ///   0x7F2 previous run (1 Hz): fault kind (u8, 0 none), watchdog reset (u8), 0, 0, faulting PC (u32)
 ///   0x7E0 -> 0x7E8 echo of any frame sent to 0x7E0
-///   0x7FF safe state ("SAFE" + fault kind) from enter_safe_state()
+///   0x7FF safe state ("SAFE", 4 bytes) from enter_safe_state()
 /// Diagnostic identifiers at the bottom of the priority range, outside the protocol's. O(1), no allocation.
 
 #include <cstdint>

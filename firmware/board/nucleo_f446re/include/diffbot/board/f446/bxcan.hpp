@@ -255,8 +255,7 @@ class BxCan final {
     regs_.msr = can::kMsrErrorInterrupt;  // write 1 to clear ERRI
   }
 
-  // --- Fault path (HardFault handler, interrupts off)
-  // -------------------------------------------------------
+  // --- Fault path (HardFault handler, interrupts off) -----------------------------------------------------
 
   /// True when a frame sent now can reach the bus: not in init or sleep, not bus-off.
   [[nodiscard]] bool usable() const {
