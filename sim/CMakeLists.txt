@@ -16,6 +16,7 @@ add_library(diffbot_sim STATIC
   runner/vision_references.cpp
   runner/controller_dispatch.cpp
   runner/table1.cpp
+  runner/timing_sweep.cpp
   runner/campaign.cpp
   runner/metrics.cpp
   runner/report.cpp

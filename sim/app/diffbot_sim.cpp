@@ -18,6 +18,7 @@
 #include "runner/report.hpp"
 #include "runner/run.hpp"
 #include "runner/table1.hpp"
+#include "runner/timing_sweep.hpp"
 #include "scenario/scenario_keys.hpp"
 
 namespace {
@@ -31,7 +32,7 @@ struct Options {
   std::string scenario_path, goal, csv_path, json_path,
       bus_mode = "none", canlog_path, figures_dir, references, duration, seed, controller_type, campaign_path;
   std::vector<std::string> overrides;
-  bool list_keys = false, quiet = false, table1 = false;
+  bool list_keys = false, quiet = false, table1 = false, timing_sweep = false;
   unsigned runs = 0, threads = 2;
 };
 
@@ -60,6 +61,9 @@ void define_cli(CLI::App& app, Options& o) {
       ->check(CLI::IsMember({"ionc", "nbc", "hosm", "pi"}));
   app.add_flag("--table1", o.table1,
                "run every controller on every Table-1 row and print Table 1 (--json: all runs)");
+  app.add_flag("--timing-sweep", o.timing_sweep,
+               "every controller over the virtual bus at every controller phase (free-running drive) and "
+               "drive clock error (synchronous and free-running); --json: every run");
   app.add_option("--campaign", o.campaign_path, "robustness campaign file (--csv: per run, --json: summary)");
   app.add_option("--runs", o.runs, "with --campaign: runs per controller instead of the file's campaign.n");
   app.add_option("--threads", o.threads, "with --table1 / --campaign: worker threads")
@@ -77,7 +81,7 @@ Scenario scenario_from(const Options& o) {
   if (!o.seed.empty()) s.seed = parse_seed("--seed", o.seed);
   // Table 1 and the campaign compare controllers on the same references; the planner fed by the true pose
   // keeps them within their time budgets (--references vision runs the camera for every run).
-  if ((o.table1 || !o.campaign_path.empty()) && o.references.empty())
+  if ((o.table1 || o.timing_sweep || !o.campaign_path.empty()) && o.references.empty())
     set_scenario_key(s, "references", "truth");
   if (!o.references.empty()) set_scenario_key(s, "references", o.references);
   if (!o.controller_type.empty()) set_scenario_key(s, "controller.type", o.controller_type);
@@ -175,6 +179,7 @@ int main(int argc, char** argv) {
       return 0;
     }
     if (o.table1) return run_table1_command(s, o.json_path, o.quiet, o.threads);
+    if (o.timing_sweep) return run_timing_sweep_command(s, o.json_path, o.quiet, o.threads);
     if (!o.campaign_path.empty()) {
       std::optional<std::uint64_t> seed;
       if (!o.seed.empty()) seed = s.seed;

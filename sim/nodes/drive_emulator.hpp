@@ -2,8 +2,10 @@
 /// The motor driver as a CAN node of the native protocol, with the software plant of model (1) behind it
 /// (PlantDrive): it applies the voltages of the latest usable motor command (0 V when disabled, when none
 /// arrived within its own timeout, or when the command is invalid), integrates the plant, and sends the
-/// feedback of each wheel (speed, current, encoder count) at its rate with configurable sensor noise.
-/// Quantisation is the protocol's (1 mrad/s, 0.5 mA) and the encoder's (whole counts). Host code: used by the
+/// feedback of each wheel (speed, current, encoder count) with configurable sensor noise: synchronous (the
+/// default), it samples when a Sync frame arrives and answers with the Sync's counter; free-running, it
+/// samples and sends on its own timer with its own counter. Quantisation is the protocol's (1 mrad/s,
+/// 0.5 mA) and the encoder's (whole counts). Times are on the emulator's own clock. Host code: used by the
 /// simulator and by diffbot-drive-emu.
 
 #include <cmath>
@@ -11,10 +13,12 @@
 #include <stdexcept>
 
 #include "diffbot/hal/can.hpp"
+#include "diffbot/protocol/checked_receive.hpp"
 #include "diffbot/protocol/e2e.hpp"
 #include "diffbot/protocol/messages.hpp"
 #include "plant/plant.hpp"
 #include "plant/plant_drive.hpp"
+#include "runner/node_clock.hpp"
 
 namespace diffbot::sim {
 
@@ -22,7 +26,9 @@ struct DriveEmulatorConfig {
   protocol::NodeIds ids{};
   PlantConfig plant{};
   std::uint32_t command_timeout_us = 100000;     ///< no usable motor command for this long: 0 V
-  std::uint32_t feedback_period_us = 10000;      ///< 100 Hz
+  bool sync = true;                              ///< sample on Sync frames; false: on the feedback timer
+  std::uint32_t feedback_period_us = 10000;      ///< free-running: 100 Hz
+  double feedback_jitter_us = 0.0;               ///< free-running: each feedback up to this late
   double counts_per_wheel_rev = 4096.0 * 62.55;  ///< encoder counts per wheel revolution
   double speed_noise = 0.0;                      ///< std of the wheel-speed measurement [rad/s]
   double current_noise = 0.0;                    ///< std of the current measurement [A]
@@ -36,6 +42,8 @@ struct DriveEmulatorCounters {
   std::uint32_t timeouts = 0;          ///< transitions into "no command: 0 V"
   std::uint32_t feedback_sent = 0;
   std::uint32_t tx_dropped = 0;
+  std::uint32_t syncs = 0;          ///< usable Sync frames answered
+  std::uint32_t syncs_rejected = 0;  ///< Sync frames that failed their checks
 };
 
 template <hal::CanBus Bus>
@@ -55,13 +63,20 @@ class DriveEmulator {
     if (!drive_.configure(d))
       throw std::invalid_argument("drive emulator: invalid plant or encoder settings");
     (void)e2e_.configure(protocol::E2eConfig{4});
+    (void)e2e_sync_.configure(protocol::E2eConfig{4});
+    jitter_ = NodeClock(0.0, 0.0, c.feedback_jitter_us, c.seed ^ 0x2545f4914f6cdd1dULL);
   }
 
   /// Drains motor commands received by now_us, then sends feedback if it is due. Call before advance().
   void poll(Bus& bus, std::uint64_t now_us) {
     hal::CanRxFrame rx;
     while (bus.receive(rx)) {
-      if (protocol::identify(rx.frame.id, config_.ids) != protocol::MessageKind::kMotorCommand) continue;
+      const protocol::MessageKind kind = protocol::identify(rx.frame.id, config_.ids);
+      if (kind == protocol::MessageKind::kSync) {
+        on_sync(bus, rx.frame, now_us);
+        continue;
+      }
+      if (kind != protocol::MessageKind::kMotorCommand) continue;
       protocol::MotorCommand m;
       std::uint8_t counter = 0;
       const auto st = protocol::decode(rx.frame, config_.ids, m, counter);
@@ -83,9 +98,12 @@ class DriveEmulator {
     was_live_ = live;
     (void)drive_.write(live ? hal::VoltageCommand{command_.u1, command_.u2, command_.enable}
                             : hal::VoltageCommand{});
-    if (now_us >= next_feedback_us_) {
-      send_feedback(bus, now_us);
-      next_feedback_us_ = now_us + config_.feedback_period_us;
+    if (!config_.sync && now_us >= next_feedback_us_ + late_us_) {
+      send_feedback(bus, now_us, own_counter_);
+      own_counter_ = static_cast<std::uint8_t>((own_counter_ + 1u) & protocol::kAliveCounterMask);
+      next_feedback_us_ += config_.feedback_period_us;
+      if (next_feedback_us_ <= now_us) next_feedback_us_ = now_us + config_.feedback_period_us;
+      late_us_ = jitter_.next_jitter();
     }
   }
 
@@ -93,14 +111,33 @@ class DriveEmulator {
   void advance(double dt, const Vec2& tau_d = Vec2::Zero()) { drive_.advance(dt, tau_d); }
 
   [[nodiscard]] const State7& state() const { return drive_.state(); }
-  void set_state(const State7& x) { drive_.set_state(x); }
+  /// The plant's state when the feedback last went out.
+  [[nodiscard]] const State7& sampled_state() const { return sampled_; }
+  void set_state(const State7& x) {
+    drive_.set_state(x);
+    sampled_ = x;
+  }
   [[nodiscard]] const Vec2& applied_voltage() const { return drive_.applied_voltage(); }
   [[nodiscard]] const DriveEmulatorCounters& counters() const { return counters_; }
   [[nodiscard]] const protocol::E2eReceiver& e2e() const { return e2e_; }
 
  private:
-  void send_feedback(Bus& bus, std::uint64_t now_us) {
-    drive_.sample(now_us);
+  /// A usable Sync: the drive samples now and answers with the Sync's counter.
+  void on_sync(Bus& bus, const hal::CanFrame& f, std::uint64_t now_us) {
+    protocol::Sync m;
+    const protocol::Receipt r = protocol::receive_checked(f, config_.ids, e2e_sync_, m);
+    if (r.decode != protocol::DecodeStatus::kOk) {
+      ++counters_.syncs_rejected;
+      return;
+    }
+    if (!config_.sync || !r.usable) return;
+    ++counters_.syncs;
+    send_feedback(bus, now_us, protocol::frame_counter(f));
+  }
+
+  void send_feedback(Bus& bus, std::uint64_t now_us, std::uint8_t counter) {
+    drive_.sample(now_us, counter);
+    sampled_ = drive_.state();
     for (unsigned j = 0; j < 2; ++j) {
       hal::WheelSample sample;
       (void)drive_.take(j, sample);
@@ -112,7 +149,7 @@ class DriveEmulator {
       // The power stage is on while a non-zero voltage is applied.
       fb.enabled = drive_.applied_voltage().squaredNorm() > 0.0;
       hal::CanFrame f;
-      if (protocol::encode(fb, counters_out_[j].next(), config_.ids, f) == protocol::EncodeStatus::kOk &&
+      if (protocol::encode(fb, counter, config_.ids, f) == protocol::EncodeStatus::kOk &&
           bus.send(f) == hal::CanTxResult::kQueued) {
         ++counters_.feedback_sent;
       } else {
@@ -124,7 +161,11 @@ class DriveEmulator {
   DriveEmulatorConfig config_;
   PlantDrive<GaussianNoise> drive_;
   protocol::E2eReceiver e2e_{};
-  protocol::AliveCounter counters_out_[2]{};
+  protocol::E2eReceiver e2e_sync_{};
+  std::uint8_t own_counter_ = 0;
+  NodeClock jitter_;
+  std::uint64_t late_us_ = 0;
+  State7 sampled_ = State7::Zero();
   protocol::MotorCommand command_{};
   std::uint64_t last_command_us_ = 0;
   std::uint64_t next_feedback_us_ = 0;

@@ -62,8 +62,13 @@ class PlantDrive {
     return true;
   }
 
-  void set_state(const State& x) { x_ = x; }
+  void set_state(const State& x) {
+    x_ = x;
+    sampled_ = x;
+  }
   [[nodiscard]] const State& state() const { return x_; }
+  /// The state when the drive last sampled.
+  [[nodiscard]] const State& sampled_state() const { return sampled_; }
   [[nodiscard]] const core::Vec2<double>& applied_voltage() const { return u_; }
 
   // ---- hal::MotorIo
@@ -89,9 +94,16 @@ class PlantDrive {
 
   [[nodiscard]] hal::MotorIoCounters counters() const { return counters_; }
 
+  /// Samples at once (an ideal synchronous drive).
+  bool sync(std::uint8_t cycle, std::uint64_t now_us) {
+    sample(now_us, cycle);
+    return true;
+  }
+
   // ---- the world's side
-  /// Measures both wheels now; the task takes the samples on its next tick.
-  void sample(std::uint64_t now_us) {
+  /// Measures both wheels now, as cycle `cycle`; the task takes the samples on its next tick.
+  void sample(std::uint64_t now_us, std::uint8_t cycle = 0) {
+    sampled_ = x_;
     for (unsigned j = 0; j < 2; ++j) {
       hal::WheelSample& s = sample_[j];
       const int k = static_cast<int>(j);
@@ -101,6 +113,7 @@ class PlantDrive {
       s.enabled = enabled_;
       s.fault = false;
       s.received_us = now_us;
+      s.cycle = static_cast<std::uint8_t>(cycle % hal::kCycleModulo);
       fresh_[j] = true;
     }
   }
@@ -128,6 +141,7 @@ class PlantDrive {
   PlantDriveConfig config_{};
   PlantModel<double> model_{};
   State x_ = State::Zero();
+  State sampled_ = State::Zero();
   core::Vec2<double> u_ = core::Vec2<double>::Zero();
   bool enabled_ = false;
   double wheel_angle_[2] = {0.0, 0.0};

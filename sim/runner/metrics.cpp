@@ -12,6 +12,12 @@ void SummaryBuilder::add(const TickRecord& r) {
     seen_[static_cast<unsigned>(a)].add(a == 2 ? core::wrap_angle(e) : e);
   }
   if (!r.valid) ++invalid_ticks_;
+  if (r.late) ++late_ticks_;
+  const double age = r.feedback_age_us;
+  if (acc_.ticks() == 1 || age < age_min_) age_min_ = age;
+  if (age > age_max_) age_max_ = age;
+  const auto bin = static_cast<unsigned>(age / 100.0);
+  ++age_bins_[bin < kAgeBins ? bin : kAgeBins - 1];
   last_pose_ = r.plant.segment<3>(0);
 }
 
@@ -27,6 +33,17 @@ RunSummary SummaryBuilder::finish(const Eigen::Vector3d& goal, unsigned covarian
   s.clf_violations = acc_.clf_violations();
   s.ticks = acc_.ticks();
   s.invalid_ticks = invalid_ticks_;
+  s.late_ticks = late_ticks_;
+  s.feedback_age_min_us = age_min_;
+  s.feedback_age_max_us = age_max_;
+  unsigned seen = 0;
+  for (unsigned b = 0; b < kAgeBins; ++b) {
+    seen += age_bins_[b];
+    if (s.ticks > 0 && 2 * seen >= s.ticks) {
+      s.feedback_age_median_us = 100.0 * (b + 1);
+      break;
+    }
+  }
   s.covariance_resets = covariance_resets;
   if (s.ticks > 0) {
     s.final_pose = last_pose_;

@@ -60,6 +60,9 @@ nlohmann::ordered_json summary_json(const Scenario& s, const std::string& contro
   j["goal_error"] = m.goal_error;
   j["ticks"] = m.ticks;
   j["covariance_resets"] = m.covariance_resets;
+  j["feedback_age_us"] = {
+      {"min", m.feedback_age_min_us}, {"median", m.feedback_age_median_us}, {"max", m.feedback_age_max_us}};
+  j["late_ticks"] = m.late_ticks;
   j["outcome"] = to_string(r.outcome);
   j["final_state"] = r.final_state;
   j["final_faults"] = r.final_faults;

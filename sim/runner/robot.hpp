@@ -47,7 +47,8 @@ class ScenarioReferences {
   PlantState<double> x0 = PlantState<double>::Zero();
   x0.segment<3>(0) = s.start;
   auto world = std::make_unique<InProcessWorld<GaussianNoise>>(GaussianNoise(s.seed));
-  if (!world->configure(drive, x0)) throw std::invalid_argument("the plant refused its settings (plant.*)");
+  if (!world->configure(drive, x0, s.drive.sync, microseconds(s.T)))
+    throw std::invalid_argument("the plant refused its settings (plant.*)");
   return world;
 }
 
@@ -56,7 +57,7 @@ class Robot {
  public:
   using S = typename C::Scalar;
   using Port = typename World::Port;
-  using Task = app::ControlTask<Port, typename World::Motors, C>;
+  using Task = app::ControlTask<typename World::TaskPort, typename World::Motors, C>;
 
   /// Throws ScenarioError or std::invalid_argument on settings a node refuses.
   Robot(const Scenario& s, World& world, const typename C::Settings& settings, bool virtual_bus)
@@ -66,7 +67,7 @@ class Robot {
         bench_(bench_schedule(s), protocol::NodeIds{}),
         references_(s),
         torque_rng_(s.seed ^ 0x9e3779b97f4a7c15ULL) {
-    if (!task_.configure(task_config<S>(s), settings))
+    if (!task_.configure(task_config<S>(s, virtual_bus), settings))
       throw std::invalid_argument("the control task refused its configuration (controller.* keys)");
   }
 

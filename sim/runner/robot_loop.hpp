@@ -21,6 +21,7 @@
 #include "nodes/bench_node.hpp"
 #include "nodes/reference_source.hpp"
 #include "plant/plant_drive.hpp"
+#include "runner/node_clock.hpp"
 #include "runner/tick_record.hpp"
 
 namespace diffbot::sim {
@@ -28,8 +29,14 @@ namespace diffbot::sim {
 struct LoopSchedule {
   std::uint64_t period_us = 10000;  ///< control period T
   std::uint64_t step_us = 10000;    ///< resolution of the world's event loop; divides the period
-  std::uint64_t phase_us = 0;       ///< the task ticks this long after the drives sample; multiple of step
+  /// The controller's periods start this long after the drive's (on equal clocks); a multiple of step.
+  std::uint64_t phase_us = 0;
   std::uint64_t ticks = 3000;
+  /// The task's synchronous cycle: at each period start it asks the drives to sample and computes when
+  /// poll() says so; false: it computes at each period start (free-running drives).
+  bool sync = true;
+  NodeClock controller{};  ///< the controller's oscillator; its periods run on it
+  NodeClock vision{};      ///< the companion computer's
   std::uint64_t references_stop_us = 0;    ///< the reference sender goes silent at this time; 0: never
   std::uint64_t references_resume_us = 0;  ///< and comes back; 0: never
   core::Vec3<double> start = core::Vec3<double>::Zero();  ///< world pose of the odometry's origin
@@ -51,14 +58,18 @@ class InProcessWorld {
  public:
   using Bus = IdealCanBus<3>;
   using Port = Bus::Port;
+  using TaskPort = Port;
   using Motors = PlantDrive<Noise>;
 
   explicit InProcessWorld(Noise noise = Noise{}) : drive_(noise) {}
 
-  [[nodiscard]] bool configure(const PlantDriveConfig& c, const PlantState<double>& x0) {
-    if (!drive_.configure(c)) return false;
+  /// `sync`: the drive samples when the task asks (begin_period()); false: at each period start.
+  [[nodiscard]] bool configure(const PlantDriveConfig& c, const PlantState<double>& x0, bool sync = true,
+                               std::uint64_t period_us = 10000) {
+    if (!drive_.configure(c) || period_us == 0) return false;
     drive_.set_state(x0);
-    sampled_ = x0;
+    sync_ = sync;
+    period_us_ = period_us;
     return true;
   }
 
@@ -68,21 +79,23 @@ class InProcessWorld {
   Motors& motors() { return drive_; }
 
   void at(std::uint64_t now_us) { bus_.set_time(now_us); }
-  void on_period(std::uint64_t now_us) {
-    drive_.sample(now_us);
-    sampled_ = drive_.state();
+  /// Free-running: the drive samples at each period start (on the world's clock, which it shares).
+  void poll(std::uint64_t now_us) {
+    if (!sync_ && now_us % period_us_ == 0) drive_.sample(now_us, static_cast<std::uint8_t>(cycle_++));
   }
-  void poll(std::uint64_t) {}
   void advance(double dt, const core::Vec2<double>& tau_d) { drive_.advance(dt, tau_d); }
 
   [[nodiscard]] const PlantState<double>& state() const { return drive_.state(); }
-  [[nodiscard]] const PlantState<double>& sampled() const { return sampled_; }
+  /// The plant's state when the drive last sampled.
+  [[nodiscard]] const PlantState<double>& sampled() const { return drive_.sampled_state(); }
   [[nodiscard]] const Bus& bus() const { return bus_; }
 
  private:
   Bus bus_;
   Motors drive_;
-  PlantState<double> sampled_ = PlantState<double>::Zero();
+  bool sync_ = true;
+  std::uint64_t period_us_ = 10000;
+  unsigned cycle_ = 0;
 };
 
 /// Composes the world pose of the odometry's origin with a pose in the odometry frame.
@@ -115,6 +128,8 @@ template <class Status>
   r.saturated = c.saturated;
   r.valid = st.actuation == app::Actuation::kOff || c.valid;
   r.running = st.actuation != app::Actuation::kOff;
+  r.feedback_age_us = static_cast<double>(st.feedback_age_us);
+  r.late = st.late;
   for (unsigned i = 0; i < 7; ++i)
     r.identification_error[i] = static_cast<double>(c.identification_error(static_cast<int>(i)));
   r.clf_margin = static_cast<double>(c.clf_margin);
@@ -123,22 +138,34 @@ template <class Status>
   return r;
 }
 
-/// Runs s.ticks control periods. `disturbance(t_us)` gives tau_d for the period starting at t_us;
-/// `sink(record, task)` is called after every tick of the task; `probe` sees the loop's and the task's
-/// stages.
+/// Runs s.ticks control periods. Each loop step: the bus delivers what is due, the bench node and the
+/// drives act, the reference node sends on its own clock, and the controller, on its own clock, starts a
+/// period (synchronous: asks the drives to sample) and computes when it is due. `disturbance(t_us)` gives
+/// tau_d for the period starting at t_us; `sink(record, task)` is called after every computation; `probe`
+/// sees the loop's and the task's stages.
 template <class World, class Task, class References, class Disturbance, class Sink, class Probe = NoLoopProbe>
 void run_robot(World& world, Task& task, References& references, BenchNode<typename World::Port>& bench,
-               const LoopSchedule& s, Disturbance&& disturbance, Sink&& sink, Probe&& probe = Probe{}) {
-  const std::uint64_t end = s.ticks * s.period_us;
+               LoopSchedule& s, Disturbance&& disturbance, Sink&& sink, Probe&& probe = Probe{}) {
   core::Vec2<double> tau = core::Vec2<double>::Zero();
   ReferencePoll refs{};
   hal::CanRxFrame ignored;
-  for (std::uint64_t t = 0; t < end; t += s.step_us) {
+  NodeTimer release(s.period_us, s.phase_us);
+  std::uint64_t ticks = 0;
+  bool open = false;  // a period has started and its computation is pending
+  const auto compute = [&](std::uint64_t now) {
+    probe(LoopStage::kTickStart);
+    task.tick(world.task_port(), world.motors(), now, probe);
+    probe(LoopStage::kTickEnd);
+    const double t_tick = static_cast<double>(ticks) * 1e-6 * static_cast<double>(s.period_us);
+    sink(tick_record(task.status(), t_tick, world.sampled(), s.start, refs, tau), task);
+    refs = ReferencePoll{};
+    ++ticks;
+    open = false;
+  };
+  for (std::uint64_t t = 0; ticks < s.ticks; t += s.step_us) {
     probe(LoopStage::kStepStart);
     world.at(t);
     bench.poll(world.bench_port(), t);
-    const std::uint64_t in_period = t % s.period_us;
-    if (in_period == 0) world.on_period(t);
     world.poll(t);
     // The companion computer does not listen to the controller's frames here.
     while (world.reference_port().receive(ignored)) {
@@ -147,20 +174,20 @@ void run_robot(World& world, Task& task, References& references, BenchNode<typen
                         !(s.references_resume_us > 0 && t >= s.references_resume_us);
     if (!silent) {
       const ReferencePoll p =
-          references.poll(world.reference_port(), t, world.state().template segment<3>(0));
+          references.poll(world.reference_port(), s.vision.local(t), world.state().template segment<3>(0));
       refs.frame = refs.frame || p.frame;
       refs.estimate = refs.estimate || p.estimate;
     }
-    if (in_period == 0) tau = disturbance(t);
-    if (in_period == s.phase_us) {
-      probe(LoopStage::kTickStart);
-      task.tick(world.task_port(), world.motors(), t, probe);
-      probe(LoopStage::kTickEnd);
-      sink(tick_record(task.status(), static_cast<double>(t - s.phase_us) * 1e-6, world.sampled(), s.start,
-                       refs, tau),
-           task);
-      refs = ReferencePoll{};
+    const std::uint64_t now = s.controller.local(t);
+    if (release.due(now, s.controller)) {
+      // A period still pending at the next release is computed first: the task never skips a tick.
+      if (open && ticks < s.ticks) compute(now);
+      if (ticks == s.ticks) break;
+      tau = disturbance(t);
+      if (s.sync) task.begin_period(world.motors(), now);
+      open = true;
     }
+    if (open && (!s.sync || task.poll(world.task_port(), world.motors(), now))) compute(now);
     world.advance(static_cast<double>(s.step_us) * 1e-6, tau);
     probe(LoopStage::kStepEnd);
   }

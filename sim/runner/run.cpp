@@ -8,6 +8,7 @@
 #include "diffbot/app/native_drives.hpp"
 #include "diffbot/hal/virtual_can.hpp"
 #include "runner/controller_dispatch.hpp"
+#include "bus/local_time_port.hpp"
 #include "runner/robot.hpp"
 #include "scenario/node_configs.hpp"
 
@@ -19,30 +20,32 @@ namespace {
 class VirtualBusWorld {
  public:
   using Port = hal::VirtualCanPort;
-  using Motors = app::NativeDrives<Port>;
+  using TaskPort = LocalTimePort<Port>;  // the controller stamps frames on its own clock
+  using Motors = app::NativeDrives<TaskPort>;
 
-  VirtualBusWorld(const Scenario& s, std::ostream* canlog)
+  VirtualBusWorld(const Scenario& s, std::ostream* canlog, const NodeClock& controller_clock)
       : bus_(clock_, faults(s), s.seed ^ 0x5bd1e995ULL),
         fw_(bus_.attach("controller")),
         driver_(bus_.attach("driver")),
         vision_(bus_.attach("vision")),
         bench_(bus_.attach("bench")),
+        task_port_(fw_, controller_clock),
+        drive_clock_(node_clock(s.clock.drive, s.seed ^ 0xd1b54a32d192ed03ULL)),
         emulator_(drive_emulator_config(s, s.bus.micro_step_us)),
-        motors_(fw_) {
+        motors_(task_port_) {
     if (canlog != nullptr) bus_.set_log(canlog, "vbus0");
     if (s.bus.bus_off_duration > 0.0)
       bus_.inject_bus_off(fw_, microseconds(s.bus.bus_off_start), microseconds(s.bus.bus_off_duration));
     State7 x0 = State7::Zero();
     x0.segment<3>(0) = s.start;
     emulator_.set_state(x0);
-    sampled_ = x0;
   }
 
   [[nodiscard]] bool configure(const app::TaskConfig<float>& task) {
     return motors_.configure(task.ids, task.e2e);
   }
 
-  Port& task_port() { return fw_; }
+  TaskPort& task_port() { return task_port_; }
   Port& reference_port() { return vision_; }
   Port& bench_port() { return bench_; }
   Motors& motors() { return motors_; }
@@ -51,11 +54,10 @@ class VirtualBusWorld {
     clock_.set(now_us);
     bus_.poll();
   }
-  void on_period(std::uint64_t) { sampled_ = emulator_.state(); }  // the emulator samples as it sends
-  void poll(std::uint64_t now_us) { emulator_.poll(driver_, now_us); }
+  void poll(std::uint64_t now_us) { emulator_.poll(driver_, drive_clock_.local(now_us)); }
   void advance(double dt, const core::Vec2<double>& tau_d) { emulator_.advance(dt, tau_d); }
   [[nodiscard]] const State7& state() const { return emulator_.state(); }
-  [[nodiscard]] const State7& sampled() const { return sampled_; }
+  [[nodiscard]] const State7& sampled() const { return emulator_.sampled_state(); }
 
   template <class Task>
   BusReport report(const Task& task, std::uint64_t elapsed_us, std::uint32_t references_sent,
@@ -139,9 +141,10 @@ class VirtualBusWorld {
   Port& driver_;
   Port& vision_;
   Port& bench_;
+  TaskPort task_port_;
+  NodeClock drive_clock_;
   DriveEmulator<Port> emulator_;
   Motors motors_;
-  State7 sampled_ = State7::Zero();
 };
 
 /// Follows the supervisor through a run: state changes (with their time) and whether it ever ran.
@@ -255,8 +258,8 @@ RunResult run_virtual_bus(const Scenario& s, std::ostream* canlog, const TickSin
   check_times(s);
   if (!(s.bus.reference_rate > 0.0)) throw std::invalid_argument("bus.reference_rate must be > 0");
   return dispatch(s, [&]<class C>(std::type_identity<C>, const typename C::Settings& cs) {
-    auto world = std::make_unique<VirtualBusWorld>(s, canlog);
-    if (!world->configure(task_config<float>(s)))
+    auto world = std::make_unique<VirtualBusWorld>(s, canlog, loop_schedule(s, true).controller);
+    if (!world->configure(task_config<float>(s, true)))
       throw std::invalid_argument("the drives refused their configuration");
     return run_in<C>(s, *world, cs, sink, true);
   });

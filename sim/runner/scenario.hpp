@@ -51,7 +51,31 @@ struct BusSettings {
   double estop_at = 0.0;                   ///< [s] the bench node sends e-stop; 0: never
   double counts_per_rev = 4096.0 * 62.55;  ///< encoder counts per wheel revolution
   double micro_step_us = 500;              ///< resolution of the event loop
-  double controller_phase_us = 500;        ///< the control tick runs this long after the feedback is sampled
+  double controller_phase_us = 500;  ///< the controller's period starts this long after the drive's
+  /// Synchronous cycle: the task computes when both wheels' samples of its Sync are in, or this long after it.
+  double sync_deadline_us = 3000;
+};
+
+/// A node's own oscillator: its time runs at (1 + rate) times the world's, from `offset_us` at the world's
+/// zero, and each of its timer events comes up to `jitter_us` late (uniform, seeded).
+struct ClockSettings {
+  double offset_us = 0.0;
+  double rate = 0.0;  ///< fractional frequency error: +0.005 runs 0.5 % fast
+  double jitter_us = 0.0;
+};
+
+/// The clocks of the nodes on the virtual bus (clock.*). In process every node shares the world's clock.
+struct ClockSet {
+  ClockSettings controller{};
+  ClockSettings drive{};
+  ClockSettings vision{};
+};
+
+/// The motor driver (drive.*).
+struct DriveSettings {
+  /// true: the driver samples on the controller's Sync frame and answers with its counter (the task's
+  /// synchronous cycle); false: it samples and sends on its own timer, and the task ticks on its own.
+  bool sync = true;
 };
 
 /// Where the reference twist comes from.
@@ -95,6 +119,8 @@ struct Scenario {
   SensorNoise noise{};
   Disturbance disturbance{};
   BusSettings bus{};
+  ClockSet clock{};
+  DriveSettings drive{};
   ReferenceMode references = ReferenceMode::kVision;
   VisionSettings vision{};
 };

@@ -49,6 +49,10 @@ std::vector<Table1Row> default_table1_rows() {
       {"bus, 10 % loss, noise",
        {"bus.loss=0.1", "noise.wheel_speed=0.01", "noise.current=0.005", "controller.scalar=float"},
        true},
+      // A free-running drive whose clock runs 0.1 % fast: the feedback's age sweeps the whole period three
+      // times in the 30 s.
+      {"drives on their own clock", {"drive.sync=false", "clock.drive.rate=0.001", "controller.scalar=float"},
+       true},
   };
 }
 

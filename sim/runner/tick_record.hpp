@@ -24,6 +24,8 @@ struct TickRecord {
   bool saturated = false;
   bool valid = true;     ///< the controller accepted its input
   bool running = false;  ///< the task was tracking or braking this tick
+  double feedback_age_us = 0.0;  ///< how old the older wheel sample was when the task computed
+  bool late = false;             ///< synchronous: computed at the deadline without both samples of the cycle
   std::array<double, 7> identification_error{};
   double clf_margin = 0.0;
   bool clf_valid = false;

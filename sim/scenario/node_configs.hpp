@@ -26,11 +26,20 @@ namespace diffbot::sim {
   return static_cast<std::uint64_t>(std::llround(seconds * 1e6));
 }
 
+/// A node's oscillator from its clock.* keys.
+[[nodiscard]] inline NodeClock node_clock(const ClockSettings& c, std::uint64_t seed) {
+  return NodeClock(c.offset_us, c.rate, c.jitter_us, seed);
+}
+
 /// The firmware task: period T, the reference watchdog (vision.reference_timeout), IONC's settings, the
-/// reference limits and the odometry, in the controller's scalar.
+/// reference limits, the odometry and the cycle (drive.sync, bus.sync_deadline_us), in the controller's
+/// scalar. Over the bus a free-running sample's age counts its transfer (bus.latency_us).
 template <typename S = float>
-[[nodiscard]] app::TaskConfig<S> task_config(const Scenario& s) {
+[[nodiscard]] app::TaskConfig<S> task_config(const Scenario& s, bool virtual_bus = true) {
   app::TaskConfig<S> c;
+  c.sync = s.drive.sync;
+  c.sync_deadline_us = static_cast<std::uint32_t>(std::llround(s.bus.sync_deadline_us));
+  c.feedback_transfer_us = virtual_bus ? static_cast<std::uint32_t>(std::llround(s.bus.latency_us)) : 0u;
   c.period_us = static_cast<std::uint32_t>(microseconds(s.T));
   c.reference_timeout_us = static_cast<std::uint32_t>(microseconds(s.vision.reference_timeout));
   c.controller = core::cast_settings<S>(s.ionc);
@@ -60,6 +69,8 @@ template <typename S = float>
   DriveEmulatorConfig d;
   d.plant = s.plant;
   d.plant.substeps = std::max(1, static_cast<int>(std::lround(s.plant.substeps * step_us / (s.T * 1e6))));
+  d.sync = s.drive.sync;
+  d.feedback_jitter_us = s.clock.drive.jitter_us;
   d.feedback_period_us = static_cast<std::uint32_t>(microseconds(s.T));
   d.counts_per_wheel_rev = s.bus.counts_per_rev;
   d.speed_noise = s.noise.wheel_speed;
@@ -89,6 +100,11 @@ template <typename S = float>
 [[nodiscard]] inline LoopSchedule loop_schedule(const Scenario& s, bool virtual_bus) {
   LoopSchedule l;
   l.period_us = microseconds(s.T);
+  l.sync = s.drive.sync;
+  if (virtual_bus) {  // in process every node shares the world's clock
+    l.controller = node_clock(s.clock.controller, s.seed ^ 0x94d049bb133111ebULL);
+    l.vision = node_clock(s.clock.vision, s.seed ^ 0xbf58476d1ce4e5b9ULL);
+  }
   l.ticks = static_cast<std::uint64_t>(std::llround(s.duration / s.T));
   l.start = s.start;
   l.references_stop_us = microseconds(s.bus.reference_stop_at);

@@ -540,6 +540,22 @@ Registry build_registry() {
              [](Scenario& s) -> double& { return s.bus.micro_step_us; });
   add_number(r, "bus.controller_phase_us", whole(0.0, 1e6, "a whole number of microseconds", "us"),
              [](Scenario& s) -> double& { return s.bus.controller_phase_us; });
+  add_number(r, "bus.sync_deadline_us", whole(1.0, 1e6, "a whole number of microseconds", "us"),
+             [](Scenario& s) -> double& { return s.bus.sync_deadline_us; });
+  add_bool(r, "drive.sync", [](Scenario& s) -> bool& { return s.drive.sync; });
+  for (const char* node : {"controller", "drive", "vision"}) {
+    const std::string n = node;
+    auto clock_of = [n](Scenario& s) -> ClockSettings& {
+      return n == "controller" ? s.clock.controller : n == "drive" ? s.clock.drive : s.clock.vision;
+    };
+    add_number(r, "clock." + n + ".offset_us", whole(0.0, 1e7, "a clock offset", "us"),
+               [clock_of](Scenario& s) -> double& { return clock_of(s).offset_us; });
+    // Crystal oscillators are within tens of ppm; an RC oscillator within a few per cent.
+    add_number(r, "clock." + n + ".rate", closed(-0.1, 0.1, "a fractional frequency error"),
+               [clock_of](Scenario& s) -> double& { return clock_of(s).rate; });
+    add_number(r, "clock." + n + ".jitter_us", non_negative(1e4, "a timer jitter", "us"),
+               [clock_of](Scenario& s) -> double& { return clock_of(s).jitter_us; });
+  }
   return r;
 }
 

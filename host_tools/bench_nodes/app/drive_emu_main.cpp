@@ -179,6 +179,8 @@ sim::DriveEmulatorConfig build_emulator_config(const Options& o, const sim::Scen
   sim::DriveEmulatorConfig config = sim::drive_emulator_config(s, static_cast<double>(o.step_us));
   config.ids = o.bus.ids;
   config.feedback_period_us = o.feedback_period_us;
+  // Lock-step: this process is the clock and sends the feedback of every step itself.
+  if (o.lockstep) config.sync = false;
   return config;
 }
 
@@ -198,11 +200,12 @@ std::optional<sim::DriveEmulator<Bus>> make_drive(const sim::DriveEmulatorConfig
   return drive;
 }
 
-/// Only motor commands addressed to this driver reach the process.
+/// Only the motor commands and the Sync of this driver's controller reach the process.
 void receive_own_commands_only(Bus& bus, const protocol::NodeIds& ids) {
-  const hal::CanFilter filter{protocol::frame_id(protocol::MessageKind::kMotorCommand, ids),
-                              hal::kCanStandardIdMask};
-  (void)bus.set_filters(&filter, 1);
+  const hal::CanFilter filters[2] = {
+      {protocol::frame_id(protocol::MessageKind::kMotorCommand, ids), hal::kCanStandardIdMask},
+      {protocol::frame_id(protocol::MessageKind::kSync, ids), hal::kCanStandardIdMask}};
+  (void)bus.set_filters(filters, 2);
 }
 
 /// Stop signals and the optional real-time scheduling. False (reported) when the handlers cannot be

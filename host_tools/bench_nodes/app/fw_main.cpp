@@ -57,6 +57,10 @@ class TaskRunner {
     return drives_.configure(config.ids, config.e2e) && task_.configure(config);
   }
 
+  /// Synchronous cycle: the period's start (the Sync goes out), then poll() until the computation is due.
+  void begin_period(std::uint64_t now) { task_.begin_period(drives_, now); }
+  bool poll(TaskBus& bus, std::uint64_t now) { return task_.poll(bus, drives_, now); }
+
   void tick(TaskBus& bus, std::uint64_t now, std::uint64_t missed) {
     if (missed > overrun_limit_) {
       task_.report_overrun();
@@ -204,6 +208,8 @@ std::optional<app::TaskConfig<>> build_task_config(const Options& o) {
     s.T = static_cast<double>(o.period_us) * 1e-6;  // the task's period, for the odometry check
     sim::validate_scenario(s);
     config = sim::task_config<float>(s);  // inside the try: the odometry check throws ScenarioError
+    // Lock-step runs take the driver emulator's feedback as their clock: free-running by construction.
+    if (o.lockstep) config.sync = false;
   } catch (const sim::ScenarioError& e) {
     std::fprintf(stderr, "%s: %s\n", kProgram, e.what());
     return std::nullopt;
@@ -277,7 +283,20 @@ int run_timer_released(hal::SocketCanBus& socket, const app::TaskConfig<>& confi
   const std::uint64_t end_us =
       o.bus.duration_s > 0.0 ? time.now_us() + static_cast<std::uint64_t>(o.bus.duration_s * 1e6) : 0;
   while (loop->wait()) {
-    runner.tick(bus, loop->release_us(), loop->missed());
+    if (config.sync) {
+      // The Sync goes out at the release; the computation follows both wheels' samples of this cycle, or
+      // the deadline, waiting on the socket in between.
+      runner.begin_period(loop->release_us());
+      const std::uint64_t deadline = loop->release_us() + config.sync_deadline_us;
+      while (!runner.poll(bus, time.now_us())) {
+        const std::uint64_t now = time.now_us();
+        const std::uint64_t left_us = deadline > now ? deadline - now : 0;
+        (void)bus.inner().wait_readable(static_cast<int>(time.to_wall(left_us) / 1000 + 1));
+      }
+      runner.tick(bus, time.now_us(), loop->missed());
+    } else {
+      runner.tick(bus, loop->release_us(), loop->missed());
+    }
     loop->body_done();
     if (end_us != 0 && loop->release_us() >= end_us) break;
   }

@@ -32,7 +32,12 @@ struct WheelSample {
   bool enabled = false;             ///< the power stage is on
   bool fault = false;               ///< the drive reports a fault (overcurrent, overtemperature, ...)
   std::uint64_t received_us = 0;    ///< when the sample reached the task, on the task's clock
+  /// The cycle the sample belongs to, modulo 16: the cycle of the sync() it was taken on (synchronous
+  /// drives), or the drive's own count (free-running drives).
+  std::uint8_t cycle = 0;
 };
+
+inline constexpr std::uint8_t kCycleModulo = 16;
 
 /// What the link to the drives rejected or missed, cumulative. The task turns increments into fault bits.
 struct MotorIoCounters {
@@ -44,10 +49,14 @@ struct MotorIoCounters {
 };
 
 template <class T>
-concept MotorIo = requires(T& m, const T& cm, const VoltageCommand& c, unsigned wheel, WheelSample& s) {
+concept MotorIo = requires(T& m, const T& cm, const VoltageCommand& c, unsigned wheel, WheelSample& s,
+                           std::uint8_t cycle, std::uint64_t now_us) {
   { m.write(c) } -> std::same_as<bool>;        ///< false: not sent (the backend counts it)
   { m.take(wheel, s) } -> std::same_as<bool>;  ///< wheel 0 right, 1 left; true: a new sample since the last
   { cm.counters() } -> std::same_as<MotorIoCounters>;
+  /// Asks both drives to sample now, as cycle `cycle` (0..15); their samples then carry it. false: the
+  /// request could not be sent (counted). Free-running drives ignore it.
+  { m.sync(cycle, now_us) } -> std::same_as<bool>;
 };
 
 /// Acceptance filters a CAN motor I/O may ask for (the task keeps the rest of the bus's filter banks).

@@ -26,6 +26,7 @@
 #include <cmath>
 #include <cstdint>
 
+#include "diffbot/app/cycle_stats.hpp"
 #include "diffbot/app/odometry.hpp"
 #include "diffbot/app/supervisor.hpp"
 #include "diffbot/core/controller.hpp"
@@ -49,6 +50,13 @@ struct TaskConfig {
   std::uint16_t heartbeat_every_ticks = 10;  ///< 10 Hz
   std::uint16_t telemetry_every_ticks = 5;   ///< 20 Hz
   float current_limit = 12.0f;               ///< |i| above this is an overcurrent (informational) [A]
+  /// The synchronous cycle (the default): at the start of each period the task asks the drives to sample
+  /// (begin_period()) and computes once both wheels' samples of that cycle are in, or sync_deadline_us
+  /// after the request, whichever comes first (poll()). false: the drives sample on their own timers and
+  /// the task ticks on its own release; the age of a sample is then estimated from its arrival.
+  bool sync = true;
+  std::uint32_t sync_deadline_us = 3000;
+  std::uint32_t feedback_transfer_us = 300;  ///< free-running: a sample's time from the drive to the task
   /// A counter step of up to 4 (three frames lost) still carries fresh data on these streams; larger steps,
   /// steps back and repeats are not used, and are counted.
   protocol::E2eConfig e2e{4};
@@ -83,9 +91,11 @@ struct TaskStatus {
   core::Twist<S> requested{};                       ///< the twist asked for, before the limits
   core::IoncOutput<S> control{};                    ///< last controller output (zero when off)
   hal::VoltageCommand command{};                    ///< what went to the drives this tick
-  std::uint64_t feedback_age_us = 0;   ///< age of the older of the two wheels' last usable feedback
+  std::uint64_t feedback_age_us = 0;   ///< age of the older of the two wheels' last samples at this tick
   std::uint64_t reference_age_us = 0;  ///< age of the last usable reference
-  bool measured = false;               ///< both wheels' feedback arrived this tick
+  bool measured = false;  ///< both wheels' samples of this cycle (synchronous) or new ones (free-running)
+  bool late = false;      ///< synchronous: released by the deadline without both samples of the cycle
+  CycleSummary cycle{};   ///< sample ages and late ticks over the last window of ticks
 };
 
 /// Points of a tick a probe is told about (the emulated MCU counts the instructions between them).
@@ -131,7 +141,30 @@ class ControlTask {
     return config_ok_;
   }
 
-  /// One period. `now_us` is the firmware's monotonic time at the release of this tick.
+  /// Synchronous cycle, at the start of each period: asks the drives to sample as the next cycle.
+  void begin_period(Motors& motors, std::uint64_t now_us) {
+    cycle_ = static_cast<std::uint8_t>((cycle_ + 1u) % hal::kCycleModulo);
+    sync_time_us_[cycle_] = now_us;
+    cycle_open_ = true;
+    if (!motors.sync(cycle_, now_us)) {
+      ++counters_.tx_dropped;
+      raise(protocol::kFaultTxDropped);
+    }
+  }
+
+  /// Synchronous cycle, between begin_period() and tick(): takes in what has arrived and tells whether the
+  /// computation is due, that is both wheels' samples of this cycle are in, or the deadline after the
+  /// request has passed. false while no cycle is open (before begin_period(), after its tick).
+  bool poll(Bus& bus, Motors& motors, std::uint64_t now_us) {
+    if (!cycle_open_) return false;
+    now_us_ = now_us;
+    drain(bus, motors);
+    collect(motors);
+    return cycle_complete() || now_us - sync_time_us_[cycle_] >= config_.sync_deadline_us;
+  }
+
+  /// One computation. `now_us` is the firmware's monotonic time: the release of the period (free-running),
+  /// or when poll() said it is due (synchronous).
   void tick(Bus& bus, Motors& motors, std::uint64_t now_us) { tick(bus, motors, now_us, NoTaskProbe{}); }
 
   /// The same, with `probe(stage)` called around the controller step (instruction counts).
@@ -168,8 +201,9 @@ class ControlTask {
  private:
   struct WheelFeedback {
     hal::WheelSample value{};
+    std::uint64_t sampled_us = 0;  ///< when the drive took it, on this clock (estimated when free-running)
     bool seen = false;
-    bool fresh_this_tick = false;
+    bool fresh = false;  ///< a new sample since the last tick
   };
 
   void set_filters(Bus& bus, Motors& motors) {
@@ -186,6 +220,13 @@ class ControlTask {
   // ---- read
   void read(Bus& bus, Motors& motors) {
     command_ = Command::kNone;
+    drain(bus, motors);
+    collect(motors);
+    (void)e2e_reference_.on_tick();
+  }
+
+  /// Every frame that arrived: the drives' to the drives, the rest to the task's streams.
+  void drain(Bus& bus, Motors& motors) {
     if (bus.state() == hal::CanBusState::kBusOff) {
       bus.recover();
       ++counters_.bus_off;
@@ -201,19 +242,36 @@ class ControlTask {
       }
       handle(rx.frame);
     }
-    (void)e2e_reference_.on_tick();
-    for (unsigned w = 0; w < 2; ++w) {
-      hal::WheelSample sample;
-      feedback_[w].fresh_this_tick = motors.take(w, sample);
-      if (!feedback_[w].fresh_this_tick) continue;
-      if (sample.received_us > now_us_) sample.received_us = now_us_;
-      feedback_[w].value = sample;
-      feedback_[w].seen = true;
-    }
-    note_drive_counters(motors.counters());
     const hal::CanCounters c = bus.counters();
     if (c.rx_overruns != last_rx_overruns_) raise(protocol::kFaultRxOverrun);
     last_rx_overruns_ = c.rx_overruns;
+  }
+
+  /// The drives' new samples, each with the time it was taken: synchronous, when its cycle was requested;
+  /// free-running, its arrival less the transfer time.
+  void collect(Motors& motors) {
+    for (unsigned w = 0; w < 2; ++w) {
+      hal::WheelSample sample;
+      if (!motors.take(w, sample)) continue;
+      if (sample.received_us > now_us_) sample.received_us = now_us_;
+      WheelFeedback& f = feedback_[w];
+      f.value = sample;
+      const std::uint64_t transfer = std::min<std::uint64_t>(sample.received_us, config_.feedback_transfer_us);
+      f.sampled_us = config_.sync ? sync_time_us_[sample.cycle % hal::kCycleModulo]
+                                  : sample.received_us - transfer;
+      if (f.sampled_us > sample.received_us) f.sampled_us = sample.received_us;
+      f.seen = true;
+      f.fresh = true;
+    }
+    note_drive_counters(motors.counters());
+  }
+
+  /// Both wheels' samples of the open cycle are in.
+  [[nodiscard]] bool cycle_complete() const {
+    for (const auto& f : feedback_) {
+      if (!f.fresh || f.value.cycle != cycle_) return false;
+    }
+    return true;
   }
 
   /// The drives' link counts its own rejections; every increment raises the same bits as the task's own.
@@ -298,7 +356,10 @@ class ControlTask {
 
   template <typename Probe>
   void update(Probe& probe) {
-    if (feedback_[0].fresh_this_tick && feedback_[1].fresh_this_tick)
+    // The controller measures only when both wheels were sampled at one instant: the same cycle.
+    const bool measured = config_.sync ? cycle_complete() : feedback_[0].fresh && feedback_[1].fresh;
+    status_.late = config_.sync && !measured;
+    if (measured)
       odometry_.update(feedback_[0].value.encoder_count, feedback_[1].value.encoder_count, config_.odometry);
 
     SupervisorInputs in;
@@ -341,7 +402,7 @@ class ControlTask {
       ci.reference_twist = reference_.twist();
       ci.twist_ahead = reference_.twist_ahead();
       ci.has_twist_ahead = true;
-      ci.measured = feedback_[0].fresh_this_tick && feedback_[1].fresh_this_tick;
+      ci.measured = measured;
       probe(TaskStage::kControllerStart);
       status_.control = controller_.step(ci);
       probe(TaskStage::kControllerEnd);
@@ -353,9 +414,13 @@ class ControlTask {
     }
     status_.pose = odometry_.pose();
     status_.feedback_age_us =
-        std::max(now_us_ - feedback_[0].value.received_us, now_us_ - feedback_[1].value.received_us);
+        now_us_ - std::min(std::min(feedback_[0].sampled_us, feedback_[1].sampled_us), now_us_);
     status_.reference_age_us = now_us_ - reference_last_valid_us_;
-    status_.measured = feedback_[0].fresh_this_tick && feedback_[1].fresh_this_tick;
+    status_.measured = measured;
+    if (feedback_[0].seen && feedback_[1].seen) cycle_stats_.record(status_.feedback_age_us, status_.late);
+    status_.cycle = cycle_stats_.last_window();
+    for (auto& f : feedback_) f.fresh = false;
+    cycle_open_ = false;
     status_.reference = reference_.window()[0];
     status_.twist = reference_.twist();
     const std::uint16_t saturation = status_.control.saturated ? protocol::kFaultSaturation : 0;
@@ -472,6 +537,10 @@ class ControlTask {
   std::uint32_t last_rx_overruns_ = 0;
   std::uint64_t now_us_ = 0;
   std::uint64_t rx_time_us_ = 0;
+  std::uint8_t cycle_ = 0;
+  bool cycle_open_ = false;
+  std::uint64_t sync_time_us_[hal::kCycleModulo]{};
+  CycleStats cycle_stats_{};
   std::uint64_t tick_index_ = 0;
   Status status_{};
   TaskCounters counters_{};

@@ -1,10 +1,11 @@
 #pragma once
 /// The motor driver of the native protocol on the task's CAN bus, as the task's motor I/O: MotorCommand out
 /// (both wheels in one frame), MotorFeedbackRight/Left in, each feedback stream E2E-checked
-/// (receive_checked).
+/// (receive_checked), and the Sync frame that asks the driver to sample: a driver in synchronous mode
+/// answers it with feedback whose alive counter is the Sync's, the cycle each sample carries.
 ///
-/// Contract: configure() at init; the task hands every frame it drains to on_frame() and calls take() once
-/// per wheel per tick after the frames of that tick (take() closes the tick of the wheel's E2E checker).
+/// Contract: configure() at init; the task hands every frame it drains to on_frame() and takes the samples
+/// with take(), as often as it likes (a new sample closes the E2E checker's tick of its wheel).
 /// Every call O(1), allocation-free, non-blocking; the bus is the task's and is used from the task only.
 
 #include <cstddef>
@@ -49,8 +50,9 @@ class NativeDrives {
     }
     if (r.sequence_error()) ++counters_.sequence_errors;
     if (r.usable && configured_) {
-      sample_[w] =
-          hal::WheelSample{m.wheel_speed, m.current, m.encoder_count, m.enabled, m.fault, rx.timestamp_us};
+      sample_[w] = hal::WheelSample{m.wheel_speed,   m.current, m.encoder_count,
+                                    m.enabled,       m.fault,   rx.timestamp_us,
+                                    protocol::frame_counter(rx.frame)};
       fresh_[w] = true;
       ++counters_.samples;
     }
@@ -58,9 +60,8 @@ class NativeDrives {
   }
 
   bool take(unsigned wheel, hal::WheelSample& out) {
-    if (wheel > 1) return false;
+    if (wheel > 1 || !fresh_[wheel]) return false;
     (void)e2e_[wheel].on_tick();
-    if (!fresh_[wheel]) return false;
     fresh_[wheel] = false;
     out = sample_[wheel];
     return true;
@@ -69,6 +70,17 @@ class NativeDrives {
   bool write(const hal::VoltageCommand& c) {
     hal::CanFrame f;
     if (protocol::encode(protocol::MotorCommand{c.u1, c.u2, c.enable}, counter_.next(), ids_, f) !=
+            protocol::EncodeStatus::kOk ||
+        bus_->send(f) != hal::CanTxResult::kQueued) {
+      ++counters_.commands_dropped;
+      return false;
+    }
+    return true;
+  }
+
+  bool sync(std::uint8_t cycle, std::uint64_t) {
+    hal::CanFrame f;
+    if (protocol::encode(protocol::Sync{}, static_cast<std::uint8_t>(cycle % hal::kCycleModulo), ids_, f) !=
             protocol::EncodeStatus::kOk ||
         bus_->send(f) != hal::CanTxResult::kQueued) {
       ++counters_.commands_dropped;
