@@ -50,6 +50,8 @@ const char* target_of(protocol::MessageKind k) {
       return "fuzz_decode_telemetry_clf";
     case protocol::MessageKind::kSimTruthPose:
       return "fuzz_decode_sim_truth_pose";
+    case protocol::MessageKind::kSync:
+      return "fuzz_decode_sync";
     case protocol::MessageKind::kUnknown:
       break;
   }

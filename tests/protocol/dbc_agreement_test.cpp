@@ -158,6 +158,18 @@ TEST(DiffbotDbc, ScaleAndRangeOfEverySignalMatchTheFirmwareLimits) {
   EXPECT_EQ(checked, 45);
 }
 
+TEST(DiffbotDbc, SyncIsTheHeaderAloneFromTheControllerToTheDrivers) {
+  const dbc::Message* m = database().find_message("Sync");
+  ASSERT_NE(m, nullptr);
+  EXPECT_EQ(m->id, 0x081u);
+  EXPECT_EQ(m->sender, "CONTROLLER");
+  ASSERT_EQ(m->signals.size(), 2u);  // crc and counter: every other bit reserved
+  for (const dbc::Signal& s : m->signals) {
+    EXPECT_EQ(s.receivers, (std::vector<std::string>{"DRIVER"})) << s.name;
+  }
+  EXPECT_EQ(attribute_int(*m, "DiffbotDataId"), 0x0881);
+}
+
 TEST(DiffbotDbc, EnumeratorNamesMatchTheFirmware) {
   const dbc::Signal& code = *database().find_message("Command")->find_signal("code");
   EXPECT_EQ(code.value_names.at(static_cast<int>(CommandCode::kEnable)), "enable");
@@ -235,7 +247,7 @@ TEST(DiffbotDbc, FirmwareFramesDecodeThroughTheDbc) {
       }
     }
   }
-  EXPECT_EQ(frames, 13 * 4 * (5 + 16));
+  EXPECT_EQ(frames, 14 * 4 * (5 + 16));
 }
 
 TEST(DiffbotDbc, DbcFramesDecodeThroughTheFirmwareAndEqualItsOwnFrames) {

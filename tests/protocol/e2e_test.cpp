@@ -2,6 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include "diffbot/protocol/checked_receive.hpp"
+#include "diffbot/protocol/messages.hpp"
+
 namespace diffbot::protocol {
 namespace {
 
@@ -182,6 +185,62 @@ TEST(E2eReceiver, OnlyTheLowNibbleOfTheCounterIsUsed) {
   E2eReceiver r = receiver(2);
   (void)r.on_frame(0x13, true);  // = 3
   EXPECT_EQ(r.on_frame(4, true), E2eStatus::kOk);
+}
+
+// ---- The SYNC stream, as a driver checks it: encoded by the controller, decoded and sequence-checked.
+
+hal::CanFrame sync_frame(std::uint8_t cycle) {
+  hal::CanFrame f;
+  EXPECT_EQ(encode(Sync{}, static_cast<std::uint8_t>(cycle & kAliveCounterMask), NodeIds{}, f),
+            EncodeStatus::kOk);
+  return f;
+}
+
+E2eStatus receive_sync(E2eReceiver& r, const hal::CanFrame& f) {
+  Sync m;
+  return receive_checked(f, NodeIds{}, r, m).e2e;
+}
+
+TEST(SyncStream, InOrderAcrossTheWrapEveryPeriodIsUsable) {
+  E2eReceiver r = receiver(2);
+  for (std::uint8_t cycle = 0; cycle < 40; ++cycle) {
+    const E2eStatus s = receive_sync(r, sync_frame(cycle));
+    EXPECT_EQ(s, cycle == 0 ? E2eStatus::kInitial : E2eStatus::kOk) << int{cycle};
+    EXPECT_EQ(r.on_tick(), s);
+  }
+  EXPECT_EQ(r.last_counter(), 39 % 16);
+  EXPECT_EQ(r.lost_frames(), 0u);
+}
+
+TEST(SyncStream, ALostSyncIsSomeLostAndARepeatedOneIsNotANewPeriod) {
+  E2eReceiver r = receiver(2);
+  EXPECT_EQ(receive_sync(r, sync_frame(14)), E2eStatus::kInitial);
+  EXPECT_EQ(receive_sync(r, sync_frame(15)), E2eStatus::kOk);
+  // Cycle 16 (counter 0) never arrives: cycle 17 shows the gap, and its data is still usable.
+  EXPECT_EQ(receive_sync(r, sync_frame(17)), E2eStatus::kOkSomeLost);
+  EXPECT_TRUE(e2e_usable(E2eStatus::kOkSomeLost));
+  EXPECT_EQ(r.lost_frames(), 1u);
+  // The same SYNC twice (a retransmission): not usable, the driver must not sample again.
+  const hal::CanFrame again = sync_frame(17);
+  Sync m;
+  const Receipt repeated = receive_checked(again, NodeIds{}, r, m);
+  EXPECT_EQ(repeated.e2e, E2eStatus::kRepeated);
+  EXPECT_FALSE(repeated.usable);
+  EXPECT_TRUE(repeated.stale());
+  EXPECT_EQ(receive_sync(r, sync_frame(18)), E2eStatus::kOk);  // the repeat did not move the reference
+}
+
+TEST(SyncStream, ACorruptedSyncIsWrongCrcAndLeavesTheSequenceAlone) {
+  E2eReceiver r = receiver(2);
+  EXPECT_EQ(receive_sync(r, sync_frame(0)), E2eStatus::kInitial);
+  hal::CanFrame bad = sync_frame(1);
+  bad.data[5] ^= 0x10;
+  Sync m;
+  const Receipt rejected = receive_checked(bad, NodeIds{}, r, m);
+  EXPECT_EQ(rejected.decode, DecodeStatus::kWrongCrc);
+  EXPECT_EQ(rejected.e2e, E2eStatus::kWrongCrc);
+  EXPECT_FALSE(rejected.usable);
+  EXPECT_EQ(receive_sync(r, sync_frame(2)), E2eStatus::kOkSomeLost);  // cycle 1 is lost, as far as it knows
 }
 
 TEST(E2eStatus, NamesAreDistinct) {

@@ -247,6 +247,18 @@ std::vector<Codec> make_codecs() {
                       return encode(pose_of<SimTruthPose>(v), k, ids, out);
                     },
                     decode_pose<SimTruthPose>});
+  c.push_back(Codec{MessageKind::kSync,
+                    "Sync",
+                    {},
+                    [](const Values&, std::uint8_t k, const NodeIds& ids, hal::CanFrame& out) {
+                      return encode(Sync{}, k, ids, out);
+                    },
+                    [](const hal::CanFrame& fr, const NodeIds& ids, Values& out, std::uint8_t& k) {
+                      Sync m;
+                      const DecodeStatus s = decode_struct(fr, ids, m, k);
+                      if (s == DecodeStatus::kOk) out = {};  // no signals besides CRC and counter
+                      return s;
+                    }});
   return c;
 }
 

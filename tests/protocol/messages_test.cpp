@@ -51,6 +51,7 @@ TEST(MessageIds, DefaultNodeIdsGiveTheDocumentedIdentifiers) {
   EXPECT_EQ(frame_id(MessageKind::kTelemetryIdentDrive, ids), 0x331u);
   EXPECT_EQ(frame_id(MessageKind::kTelemetryClf, ids), 0x341u);
   EXPECT_EQ(frame_id(MessageKind::kSimTruthPose, ids), 0x7D2u);  // the driver's (emulator's) node id
+  EXPECT_EQ(frame_id(MessageKind::kSync, ids), 0x081u);
 }
 
 TEST(MessageIds, TableIsInKindOrder) {
@@ -149,6 +150,84 @@ TEST(MessageLayout, CommandFrameBytes) {
   for (std::size_t i = 3; i < 8; ++i) EXPECT_EQ(f.data[i], 0);
 }
 
+// ---- Sync
+
+TEST(MessageSync, IdentifierIsEightyHexPlusTheControllerNodeId) {
+  EXPECT_EQ(frame_id(MessageKind::kSync, NodeIds{}), 0x081u);
+  EXPECT_EQ(identify(0x081, NodeIds{}), MessageKind::kSync);
+  EXPECT_EQ(identify(0x080, NodeIds{}), MessageKind::kUnknown);  // CANopen's default: not ours
+  EXPECT_EQ(identify(0x082, NodeIds{}), MessageKind::kUnknown);  // the driver does not send SYNC
+  const NodeIds ids{5, 6, 7};
+  hal::CanFrame f;
+  ASSERT_EQ(encode(Sync{}, 0, ids, f), EncodeStatus::kOk);
+  EXPECT_EQ(f.id, 0x085u);
+  EXPECT_EQ(identify(0x085, ids), MessageKind::kSync);
+  const MessageInfo& info = message_info(MessageKind::kSync);
+  EXPECT_STREQ(info.name, "Sync");
+  EXPECT_EQ(info.sender, NodeRole::kController);
+  EXPECT_EQ(info.period_ms, 10);
+}
+
+TEST(MessageSync, FrameIsTheHeaderAlone) {
+  for (std::uint8_t counter = 0; counter < 16; ++counter) {
+    hal::CanFrame f;
+    ASSERT_EQ(encode(Sync{}, counter, NodeIds{}, f), EncodeStatus::kOk);
+    EXPECT_EQ(f.id, 0x081u);
+    EXPECT_EQ(f.dlc, 8);
+    EXPECT_EQ(f.flags, hal::kCanFlagNone);
+    EXPECT_EQ(f.data[1], counter);  // bits 4..7 reserved
+    for (std::size_t i = 2; i < 8; ++i) EXPECT_EQ(f.data[i], 0) << i;
+    // CRC over data ID 0x0881 (low, high), then bytes 1..7.
+    const std::uint8_t covered[] = {0x81, 0x08, counter, 0, 0, 0, 0, 0, 0};
+    EXPECT_EQ(f.data[0], crc8_j1850(covered, sizeof covered));
+    Sync back;
+    std::uint8_t k = 99;
+    ASSERT_EQ(decode(f, NodeIds{}, back, k), DecodeStatus::kOk);
+    EXPECT_EQ(k, counter);
+    EXPECT_EQ(validate(f, NodeIds{}), DecodeStatus::kOk);
+  }
+  hal::CanFrame f;
+  EXPECT_EQ(encode(Sync{}, 16, NodeIds{}, f), EncodeStatus::kInvalidCounter);
+  EXPECT_EQ(encode(Sync{}, 0, NodeIds{16, 2, 3}, f), EncodeStatus::kInvalidNodeIds);
+}
+
+TEST(MessageSync, ASetReservedBitIsRejectedWithTheCounterStillReported) {
+  const hal::CanFrame good = valid_frame(MessageKind::kSync, 9);
+  for (unsigned bit = 12; bit < 64; ++bit) {
+    hal::CanFrame f = good;
+    f.data[bit / 8] = static_cast<std::uint8_t>(f.data[bit / 8] ^ (1u << (bit % 8)));
+    fix_crc(f);
+    Sync m;
+    std::uint8_t counter = 0;
+    EXPECT_EQ(decode(f, NodeIds{}, m, counter), DecodeStatus::kReservedBits) << bit;
+    EXPECT_EQ(counter, 9) << bit;  // intact frame: the E2E checker still hears of it
+    EXPECT_EQ(validate(f, NodeIds{}), DecodeStatus::kReservedBits);
+  }
+}
+
+TEST(MessageSync, AWrongCrcIsRejectedAndTheCounterNotWritten) {
+  const hal::CanFrame good = valid_frame(MessageKind::kSync, 3);
+  for (unsigned bit = 0; bit < 64; ++bit) {
+    hal::CanFrame f = good;
+    f.data[bit / 8] = static_cast<std::uint8_t>(f.data[bit / 8] ^ (1u << (bit % 8)));
+    Sync m;
+    std::uint8_t counter = 77;
+    EXPECT_EQ(decode(f, NodeIds{}, m, counter), DecodeStatus::kWrongCrc) << bit;
+    EXPECT_EQ(counter, 77);
+  }
+  // Another message's CRC (same bytes under another data ID) does not pass either.
+  hal::CanFrame f = good;
+  f.id = 0x082;
+  fix_crc(f);
+  f.id = 0x081;
+  Sync m;
+  std::uint8_t counter = 0;
+  EXPECT_EQ(decode(f, NodeIds{}, m, counter), DecodeStatus::kWrongCrc);
+  f = good;
+  f.dlc = 0;  // a CANopen-style empty SYNC is not ours
+  EXPECT_EQ(decode(f, NodeIds{}, m, counter), DecodeStatus::kWrongDlc);
+}
+
 // ---- Round trips
 
 TEST(MessageRoundTrip, EveryMessageAtItsLimitsAndOnRandomValues) {
@@ -177,7 +256,7 @@ TEST(MessageRoundTrip, EveryMessageAtItsLimitsAndOnRandomValues) {
       }
     }
   }
-  EXPECT_EQ(checked, 13 * 3 * (5 + 32));
+  EXPECT_EQ(checked, 14 * 3 * (5 + 32));
 }
 
 TEST(MessageRoundTrip, ExactLimitsDecodeToTheHeaderConstants) {
@@ -422,8 +501,8 @@ TEST(MessageDecode, RejectsEveryReservedBitOfEveryMessage) {
     }
   }
   // Reserved bits per message: Command 44, MotorCommand 19, feedback 2 x 2, Reference 20, poses and errors 4
-  // x 6 (SimTruthPose included), heartbeat 0, ident drive 4, CLF 1.
-  EXPECT_EQ(reserved, 44 + 19 + 2 + 2 + 20 + 4 + 0 + 4 + 4 + 4 + 4 + 1 + 4);
+  // x 6 (SimTruthPose included), heartbeat 0, ident drive 4, CLF 1, Sync 52 (everything after the counter).
+  EXPECT_EQ(reserved, 44 + 19 + 2 + 2 + 20 + 4 + 0 + 4 + 4 + 4 + 4 + 1 + 4 + 52);
 }
 
 TEST(MessageDecode, ValidateAcceptsEveryValidFrameOfEveryKind) {
@@ -554,7 +633,7 @@ TEST(MessageBitFlips, EveryDoubleBitFlipInTheDataIsDetected) {
       }
     }
   }
-  EXPECT_EQ(patterns, 13 * 2016);
+  EXPECT_EQ(patterns, 14 * 2016);
 }
 
 }  // namespace

@@ -157,6 +157,10 @@ constexpr std::uint64_t kUsed = kHeaderMask | kValid.mask() | kU1Saturated.mask(
 static_assert(kMargin.max() == kMaxClfMargin && kLyapunov.max() == kMaxLyapunov);
 }  // namespace clf
 
+namespace sync_frame {
+constexpr std::uint64_t kUsed = kHeaderMask;  // no payload: every bit after the counter is reserved
+}  // namespace sync_frame
+
 // ---- Packing
 
 /// Accumulates a payload; the first refused value fixes the status and later puts are ignored. The layouts
@@ -615,6 +619,19 @@ DecodeStatus decode(const hal::CanFrame& f, const NodeIds& ids, TelemetryClf& ou
   return deliver(r, m, out);
 }
 
+// ---- Sync
+
+EncodeStatus encode(const Sync& /*m*/, std::uint8_t counter, const NodeIds& ids, hal::CanFrame& out) {
+  return finish(MessageKind::kSync, Writer{}, counter, ids, out);
+}
+
+DecodeStatus decode(const hal::CanFrame& f, const NodeIds& ids, Sync& out, std::uint8_t& counter) {
+  std::uint64_t word = 0;
+  const DecodeStatus s = open(f, MessageKind::kSync, ids, sync_frame::kUsed, counter, word);
+  if (s == DecodeStatus::kOk) out = Sync{};
+  return s;
+}
+
 // ---- Any kind
 
 DecodeStatus validate(const hal::CanFrame& f, const NodeIds& ids) {
@@ -667,6 +684,10 @@ DecodeStatus validate(const hal::CanFrame& f, const NodeIds& ids) {
     }
     case MessageKind::kSimTruthPose: {
       SimTruthPose m;
+      return decode(f, ids, m, counter);
+    }
+    case MessageKind::kSync: {
+      Sync m;
       return decode(f, ids, m, counter);
     }
     case MessageKind::kUnknown:

@@ -4,9 +4,9 @@
 /// sequence, wrong CRC) and every task tick without a frame (no new data).
 ///
 /// Differences from profile 1, on purpose: the counter runs over all 16 values (15 -> 0 is the normal wrap;
-/// profile 1 skips 15); a wrong sequence resynchronises at once on the received counter (no SYNC state), so a
-/// rebooted sender costs one frame; the allowed counter jump is fixed (no growth on missed receptions),
-/// because the checker is called at the task rate, not at the stream rate.
+/// profile 1 skips 15); a wrong sequence resynchronises at once on the received counter (profile 1 first
+/// waits for consecutive frames), so a rebooted sender costs one frame; the allowed counter jump is fixed (no
+/// growth on missed receptions), because the checker is called at the task rate, not at the stream rate.
 ///
 /// How the task uses it, once per tick:
 ///   1. for every frame of the stream drained from the bus: decode it; if the decoder got past the CRC check

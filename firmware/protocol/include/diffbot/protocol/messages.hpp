@@ -69,9 +69,11 @@ enum class MessageKind : std::uint8_t {
   kTelemetryIdentDrive,
   kTelemetryClf,
   kSimTruthPose,  ///< simulation only: the emulated plant's true pose (diffbot-drive-emu), never hardware
+  kSync,          ///< start of a control period (appended: the other enumerators keep their values)
   kUnknown,       ///< not a frame of this protocol (identify() only)
 };
-inline constexpr std::size_t kMessageKindCount = 13;  ///< every kind but kUnknown
+inline constexpr std::size_t kMessageKindCount = 14;  ///< every kind but kUnknown
+static_assert(static_cast<std::size_t>(MessageKind::kUnknown) == kMessageKindCount);
 
 /// What the protocol fixes about a message; the DBC carries the same facts.
 struct MessageInfo {
@@ -101,7 +103,17 @@ inline constexpr std::array<MessageInfo, kMessageKindCount> kMessages{{
     {MessageKind::kTelemetryClf, "TelemetryClf", 0x340, NodeRole::kController, NodeRole::kController, 50},
     // Lowest priority of all; 0x7E0 and 0x7F0 are the bring-up image's echo and status identifiers.
     {MessageKind::kSimTruthPose, "SimTruthPose", 0x7D0, NodeRole::kDriver, NodeRole::kDriver, 10},
+    // CANopen's SYNC identifier is 0x080; ours adds the controller's node id like every frame it sends.
+    {MessageKind::kSync, "Sync", 0x080, NodeRole::kController, NodeRole::kController, 10},
 }};
+
+/// One entry per kind, in kind order (a missing entry would otherwise be a silent all-zero one).
+static_assert([] {
+  for (std::size_t i = 0; i < kMessageKindCount; ++i) {
+    if (static_cast<std::size_t>(kMessages[i].kind) != i || kMessages[i].name == nullptr) return false;
+  }
+  return true;
+}());
 
 /// The table entry of a kind. `kind` must not be kUnknown (kUnknown maps to the first entry).
 [[nodiscard]] constexpr const MessageInfo& message_info(MessageKind kind) {
@@ -174,6 +186,9 @@ inline constexpr std::array<MessageInfo, kMessageKindCount> kMessages{{
       break;
     case 0x7D0:
       kind = MessageKind::kSimTruthPose;
+      break;
+    case 0x080:
+      kind = MessageKind::kSync;
       break;
     default:
       return MessageKind::kUnknown;
@@ -400,6 +415,18 @@ struct SimTruthPose {
   float theta = 0.0f;  ///< world heading [rad], in [-pi, pi] (wrap before encoding)
 };
 
+/// Start of a control period (controller -> drivers), sent by the controller first thing in each 10 ms
+/// period. No payload: the frame is the header alone (CRC and alive counter; bits 12..63 reserved), and its
+/// alive counter is the period's cycle number modulo 16, so a period whose SYNC could not be sent leaves a
+/// gap the drivers see as a lost frame.
+///
+/// Synchronous mode: a driver samples wheel speed, current and encoder count when a SYNC arrives and answers
+/// with MotorFeedbackRight/Left whose alive counter equals the counter of that SYNC, so the controller knows
+/// which period each sample belongs to. Drivers check the SYNC stream like any other (E2eReceiver): a
+/// repeated SYNC is not a new period. Free-running mode (drivers that cannot sample on a frame): the drivers
+/// ignore the SYNC and the feedback counter is the driver's own.
+struct Sync {};
+
 // ---- Encoders: struct + counter (0..15) -> frame
 
 [[nodiscard]] EncodeStatus encode(const Command& m, std::uint8_t counter, const NodeIds& ids,
@@ -425,6 +452,8 @@ struct SimTruthPose {
 [[nodiscard]] EncodeStatus encode(const TelemetryClf& m, std::uint8_t counter, const NodeIds& ids,
                                   hal::CanFrame& out);
 [[nodiscard]] EncodeStatus encode(const SimTruthPose& m, std::uint8_t counter, const NodeIds& ids,
+                                  hal::CanFrame& out);
+[[nodiscard]] EncodeStatus encode(const Sync& m, std::uint8_t counter, const NodeIds& ids,
                                   hal::CanFrame& out);
 
 // ---- Decoders: frame -> struct
@@ -454,6 +483,8 @@ struct SimTruthPose {
 [[nodiscard]] DecodeStatus decode(const hal::CanFrame& f, const NodeIds& ids, TelemetryClf& out,
                                   std::uint8_t& counter);
 [[nodiscard]] DecodeStatus decode(const hal::CanFrame& f, const NodeIds& ids, SimTruthPose& out,
+                                  std::uint8_t& counter);
+[[nodiscard]] DecodeStatus decode(const hal::CanFrame& f, const NodeIds& ids, Sync& out,
                                   std::uint8_t& counter);
 
 /// Checks everything a decoder checks before the payload (format, identifier of `kind`, dlc, CRC) and reads
