@@ -38,6 +38,7 @@ for ((i = 0; i < per_message; i++)); do
     "telemetry-ident-pose --e-x $(uniform -0.32767 0.32767 5) --e-y $(uniform -0.32767 0.32767 5) --e-theta $(uniform -0.32767 0.32767 5)"
     "telemetry-ident-drive --e-nu1 $(uniform -2.047 2.047 3) --e-nu2 $(uniform -2.047 2.047 3) --e-i1 $(uniform -2.047 2.047 3) --e-i2 $(uniform -2.047 2.047 3)"
     "telemetry-clf --margin $(uniform -4 4 6) --lyapunov $(uniform 0 40 5) $(flag --valid) $(flag --u1-saturated) $(flag --u2-saturated)"
+    "sync"
   )
   for cmd in "${cmds[@]}"; do
     t=$((t + 1000))

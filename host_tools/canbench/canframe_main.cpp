@@ -2,6 +2,7 @@
 //
 //   cansend can0 $(diffbot-canframe reference --v 0.2 --omega 0 --counter 3)
 //   diffbot-canframe command estop
+//   diffbot-canframe sync --counter 5
 //
 // Exit status: 0 printed; 2 bad usage or a value the encoder refuses (the reason is printed).
 
@@ -202,6 +203,14 @@ int main(int argc, char** argv) {
   tc->callback([&] {
     encode = [&](std::uint8_t c, const protocol::NodeIds& ids, hal::CanFrame& f) {
       return protocol::encode(clf, c, ids, f);
+    };
+  });
+
+  // No payload: the global --counter (the cycle number modulo 16) and --controller-id are all there is.
+  auto* sy = app.add_subcommand("sync", "SYNC: start of a control period (controller -> drivers)");
+  sy->callback([&] {
+    encode = [](std::uint8_t c, const protocol::NodeIds& ids, hal::CanFrame& f) {
+      return protocol::encode(protocol::Sync{}, c, ids, f);
     };
   });
 

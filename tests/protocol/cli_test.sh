@@ -34,17 +34,31 @@ check "vision node id" 0 '^109#' -- "$canframe" --vision-id 9 reference --v 0 --
 check "controller node id after the message" 0 '^01F#' -- "$canframe" command disable --controller-id 15
 check "motor command" 0 '^041#[0-9A-F]{2}10D2042EFB0000$' -- "$canframe" motor-command --u1 1.234 --u2 -1.234 --enable
 check "left feedback" 0 '^062#' -- "$canframe" motor-feedback --wheel left --speed 1 --current 0 --encoder 7
+check "sync: header alone" 0 '^081#[0-9A-F]{2}05000000000000$' -- "$canframe" sync --counter 5
+check "sync counter before the message" 0 '^081#[0-9A-F]{2}0F000000000000$' -- "$canframe" --counter 15 sync
+check "sync follows the controller id" 0 '^08F#[0-9A-F]{2}00000000000000$' -- "$canframe" sync --controller-id 15
+check "sync counter 16 refused" 2 '^$' -- "$canframe" sync --counter 16
+check "sync takes no values" 2 '^$' -- "$canframe" sync --v 0.1
 check "NaN refused" 2 '^$' -- "$canframe" reference --v nan --omega 0
 check "out of range refused" 2 '^$' -- "$canframe" motor-command --u1 32.5 --u2 0
 check "counter 16 refused" 2 '^$' -- "$canframe" reference --v 0 --omega 0 --counter 16
 check "unknown command refused" 2 '^$' -- "$canframe" command launch
 check "no message" 2 '^$' -- "$canframe"
 check "help" 0 'reference' -- "$canframe" --help
+check "help lists sync" 0 'sync' -- "$canframe" --help
 
 # Every frame diffbot-canframe prints decodes with crc ok through the DBC.
 frame=$("$canframe" telemetry-clf --margin -0.5 --lyapunov 2 --valid --counter 9)
 check "canframe -> candecode" 0 'TelemetryClf +crc ok #9 initial +valid=1 .*margin=-0.500000' -- \
   bash -c "echo '(1.000000) can0 $frame' | '$candecode' --dbc '$dbc'"
+sync3=$("$canframe" sync --counter 3)
+sync5=$("$canframe" sync --counter 5)
+check "sync -> candecode table" 0 '0x081 +Sync +crc ok #5 some_lost' -- \
+  bash -c "printf '(1.000000) can0 %s\n(1.010000) can0 %s\n' '$sync3' '$sync5' | '$candecode' --dbc '$dbc' | tail -1"
+check "sync -> candecode json" 0 '"counter":3,"crc_ok":true,.*"message":"Sync".*"signals":\{"counter":3\.0,"crc":[0-9.]+\}' -- \
+  bash -c "echo '(1.000000) can0 $sync3' | '$candecode' --dbc '$dbc' --json"
+check "sync under another controller id" 0 '0x084 +Sync +crc ok #3 initial' -- bash -c \
+  "echo \"(1.0) can0 \$('$canframe' --controller-id 4 sync --counter 3)\" | '$candecode' --dbc '$dbc' --controller-id 4"
 
 # diffbot-candecode: the bench log decodes to the recorded JSON (exit 1: the log has two malformed lines).
 check "bench log json" 0 '^same$' -- bash -c "'$candecode' --dbc '$dbc' --json '$data/bench.log' 2>/dev/null > /tmp/cli_test_json.$$; \
@@ -53,6 +67,7 @@ check "bad lines named with their numbers" 0 'bench.log:29: .*bench.log:30: ' --
   "'$candecode' --dbc '$dbc' '$data/bench.log' 2>&1 >/dev/null | tr '\n' ' '"
 check "table has every message" 1 'TelemetryIdentDrive +crc ok #0 initial +e_nu1=2.047 rad/s' -- \
   "$candecode" --dbc "$dbc" "$data/bench.log"
+check "table has the SYNC stream" 1 '0x081 +Sync +crc ok #1 ok' -- "$candecode" --dbc "$dbc" "$data/bench.log"
 check "stdin" 0 'Heartbeat' -- bash -c "head -1 '$data/bench.log' | '$candecode' --dbc '$dbc' -"
 check "unreadable log" 2 '^$' -- "$candecode" --dbc "$dbc" /nonexistent.log
 check "unreadable dbc" 2 '^$' -- "$candecode" --dbc /nonexistent.dbc "$data/bench.log"

@@ -113,6 +113,33 @@ TEST(FrameDecoder, TableRowAndJsonCarryEverySignalWithUnits) {
   EXPECT_EQ(j["data"].get<std::string>().substr(2), "22210003000001");  // after the CRC byte
 }
 
+TEST(FrameDecoder, SyncDecodesToItsCounterAlone) {
+  FrameDecoder decoder(database());
+  CandumpRecord r;
+  r.timestamp = "1700000000.200000";
+  r.interface = "vcan0";
+  hal::CanFrame f;
+  ASSERT_EQ(protocol::encode(protocol::Sync{}, 5, protocol::NodeIds{}, f), protocol::EncodeStatus::kOk);
+  r.frame = f;
+  DecodedFrame d = decoder.decode(f);
+  ASSERT_NE(d.message, nullptr);
+  EXPECT_EQ(d.message->name, "Sync");
+  EXPECT_EQ(d.crc_ok, true);
+  EXPECT_EQ(d.counter, 5);
+  EXPECT_EQ(d.e2e, protocol::E2eStatus::kInitial);
+  const std::string row = table_row(r, d);
+  EXPECT_NE(row.find("0x081"), std::string::npos) << row;
+  EXPECT_NE(row.find("Sync"), std::string::npos) << row;
+  EXPECT_NE(row.find("crc ok #5 initial"), std::string::npos) << row;
+  const nlohmann::json j = to_json(1, r, d);
+  EXPECT_EQ(j["message"], "Sync");
+  EXPECT_EQ(j["signals"].size(), 2u);  // crc and counter
+  EXPECT_EQ(j["signals"]["counter"], 5.0);
+  ASSERT_EQ(protocol::encode(protocol::Sync{}, 7, protocol::NodeIds{}, f), protocol::EncodeStatus::kOk);
+  d = decoder.decode(f);
+  EXPECT_EQ(d.e2e, protocol::E2eStatus::kOkSomeLost);  // SYNC 6 missing
+}
+
 TEST(FrameDecoder, DecimalsFollowTheFactor) {
   dbc::Signal s;
   s.factor = 0.001;
