@@ -34,7 +34,8 @@ set(_decoders
     telemetry_ident_pose:TelemetryIdentPose:kTelemetryIdentPose
     telemetry_ident_drive:TelemetryIdentDrive:kTelemetryIdentDrive
     telemetry_clf:TelemetryClf:kTelemetryClf
-    sim_truth_pose:SimTruthPose:kSimTruthPose)
+    sim_truth_pose:SimTruthPose:kSimTruthPose
+    sync:Sync:kSync)
 foreach(entry ${_decoders})
   string(REPLACE ":" ";" parts ${entry})
   list(GET parts 0 name)

@@ -74,6 +74,7 @@ bool valid_pose(const Pose& m) {
   return within(m.e_nu1, kMaxIdentWheelSpeed) && within(m.e_nu2, kMaxIdentWheelSpeed) &&
          within(m.e_i1, kMaxIdentCurrent) && within(m.e_i2, kMaxIdentCurrent);
 }
+[[maybe_unused]] bool valid_values(const Sync&) { return true; }  // no payload: acceptance is the whole check
 [[maybe_unused]] bool valid_values(const TelemetryClf& m) {
   return within(m.margin, kMaxClfMargin) && std::isfinite(m.lyapunov) && m.lyapunov >= 0.0f &&
          m.lyapunov <= kMaxLyapunov;
