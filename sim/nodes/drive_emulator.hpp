@@ -3,7 +3,9 @@
 /// (PlantDrive): it applies the voltages of the latest usable motor command (0 V when disabled, when none
 /// arrived within its own timeout, or when the command is invalid), integrates the plant, and sends the
 /// feedback of each wheel (speed, current, encoder count) with configurable sensor noise: synchronous (the
-/// default), it samples when a Sync frame arrives and answers with the Sync's counter; free-running, it
+/// default), it samples when a Sync frame arrives and answers with the Sync's counter, and keeps the cycle
+/// through a lost Sync (a flywheel: it samples on its own one period after the last Sync plus a margin, with
+/// the counter that Sync would have had); free-running, it
 /// samples and sends on its own timer with its own counter. Quantisation is the protocol's (1 mrad/s,
 /// 0.5 mA) and the encoder's (whole counts). Times are on the emulator's own clock. Host code: used by the
 /// simulator and by diffbot-drive-emu.
@@ -25,8 +27,10 @@ namespace diffbot::sim {
 struct DriveEmulatorConfig {
   protocol::NodeIds ids{};
   PlantConfig plant{};
-  std::uint32_t command_timeout_us = 100000;     ///< no usable motor command for this long: 0 V
-  bool sync = true;                              ///< sample on Sync frames; false: on the feedback timer
+  std::uint32_t command_timeout_us = 100000;  ///< no usable motor command for this long: 0 V
+  bool sync = true;                           ///< sample on Sync frames; false: on the feedback timer
+  /// Synchronous: a Sync this much overdue (after the last one plus the measured period) is taken as lost.
+  std::uint32_t sync_flywheel_margin_us = 0;
   std::uint32_t feedback_period_us = 10000;      ///< free-running: 100 Hz
   double feedback_jitter_us = 0.0;               ///< free-running: each feedback up to this late
   double counts_per_wheel_rev = 4096.0 * 62.55;  ///< encoder counts per wheel revolution
@@ -42,7 +46,8 @@ struct DriveEmulatorCounters {
   std::uint32_t timeouts = 0;          ///< transitions into "no command: 0 V"
   std::uint32_t feedback_sent = 0;
   std::uint32_t tx_dropped = 0;
-  std::uint32_t syncs = 0;          ///< usable Sync frames answered
+  std::uint32_t syncs = 0;           ///< usable Sync frames answered
+  std::uint32_t syncs_missed = 0;    ///< Syncs taken as lost: sampled on the flywheel instead
   std::uint32_t syncs_rejected = 0;  ///< Sync frames that failed their checks
 };
 
@@ -98,6 +103,13 @@ class DriveEmulator {
     was_live_ = live;
     (void)drive_.write(live ? hal::VoltageCommand{command_.u1, command_.u2, command_.enable}
                             : hal::VoltageCommand{});
+    if (config_.sync && sync_period_us_ > 0 && now_us >= next_sync_us_ + config_.sync_flywheel_margin_us) {
+      // The Sync of this cycle is overdue: sample as it would have asked, so a lost frame costs no cycle.
+      ++counters_.syncs_missed;
+      last_sync_counter_ = static_cast<std::uint8_t>((last_sync_counter_ + 1u) & protocol::kAliveCounterMask);
+      next_sync_us_ += sync_period_us_;
+      send_feedback(bus, now_us, last_sync_counter_);
+    }
     if (!config_.sync && now_us >= next_feedback_us_ + late_us_) {
       send_feedback(bus, now_us, own_counter_);
       own_counter_ = static_cast<std::uint8_t>((own_counter_ + 1u) & protocol::kAliveCounterMask);
@@ -132,7 +144,16 @@ class DriveEmulator {
     }
     if (!config_.sync || !r.usable) return;
     ++counters_.syncs;
-    send_feedback(bus, now_us, protocol::frame_counter(f));
+    const std::uint8_t counter = protocol::frame_counter(f);
+    // The period between two consecutive Syncs, on this clock: what the flywheel runs at.
+    const auto step = static_cast<std::uint8_t>((counter - last_sync_counter_) & protocol::kAliveCounterMask);
+    if (have_sync_ && step >= 1 && now_us > last_sync_us_) sync_period_us_ = (now_us - last_sync_us_) / step;
+    have_sync_ = true;
+    last_sync_us_ = now_us;
+    last_sync_counter_ = counter;
+    next_sync_us_ = now_us + sync_period_us_;
+    // A Sync for a cycle the flywheel already sampled is answered again: the controller drops the repeat.
+    send_feedback(bus, now_us, counter);
   }
 
   void send_feedback(Bus& bus, std::uint64_t now_us, std::uint8_t counter) {
@@ -163,6 +184,11 @@ class DriveEmulator {
   protocol::E2eReceiver e2e_{};
   protocol::E2eReceiver e2e_sync_{};
   std::uint8_t own_counter_ = 0;
+  bool have_sync_ = false;
+  std::uint64_t last_sync_us_ = 0;
+  std::uint64_t next_sync_us_ = 0;
+  std::uint64_t sync_period_us_ = 0;
+  std::uint8_t last_sync_counter_ = 0;
   NodeClock jitter_;
   std::uint64_t late_us_ = 0;
   State7 sampled_ = State7::Zero();

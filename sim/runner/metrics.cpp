@@ -13,6 +13,7 @@ void SummaryBuilder::add(const TickRecord& r) {
   }
   if (!r.valid) ++invalid_ticks_;
   if (r.late) ++late_ticks_;
+  if (!r.measured) ++unmeasured_ticks_;
   const double age = r.feedback_age_us;
   if (acc_.ticks() == 1 || age < age_min_) age_min_ = age;
   if (age > age_max_) age_max_ = age;
@@ -34,6 +35,7 @@ RunSummary SummaryBuilder::finish(const Eigen::Vector3d& goal, unsigned covarian
   s.ticks = acc_.ticks();
   s.invalid_ticks = invalid_ticks_;
   s.late_ticks = late_ticks_;
+  s.unmeasured_ticks = unmeasured_ticks_;
   s.feedback_age_min_us = age_min_;
   s.feedback_age_max_us = age_max_;
   unsigned seen = 0;

@@ -26,7 +26,8 @@ struct RunSummary {
   unsigned invalid_ticks = 0;  ///< ticks on which the controller rejected its input
   /// How old the wheel samples were when the task computed [us]: minimum, median (to 100 us), maximum.
   double feedback_age_min_us = 0.0, feedback_age_median_us = 0.0, feedback_age_max_us = 0.0;
-  unsigned late_ticks = 0;  ///< synchronous cycle: ticks released by the deadline
+  unsigned late_ticks = 0;        ///< synchronous cycle: ticks released by the deadline
+  unsigned unmeasured_ticks = 0;  ///< ticks without both wheels' new samples
   unsigned covariance_resets = 0;
 };
 
@@ -41,6 +42,7 @@ class SummaryBuilder {
   Eigen::Vector3d last_pose_ = Eigen::Vector3d::Zero();
   unsigned invalid_ticks_ = 0;
   unsigned late_ticks_ = 0;
+  unsigned unmeasured_ticks_ = 0;
   static constexpr unsigned kAgeBins = 200;  // 100 us bins up to 20 ms
   std::array<unsigned, kAgeBins> age_bins_{};
   double age_min_ = 0.0, age_max_ = 0.0;

@@ -63,6 +63,7 @@ nlohmann::ordered_json summary_json(const Scenario& s, const std::string& contro
   j["feedback_age_us"] = {
       {"min", m.feedback_age_min_us}, {"median", m.feedback_age_median_us}, {"max", m.feedback_age_max_us}};
   j["late_ticks"] = m.late_ticks;
+  j["unmeasured_ticks"] = m.unmeasured_ticks;
   j["outcome"] = to_string(r.outcome);
   j["final_state"] = r.final_state;
   j["final_faults"] = r.final_faults;

@@ -35,8 +35,8 @@ struct LoopSchedule {
   /// The task's synchronous cycle: at each period start it asks the drives to sample and computes when
   /// poll() says so; false: it computes at each period start (free-running drives).
   bool sync = true;
-  NodeClock controller{};  ///< the controller's oscillator; its periods run on it
-  NodeClock vision{};      ///< the companion computer's
+  NodeClock controller{};                  ///< the controller's oscillator; its periods run on it
+  NodeClock vision{};                      ///< the companion computer's
   std::uint64_t references_stop_us = 0;    ///< the reference sender goes silent at this time; 0: never
   std::uint64_t references_resume_us = 0;  ///< and comes back; 0: never
   core::Vec3<double> start = core::Vec3<double>::Zero();  ///< world pose of the odometry's origin
@@ -130,6 +130,7 @@ template <class Status>
   r.running = st.actuation != app::Actuation::kOff;
   r.feedback_age_us = static_cast<double>(st.feedback_age_us);
   r.late = st.late;
+  r.measured = st.measured;
   for (unsigned i = 0; i < 7; ++i)
     r.identification_error[i] = static_cast<double>(c.identification_error(static_cast<int>(i)));
   r.clf_margin = static_cast<double>(c.clf_margin);

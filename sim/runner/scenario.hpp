@@ -51,9 +51,12 @@ struct BusSettings {
   double estop_at = 0.0;                   ///< [s] the bench node sends e-stop; 0: never
   double counts_per_rev = 4096.0 * 62.55;  ///< encoder counts per wheel revolution
   double micro_step_us = 500;              ///< resolution of the event loop
-  double controller_phase_us = 500;  ///< the controller's period starts this long after the drive's
-  /// Synchronous cycle: the task computes when both wheels' samples of its Sync are in, or this long after it.
-  double sync_deadline_us = 3000;
+  double controller_phase_us = 500;        ///< the controller's period starts this long after the drive's
+  /// Synchronous cycle: the task computes when both wheels' samples of its Sync are in, or this long after
+  /// it. The default is the round trip on this bus (Sync out, feedback back, on the micro step's grid), so
+  /// the task computes at the same point of every period: IONC tracks a regular actuation better than a
+  /// late measurement.
+  double sync_deadline_us = 1000;
 };
 
 /// A node's own oscillator: its time runs at (1 + rate) times the world's, from `offset_us` at the world's

@@ -22,10 +22,11 @@ struct TickRecord {
   Eigen::Vector2d current_desired = Eigen::Vector2d::Zero();  ///< chi_3delta,k
   Eigen::Vector2d u = Eigen::Vector2d::Zero();                ///< voltage sent to the drives
   bool saturated = false;
-  bool valid = true;     ///< the controller accepted its input
-  bool running = false;  ///< the task was tracking or braking this tick
+  bool valid = true;             ///< the controller accepted its input
+  bool running = false;          ///< the task was tracking or braking this tick
   double feedback_age_us = 0.0;  ///< how old the older wheel sample was when the task computed
   bool late = false;             ///< synchronous: computed at the deadline without both samples of the cycle
+  bool measured = false;         ///< both wheels' new samples were in (else the controller predicted)
   std::array<double, 7> identification_error{};
   double clf_margin = 0.0;
   bool clf_valid = false;

@@ -55,7 +55,10 @@ struct TaskConfig {
   /// after the request, whichever comes first (poll()). false: the drives sample on their own timers and
   /// the task ticks on its own release; the age of a sample is then estimated from its arrival.
   bool sync = true;
-  std::uint32_t sync_deadline_us = 3000;
+  /// Set it to the bus's round trip (the Sync out, both feedback frames back): the task then computes at the
+  /// same point of every period, and a sample that misses it counts as not measured. 1.5 ms covers three
+  /// 8-byte frames at 500 kbit/s and the drives' answer.
+  std::uint32_t sync_deadline_us = 1500;
   std::uint32_t feedback_transfer_us = 300;  ///< free-running: a sample's time from the drive to the task
   /// A counter step of up to 4 (three frames lost) still carries fresh data on these streams; larger steps,
   /// steps back and repeats are not used, and are counted.
@@ -219,7 +222,6 @@ class ControlTask {
 
   // ---- read
   void read(Bus& bus, Motors& motors) {
-    command_ = Command::kNone;
     drain(bus, motors);
     collect(motors);
     (void)e2e_reference_.on_tick();
@@ -256,9 +258,10 @@ class ControlTask {
       if (sample.received_us > now_us_) sample.received_us = now_us_;
       WheelFeedback& f = feedback_[w];
       f.value = sample;
-      const std::uint64_t transfer = std::min<std::uint64_t>(sample.received_us, config_.feedback_transfer_us);
-      f.sampled_us = config_.sync ? sync_time_us_[sample.cycle % hal::kCycleModulo]
-                                  : sample.received_us - transfer;
+      const std::uint64_t transfer =
+          std::min<std::uint64_t>(sample.received_us, config_.feedback_transfer_us);
+      f.sampled_us =
+          config_.sync ? sync_time_us_[sample.cycle % hal::kCycleModulo] : sample.received_us - transfer;
       if (f.sampled_us > sample.received_us) f.sampled_us = sample.received_us;
       f.seen = true;
       f.fresh = true;
@@ -421,6 +424,7 @@ class ControlTask {
     status_.cycle = cycle_stats_.last_window();
     for (auto& f : feedback_) f.fresh = false;
     cycle_open_ = false;
+    command_ = Command::kNone;  // acted on: the next tick takes the commands that arrive from now on
     status_.reference = reference_.window()[0];
     status_.twist = reference_.twist();
     const std::uint16_t saturation = status_.control.saturated ? protocol::kFaultSaturation : 0;
