@@ -34,6 +34,7 @@ struct PaperRig {
     schedule.ticks = kTicks;
     app::TaskConfig<float> config;
     config.odometry.counts_per_wheel_rev = static_cast<float>(4096.0 * 62.55);  // as the scenario's default
+    config.feedback_transfer_us = 0;  // in process: sampled and applied as the task ticks
     if (!task.configure(config)) return false;
     PlantDriveConfig drive;  // the paper's parameters, the 24 V supply, RK4 with 10 substeps
     return world.configure(drive, PlantState<double>::Zero());

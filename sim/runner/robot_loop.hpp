@@ -40,6 +40,9 @@ struct LoopSchedule {
   std::uint64_t references_stop_us = 0;    ///< the reference sender goes silent at this time; 0: never
   std::uint64_t references_resume_us = 0;  ///< and comes back; 0: never
   core::Vec3<double> start = core::Vec3<double>::Zero();  ///< world pose of the odometry's origin
+  /// A tick's voltage takes effect this long after it computed (the command's trip to the drives); its
+  /// record holds the plant's state at that moment, the instant the tick's reference is for.
+  std::uint64_t actuation_delay_us = 0;
 };
 
 /// Where in a loop step a probe is called (besides the task's own stages).
@@ -153,12 +156,24 @@ void run_robot(World& world, Task& task, References& references, BenchNode<typen
   NodeTimer release(s.period_us, s.phase_us);
   std::uint64_t ticks = 0;
   bool open = false;  // a period has started and its computation is pending
-  const auto compute = [&](std::uint64_t now) {
+  TickRecord pending{};
+  bool has_pending = false;
+  std::uint64_t pending_at = 0;
+  const auto flush = [&] {
+    pending.plant = world.state();
+    sink(pending, task);
+    has_pending = false;
+  };
+  const auto compute = [&](std::uint64_t t, std::uint64_t now) {
     probe(LoopStage::kTickStart);
     task.tick(world.task_port(), world.motors(), now, probe);
     probe(LoopStage::kTickEnd);
+    if (has_pending) flush();
     const double t_tick = static_cast<double>(ticks) * 1e-6 * static_cast<double>(s.period_us);
-    sink(tick_record(task.status(), t_tick, world.sampled(), s.start, refs, tau), task);
+    pending = tick_record(task.status(), t_tick, world.state(), s.start, refs, tau);
+    has_pending = true;
+    pending_at = t + s.actuation_delay_us;
+    if (s.actuation_delay_us == 0) flush();
     refs = ReferencePoll{};
     ++ticks;
     open = false;
@@ -168,6 +183,7 @@ void run_robot(World& world, Task& task, References& references, BenchNode<typen
     world.at(t);
     bench.poll(world.bench_port(), t);
     world.poll(t);
+    if (has_pending && t >= pending_at) flush();  // the command has reached the drives
     // The companion computer does not listen to the controller's frames here.
     while (world.reference_port().receive(ignored)) {
     }
@@ -182,16 +198,17 @@ void run_robot(World& world, Task& task, References& references, BenchNode<typen
     const std::uint64_t now = s.controller.local(t);
     if (release.due(now, s.controller)) {
       // A period still pending at the next release is computed first: the task never skips a tick.
-      if (open && ticks < s.ticks) compute(now);
+      if (open && ticks < s.ticks) compute(t, now);
       if (ticks == s.ticks) break;
       tau = disturbance(t);
       if (s.sync) task.begin_period(world.motors(), now);
       open = true;
     }
-    if (open && (!s.sync || task.poll(world.task_port(), world.motors(), now))) compute(now);
+    if (open && (!s.sync || task.poll(world.task_port(), world.motors(), now))) compute(t, now);
     world.advance(static_cast<double>(s.step_us) * 1e-6, tau);
     probe(LoopStage::kStepEnd);
   }
+  if (has_pending) flush();
 }
 
 }  // namespace diffbot::sim

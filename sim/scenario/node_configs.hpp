@@ -112,6 +112,7 @@ template <typename S = float>
   if (virtual_bus) {
     l.step_us = microseconds(s.bus.micro_step_us * 1e-6);
     l.phase_us = microseconds(s.bus.controller_phase_us * 1e-6);
+    l.actuation_delay_us = microseconds(s.bus.latency_us * 1e-6);
     if (l.step_us == 0 || l.period_us % l.step_us != 0 || l.phase_us % l.step_us != 0 ||
         l.phase_us >= l.period_us)
       throw ScenarioError(

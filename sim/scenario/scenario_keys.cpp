@@ -427,6 +427,8 @@ Registry build_registry() {
   add_number(r, "controller.u_max", positive(1e4, "a supply voltage", "V"),
              [](Scenario& s) -> double& { return s.ionc.u_max; });
   add_bool(r, "controller.feedforward", [](Scenario& s) -> bool& { return s.ionc.feedforward; });
+  add_bool(r, "controller.predict_to_actuation",
+           [](Scenario& s) -> bool& { return s.ionc.predict_to_actuation; });
   add_bool(r, "controller.twist_ahead", [](Scenario& s) -> bool& { return s.ionc.twist_ahead; });
   add_enum<core::LookAhead>(r, "controller.look_ahead",
                             [](Scenario& s) -> core::LookAhead& { return s.ionc.look_ahead; },

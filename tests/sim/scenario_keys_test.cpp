@@ -388,7 +388,8 @@ TEST(ScenarioValidate, TheEncoderMustResolveTheWheelSpeedLimit) {
 }
 
 TEST(ScenarioValidate, IoncInputGainsTheControllerCannotUseNameTheKeys) {
-  const std::string e = validate_error({"controller.input_gains=zoh", "controller.nominal.La=1e-6"});
+  const std::string e = validate_error(
+      {"controller.input_gains=zoh", "controller.nominal.La=1e-9", "controller.nominal.Ra=1e-9"});
   EXPECT_TRUE(contains(e, "controller.nominal.*") && contains(e, "controller.input_gains = zoh") &&
               contains(e, "T = 0.01 s"))
       << e;

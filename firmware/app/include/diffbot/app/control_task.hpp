@@ -59,7 +59,9 @@ struct TaskConfig {
   /// same point of every period, and a sample that misses it counts as not measured. 1.5 ms covers three
   /// 8-byte frames at 500 kbit/s and the drives' answer.
   std::uint32_t sync_deadline_us = 1500;
-  std::uint32_t feedback_transfer_us = 300;  ///< free-running: a sample's time from the drive to the task
+  /// A frame's time from sender to receiver on this bus: a free-running sample's from the drive to the task,
+  /// a Sync's from the task to the drives (which sample when it arrives).
+  std::uint32_t feedback_transfer_us = 300;
   /// A counter step of up to 4 (three frames lost) still carries fresh data on these streams; larger steps,
   /// steps back and repeats are not used, and are counted.
   protocol::E2eConfig e2e{4};
@@ -260,8 +262,9 @@ class ControlTask {
       f.value = sample;
       const std::uint64_t transfer =
           std::min<std::uint64_t>(sample.received_us, config_.feedback_transfer_us);
-      f.sampled_us =
-          config_.sync ? sync_time_us_[sample.cycle % hal::kCycleModulo] : sample.received_us - transfer;
+      f.sampled_us = config_.sync
+                         ? sync_time_us_[sample.cycle % hal::kCycleModulo] + config_.feedback_transfer_us
+                         : sample.received_us - transfer;
       if (f.sampled_us > sample.received_us) f.sampled_us = sample.received_us;
       f.seen = true;
       f.fresh = true;
@@ -406,6 +409,8 @@ class ControlTask {
       ci.twist_ahead = reference_.twist_ahead();
       ci.has_twist_ahead = true;
       ci.measured = measured;
+      // The voltage takes effect when the command reaches the drives: one transfer after now.
+      ci.sample_age = static_cast<S>(sample_age_us() + config_.feedback_transfer_us) * S(1e-6);
       probe(TaskStage::kControllerStart);
       status_.control = controller_.step(ci);
       probe(TaskStage::kControllerEnd);
@@ -416,8 +421,7 @@ class ControlTask {
       reference_.advance();
     }
     status_.pose = odometry_.pose();
-    status_.feedback_age_us =
-        now_us_ - std::min(std::min(feedback_[0].sampled_us, feedback_[1].sampled_us), now_us_);
+    status_.feedback_age_us = sample_age_us();
     status_.reference_age_us = now_us_ - reference_last_valid_us_;
     status_.measured = measured;
     if (feedback_[0].seen && feedback_[1].seen) cycle_stats_.record(status_.feedback_age_us, status_.late);
@@ -429,6 +433,11 @@ class ControlTask {
     status_.twist = reference_.twist();
     const std::uint16_t saturation = status_.control.saturated ? protocol::kFaultSaturation : 0;
     status_.faults = static_cast<std::uint16_t>(status_.supervisor.faults | info_faults_ | saturation);
+  }
+
+  /// How old the older wheel sample is now [us]: the age of the state the controller acts on.
+  [[nodiscard]] std::uint64_t sample_age_us() const {
+    return now_us_ - std::min(std::min(feedback_[0].sampled_us, feedback_[1].sampled_us), now_us_);
   }
 
   /// The controller's voltages for the drives; a non-finite one never leaves the task (0 V, stage off).

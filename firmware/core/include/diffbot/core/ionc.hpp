@@ -23,12 +23,20 @@
 /// with f = w_3 phi_3 - chi_3delta,k+1 and u the whole voltage, which leaves a steady current error of
 /// 2R (2R + g^T P g)^-1 f.
 ///
+/// Sample age. The drives sample before the voltage of this tick takes effect: by IoncInput::sample_age,
+/// while the previous tick's voltage is still applied. With `predict_to_actuation` (default) the measured
+/// state is moved forward to the moment of actuation with that voltage (AgePredictor: the nominal drive
+/// model's exact step over the age), and the whole law, the training included, runs on the predicted state,
+/// so that the identifier learns steps from actuation to actuation. Without it a sample older than about
+/// T/2 makes the current block's inversion unstable (docs/ionc_design.md, "Sample age").
+///
 /// Contract: step() is O(1), allocation-free, non-blocking and never throws; non-finite inputs yield u = 0
 /// and valid = false. Call from the control task only.
 
 #include <array>
 #include <cstdint>
 
+#include "diffbot/core/age_predictor.hpp"
 #include "diffbot/core/block_control.hpp"
 #include "diffbot/core/inverse_optimal.hpp"
 #include "diffbot/core/reference.hpp"
@@ -52,6 +60,7 @@ struct IoncSettings {
   /// Fixed weights w'_2, w'_3: Euler, because with the exact ZOH gains the current loop chatters at the
   /// start (docs/ionc_design.md, "Fixed weights").
   InputGainModel input_gains = InputGainModel::kEuler;
+  bool predict_to_actuation = true;  ///< move the sample forward by its age, see above
 };
 
 template <typename S>
@@ -66,6 +75,8 @@ struct IoncInput {
   /// false: no new measurement this tick (feedback frames lost). The identifier's one-step prediction then
   /// stands in for the state and nothing is trained, instead of acting on stale values.
   bool measured = true;
+  /// [s] from the sampling of chi to the moment this tick's voltage takes effect; 0: at once.
+  S sample_age = S(0);
 };
 
 template <typename S>
@@ -106,6 +117,7 @@ class Ionc {
     RhonnSettings<S> rs = s.rhonn;
     rs.T = s.T;
     if (!rhonn_.configure(rs, g)) return false;
+    if (!predictor_.configure(s.nominal, s.T)) return false;
     settings_ = s;
     w2_inverse_ = g.w2.inverse();
     g3_ = g.w3.asDiagonal();
@@ -126,16 +138,19 @@ class Ionc {
       return out;  // u = 0, valid = false
     }
     const bool substitute = !in.measured && rhonn_.has_prediction();
-    const BlockState<S> chi = substitute ? rhonn_.prediction() : in.chi;
     const S T = settings_.T;
-    const std::array<Vec3<S>, kReferenceWindow> ref = reference_ahead(in, T);
-    const BlockGains<S>& k = settings_.gains;
-    const InputGains<S>& g = rhonn_.gains();
-
+    const bool predict = !substitute && settings_.predict_to_actuation && have_previous_;
+    const BlockState<S> chi = substitute ? rhonn_.prediction()
+                              : predict
+                                  ? predictor_.advance(in.chi, prev_u_, sample_fraction(in.sample_age, T))
+                                  : in.chi;
     if (!substitute) {
       out.training = rhonn_.train(chi);
       out.identification_error = rhonn_.error();
     }
+    const std::array<Vec3<S>, kReferenceWindow> ref = reference_ahead(in, T);
+    const BlockGains<S>& k = settings_.gains;
+    const InputGains<S>& g = rhonn_.gains();
 
     const Features<S> f = rhonn_.features_of(chi);
     const NeuralDrift<S> d = rhonn_.drift(chi, f);
@@ -208,6 +223,7 @@ class Ionc {
     prev_current_des_next_ = current_des_next;
     prev_z3_ = z3;
     prev_u_bar_ = out.u - u_eq;  // the part of the applied input the law chose
+    prev_u_ = out.u;
     have_previous_ = true;
     return out;
   }
@@ -227,6 +243,10 @@ class Ionc {
     return ref;
   }
 
+  /// The sample age as a fraction of the period, within [0, 1]: an older sample is predicted over one step
+  /// only (the feedback timeout of the task handles stale feedback).
+  static S sample_fraction(S age, S T) { return clamp(age / T, S(0), S(1)); }
+
   static bool input_finite(const IoncInput<S>& in) {
     if (!in.chi.pose.allFinite() || !in.chi.wheel.allFinite() || !in.chi.current.allFinite()) return false;
     for (const auto& p : in.reference) {
@@ -237,16 +257,19 @@ class Ionc {
         if (!std::isfinite(t.v) || !std::isfinite(t.omega)) return false;
       }
     }
-    return std::isfinite(in.reference_twist.v) && std::isfinite(in.reference_twist.omega);
+    return std::isfinite(in.reference_twist.v) && std::isfinite(in.reference_twist.omega) &&
+           std::isfinite(in.sample_age);
   }
 
   IoncSettings<S> settings_{};
   Rhonn<S> rhonn_{};
+  AgePredictor<S> predictor_{};
   Mat2<S> w2_inverse_ = Mat2<S>::Identity();
   Mat2<S> g3_ = Mat2<S>::Identity();
   Vec2<S> prev_current_des_next_ = Vec2<S>::Zero();
   Vec2<S> prev_z3_ = Vec2<S>::Zero();
   Vec2<S> prev_u_bar_ = Vec2<S>::Zero();
+  Vec2<S> prev_u_ = Vec2<S>::Zero();
   bool have_previous_ = false;
 };
 

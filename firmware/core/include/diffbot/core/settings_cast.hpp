@@ -36,6 +36,7 @@ template <typename T, typename S>
   o.look_ahead = s.look_ahead;
   o.twist_ahead = s.twist_ahead;
   o.input_gains = s.input_gains;
+  o.predict_to_actuation = s.predict_to_actuation;
   return o;
 }
 
