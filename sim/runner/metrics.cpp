@@ -42,7 +42,7 @@ RunSummary SummaryBuilder::finish(const Eigen::Vector3d& goal, unsigned covarian
   for (unsigned b = 0; b < kAgeBins; ++b) {
     seen += age_bins_[b];
     if (s.ticks > 0 && 2 * seen >= s.ticks) {
-      s.feedback_age_median_us = 100.0 * (b + 1);
+      s.feedback_age_median_us = 100.0 * b;  // the bin's lower edge
       break;
     }
   }

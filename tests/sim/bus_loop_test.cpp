@@ -66,14 +66,35 @@ TEST(BusLoop, PaperScenarioTracksAsTheInProcessLoopDoesWithinTheMeasuredGap) {
   EXPECT_LT(log.result.bus->load_500k, 0.2);
 }
 
-TEST(BusLoop, IoncToleratesThreeMillisecondsFromSampleToActuation) {
-  // The task runs 3 ms after the driver's sample instead of 0.5 ms. IONC meets the bars up to 3 ms and
-  // chatters at the rails from 4-5 ms on (docs/controller_comparison.md, "Sample-to-actuation delay"); this
-  // pins the margin a board integration has to respect.
-  const Scenario s = scenario({"bus.controller_phase_us=3000"});
-  const RunSummary m = run_virtual_bus(s).summary;
-  expect_tracking_bars(m, "phase 3 ms");
-  EXPECT_LE(m.goal_error, 0.02);
+TEST(BusLoop, FreeRunningDrivesAnyFeedbackAgeMeetsTheBarsWithinThreeTimesTheHalfMillisecondSigma) {
+  // Free-running drives: the task computes 0.5, 5 and 9.5 ms after the drive's sample. IONC predicts the
+  // sample forward to actuation (docs/ionc_design.md, "Sample age"); without that it saturates on most ticks
+  // from 5 ms on, which the last run pins.
+  const RunSummary near = run_virtual_bus(scenario({"drive.sync=false", "bus.controller_phase_us=500"})).summary;
+  expect_tracking_bars(near, "phase 0.5 ms");
+  for (const char* phase : {"bus.controller_phase_us=5000", "bus.controller_phase_us=9500"}) {
+    const RunSummary m = run_virtual_bus(scenario({"drive.sync=false", phase})).summary;
+    expect_tracking_bars(m, phase);
+    EXPECT_LE(m.goal_error, 0.02) << phase;
+    for (unsigned a = 0; a < 3; ++a) EXPECT_LE(m.tracking[a].std, 3.0 * near.tracking[a].std) << phase << a;
+  }
+  const RunSummary off = run_virtual_bus(scenario({"drive.sync=false", "bus.controller_phase_us=9500",
+                                                    "controller.predict_to_actuation=false"}))
+                             .summary;
+  EXPECT_GT(off.saturation_fraction, 0.2);
+}
+
+TEST(BusLoop, SyncCycleTracksAsTheInProcessLoopAtEveryDriveClockError) {
+  // The drives sample on the task's Sync whatever their own oscillator does: a drive clock 1 % slow or fast,
+  // started 3.7 ms out of phase, tracks within 1.5x of the in-process loop's sigma.
+  const RunSummary direct = run_closed_loop(scenario({})).summary;
+  for (const char* rate : {"clock.drive.rate=-0.01", "clock.drive.rate=0.01"}) {
+    const RunSummary m = run_virtual_bus(scenario({rate, "clock.drive.offset_us=3700"})).summary;
+    expect_tracking_bars(m, rate);
+    EXPECT_LE(m.goal_error, 0.02) << rate;
+    EXPECT_EQ(m.late_ticks, 0u) << rate;
+    for (unsigned a = 0; a < 3; ++a) EXPECT_LE(m.tracking[a].std, 1.5 * direct.tracking[a].std) << rate << a;
+  }
 }
 
 TEST(BusLoop, TenPercentLossAndOnePercentCorruptionStillMeetTheBarsWithinTwiceAndEveryCorruptionIsCaught) {
