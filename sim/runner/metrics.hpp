@@ -24,7 +24,8 @@ struct RunSummary {
   double goal_error = 0.0;  ///< |final position - goal position| [m]
   unsigned ticks = 0;
   unsigned invalid_ticks = 0;  ///< ticks on which the controller rejected its input
-  /// How old the wheel samples were when the task computed [us]: minimum, median (to 100 us, rounded down), maximum.
+  /// How old the wheel samples were when the task computed [us]: minimum, median (to 100 us, rounded down),
+  /// maximum.
   double feedback_age_min_us = 0.0, feedback_age_median_us = 0.0, feedback_age_max_us = 0.0;
   unsigned late_ticks = 0;        ///< synchronous cycle: ticks released by the deadline
   unsigned unmeasured_ticks = 0;  ///< ticks without both wheels' new samples
