@@ -50,8 +50,12 @@ class NativeDrives {
     }
     if (r.sequence_error()) ++counters_.sequence_errors;
     if (r.usable && configured_) {
-      sample_[w] = hal::WheelSample{m.wheel_speed,   m.current, m.encoder_count,
-                                    m.enabled,       m.fault,   rx.timestamp_us,
+      sample_[w] = hal::WheelSample{m.wheel_speed,
+                                    m.current,
+                                    m.encoder_count,
+                                    m.enabled,
+                                    m.fault,
+                                    rx.timestamp_us,
                                     protocol::frame_counter(rx.frame)};
       fresh_[w] = true;
       ++counters_.samples;
