@@ -20,7 +20,9 @@ class LocalTimePort {
     rx.timestamp_us = clock_.local(rx.timestamp_us);
     return true;
   }
-  bool set_filters(const hal::CanFilter* filters, std::size_t count) { return inner_.set_filters(filters, count); }
+  bool set_filters(const hal::CanFilter* filters, std::size_t count) {
+    return inner_.set_filters(filters, count);
+  }
   [[nodiscard]] hal::CanBusState state() const { return inner_.state(); }
   [[nodiscard]] hal::CanCounters counters() const { return inner_.counters(); }
   void recover() { inner_.recover(); }

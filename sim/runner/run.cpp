@@ -5,10 +5,10 @@
 #include <stdexcept>
 #include <type_traits>
 
+#include "bus/local_time_port.hpp"
 #include "diffbot/app/native_drives.hpp"
 #include "diffbot/hal/virtual_can.hpp"
 #include "runner/controller_dispatch.hpp"
-#include "bus/local_time_port.hpp"
 #include "runner/robot.hpp"
 #include "scenario/node_configs.hpp"
 

@@ -51,7 +51,8 @@ std::vector<Table1Row> default_table1_rows() {
        true},
       // A free-running drive whose clock runs 0.1 % fast: the feedback's age sweeps the whole period three
       // times in the 30 s.
-      {"drives on their own clock", {"drive.sync=false", "clock.drive.rate=0.001", "controller.scalar=float"},
+      {"drives on their own clock",
+       {"drive.sync=false", "clock.drive.rate=0.001", "controller.scalar=float"},
        true},
   };
 }

@@ -47,8 +47,10 @@ std::vector<TimingPoint> run_timing_sweep(const Scenario& base, unsigned threads
       }
     }
   }
-  for (TimingPoint& p : points) p.scenario = point_scenario(base, p.controller, p.sync, p.phase_us, p.drive_rate);
-  parallel_jobs(points.size(), threads, [&](std::size_t i) { points[i].result = run_virtual_bus(points[i].scenario); });
+  for (TimingPoint& p : points)
+    p.scenario = point_scenario(base, p.controller, p.sync, p.phase_us, p.drive_rate);
+  parallel_jobs(points.size(), threads,
+                [&](std::size_t i) { points[i].result = run_virtual_bus(points[i].scenario); });
   return points;
 }
 
@@ -63,8 +65,10 @@ void print_timing_sweep(std::ostream& out, const std::vector<TimingPoint>& point
     out << line;
   };
   const char* header =
-      "  ctrl  point             sigma_x   sigma_y  sigma_th   sat %    du V  goal m  age med   late  outcome\n";
-  out << "Timing sweep over the virtual bus, truth-fed references; sigma in m, m, rad; age: the median age of "
+      "  ctrl  point             sigma_x   sigma_y  sigma_th   sat %    du V  goal m  age med   late  "
+      "outcome\n";
+  out << "Timing sweep over the virtual bus, truth-fed references; sigma in m, m, rad; age: the median age "
+         "of "
          "the\n  wheel samples when the task computed [us]; late: ticks released by the sync deadline\n";
   out << "\nFree-running drive, controller phase after the drive's sample (equal clocks)\n" << header;
   for (const TimingPoint& p : points) {
@@ -100,7 +104,8 @@ nlohmann::ordered_json timing_sweep_json(const std::vector<TimingPoint>& points)
   return a;
 }
 
-int run_timing_sweep_command(const Scenario& base, const std::string& json_path, bool quiet, unsigned threads) {
+int run_timing_sweep_command(const Scenario& base, const std::string& json_path, bool quiet,
+                             unsigned threads) {
   const auto start = std::chrono::steady_clock::now();
   const auto points = run_timing_sweep(base, threads);
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

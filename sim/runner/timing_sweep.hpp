@@ -34,6 +34,7 @@ void print_timing_sweep(std::ostream& out, const std::vector<TimingPoint>& point
 [[nodiscard]] nlohmann::ordered_json timing_sweep_json(const std::vector<TimingPoint>& points);
 
 /// Prints both tables, writes the JSON where asked, the wall time on stderr. Returns the exit code.
-int run_timing_sweep_command(const Scenario& base, const std::string& json_path, bool quiet, unsigned threads);
+int run_timing_sweep_command(const Scenario& base, const std::string& json_path, bool quiet,
+                             unsigned threads);
 
 }  // namespace diffbot::sim

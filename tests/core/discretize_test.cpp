@@ -1,5 +1,5 @@
-#include "diffbot/core/age_predictor.hpp"
 #include "diffbot/core/discretize.hpp"
+#include "diffbot/core/age_predictor.hpp"
 
 #include <gtest/gtest.h>
 

@@ -70,7 +70,8 @@ TEST(BusLoop, FreeRunningDrivesAnyFeedbackAgeMeetsTheBarsWithinThreeTimesTheHalf
   // Free-running drives: the task computes 0.5, 5 and 9.5 ms after the drive's sample. IONC predicts the
   // sample forward to actuation (docs/ionc_design.md, "Sample age"); without that it saturates on most ticks
   // from 5 ms on, which the last run pins.
-  const RunSummary near = run_virtual_bus(scenario({"drive.sync=false", "bus.controller_phase_us=500"})).summary;
+  const RunSummary near =
+      run_virtual_bus(scenario({"drive.sync=false", "bus.controller_phase_us=500"})).summary;
   expect_tracking_bars(near, "phase 0.5 ms");
   for (const char* phase : {"bus.controller_phase_us=5000", "bus.controller_phase_us=9500"}) {
     const RunSummary m = run_virtual_bus(scenario({"drive.sync=false", phase})).summary;
@@ -79,7 +80,7 @@ TEST(BusLoop, FreeRunningDrivesAnyFeedbackAgeMeetsTheBarsWithinThreeTimesTheHalf
     for (unsigned a = 0; a < 3; ++a) EXPECT_LE(m.tracking[a].std, 3.0 * near.tracking[a].std) << phase << a;
   }
   const RunSummary off = run_virtual_bus(scenario({"drive.sync=false", "bus.controller_phase_us=9500",
-                                                    "controller.predict_to_actuation=false"}))
+                                                   "controller.predict_to_actuation=false"}))
                              .summary;
   EXPECT_GT(off.saturation_fraction, 0.2);
 }

@@ -13,7 +13,8 @@
 namespace diffbot::core {
 
 template <class C>
-concept TrackingController = requires(C& c, const typename C::Settings& s, const IoncInput<typename C::Scalar>& in) {
+concept TrackingController = requires(C& c, const typename C::Settings& s,
+                                      const IoncInput<typename C::Scalar>& in) {
   typename C::Scalar;
   typename C::Settings;
   { c.configure(s) } -> std::same_as<bool>;
