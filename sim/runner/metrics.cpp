@@ -1,5 +1,7 @@
 #include "runner/metrics.hpp"
 
+#include <algorithm>
+
 #include "diffbot/core/math.hpp"
 
 namespace diffbot::sim {
@@ -42,7 +44,7 @@ RunSummary SummaryBuilder::finish(const Eigen::Vector3d& goal, unsigned covarian
   for (unsigned b = 0; b < kAgeBins; ++b) {
     seen += age_bins_[b];
     if (s.ticks > 0 && 2 * seen >= s.ticks) {
-      s.feedback_age_median_us = 100.0 * b;  // the bin's lower edge
+      s.feedback_age_median_us = std::clamp(100.0 * b, age_min_, age_max_);  // the bin's lower edge
       break;
     }
   }

@@ -20,13 +20,13 @@ using Task = ControlTask<hal::VirtualCanPort, Drives>;
 
 /// The control task on a virtual bus with a scripted peer playing driver, vision and bench.
 struct Rig {
-  Rig()
+  explicit Rig(const TaskConfig<>& config = TaskConfig<>{})
       : bus(clock, hal::VirtualCanFaults{}, 1),
         fw(bus.attach("controller")),
         peer(bus.attach("peer")),
         drives(fw) {
-    EXPECT_TRUE(drives.configure(ids, TaskConfig<>{}.e2e));
-    EXPECT_TRUE(task.configure(TaskConfig<>{}));
+    EXPECT_TRUE(drives.configure(ids, config.e2e));
+    EXPECT_TRUE(task.configure(config));
   }
 
   void send(const hal::CanFrame& f) { ASSERT_EQ(peer.send(f), hal::CanTxResult::kQueued); }
@@ -117,6 +117,58 @@ TEST(ControlTask, BootsIdleAndSendsTheHeartbeatAtTenHertz) {
   EXPECT_EQ(heartbeats, 10);
   EXPECT_EQ(r.task.status().supervisor.state, State::kIdle);
   EXPECT_FALSE(r.task.status().command.enable);
+}
+
+TEST(CycleStats, AWindowOfAHundredTicksGivesMinMedianMaxAndTheLateCount) {
+  CycleStats c;
+  for (int k = 0; k < 99; ++k) c.record(k < 60 ? 1000 : 2500, false);
+  EXPECT_EQ(c.last_window().ticks, 0u) << "no window before the hundredth tick";
+  c.record(9000, true);
+  const CycleSummary& w = c.last_window();
+  EXPECT_EQ(w.ticks, 100u);
+  EXPECT_EQ(w.age_min_us, 1000u);
+  EXPECT_EQ(w.age_median_us, 1000u);
+  EXPECT_EQ(w.age_max_us, 9000u);
+  EXPECT_EQ(w.late, 1u);
+  EXPECT_EQ(c.late_total(), 1u);
+  // The next window starts empty; ages at 0 give a median of 0 (the bin's lower edge, within [min, max]), and
+  // ages past the histogram's range still give the exact maximum.
+  for (int k = 0; k < 100; ++k) c.record(k == 0 ? 50000 : 0, false);
+  EXPECT_EQ(c.last_window().age_min_us, 0u);
+  EXPECT_EQ(c.last_window().age_median_us, 0u);
+  EXPECT_EQ(c.last_window().age_max_us, 50000u);
+  EXPECT_EQ(c.last_window().late, 0u);
+  EXPECT_EQ(c.ticks_total(), 200u);
+}
+
+TEST(ControlTask, TheCycleTimingGoesOutWithTheHeartbeat) {
+  // Free-running drives, the task ticking 0.5 ms after the feedback goes out: every tick acts on samples of
+  // the same age, and each heartbeat carries the last closed window of the task's statistics.
+  TaskConfig<> config;
+  config.sync = false;
+  Rig r(config);
+  std::vector<protocol::TelemetryCycle> sent;
+  for (int k = 0; k < 120; ++k) {
+    r.feedback();
+    r.tick();
+    hal::CanRxFrame rx;
+    while (r.peer.receive(rx)) {
+      protocol::TelemetryCycle t;
+      std::uint8_t c = 0;
+      if (protocol::decode(rx.frame, r.ids, t, c) == protocol::DecodeStatus::kOk) sent.push_back(t);
+    }
+  }
+  ASSERT_EQ(sent.size(), 12u) << "one per heartbeat";
+  EXPECT_EQ(sent[0].age_max_ms, 0.0f) << "no window yet";
+  const protocol::TelemetryCycle& last = sent.back();
+  const CycleSummary& w = r.task.status().cycle;
+  ASSERT_EQ(w.ticks, 100u);
+  EXPECT_GT(w.age_min_us, 0u);
+  EXPECT_EQ(w.age_min_us, w.age_max_us);
+  EXPECT_NEAR(last.age_min_ms, 1e-3f * static_cast<float>(w.age_min_us), 1e-3f);
+  EXPECT_NEAR(last.age_median_ms, 1e-3f * static_cast<float>(w.age_median_us), 1e-3f);
+  EXPECT_NEAR(last.age_max_ms, 1e-3f * static_cast<float>(w.age_max_us), 1e-3f);
+  EXPECT_EQ(last.late, 0u);
 }
 
 TEST(ControlTask, EnableStartsTrackingWithFiniteBoundedCommands) {

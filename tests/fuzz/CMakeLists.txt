@@ -35,7 +35,8 @@ set(_decoders
     telemetry_ident_drive:TelemetryIdentDrive:kTelemetryIdentDrive
     telemetry_clf:TelemetryClf:kTelemetryClf
     sim_truth_pose:SimTruthPose:kSimTruthPose
-    sync:Sync:kSync)
+    sync:Sync:kSync
+    telemetry_cycle:TelemetryCycle:kTelemetryCycle)
 foreach(entry ${_decoders})
   string(REPLACE ":" ";" parts ${entry})
   list(GET parts 0 name)

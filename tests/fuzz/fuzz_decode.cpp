@@ -75,6 +75,10 @@ bool valid_pose(const Pose& m) {
          within(m.e_i1, kMaxIdentCurrent) && within(m.e_i2, kMaxIdentCurrent);
 }
 [[maybe_unused]] bool valid_values(const Sync&) { return true; }  // no payload: acceptance is the whole check
+[[maybe_unused]] bool valid_values(const TelemetryCycle& m) {
+  const auto age = [](float a) { return std::isfinite(a) && a >= 0.0f && a <= kMaxCycleAge; };
+  return age(m.age_min_ms) && age(m.age_median_ms) && age(m.age_max_ms) && m.late <= kMaxLateCycles;
+}  // no payload: acceptance is the whole check
 [[maybe_unused]] bool valid_values(const TelemetryClf& m) {
   return within(m.margin, kMaxClfMargin) && std::isfinite(m.lyapunov) && m.lyapunov >= 0.0f &&
          m.lyapunov <= kMaxLyapunov;

@@ -52,6 +52,8 @@ const char* target_of(protocol::MessageKind k) {
       return "fuzz_decode_sim_truth_pose";
     case protocol::MessageKind::kSync:
       return "fuzz_decode_sync";
+    case protocol::MessageKind::kTelemetryCycle:
+      return "fuzz_decode_telemetry_cycle";
     case protocol::MessageKind::kUnknown:
       break;
   }

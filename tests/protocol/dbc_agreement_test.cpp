@@ -155,7 +155,7 @@ TEST(DiffbotDbc, ScaleAndRangeOfEverySignalMatchTheFirmwareLimits) {
       ++checked;
     }
   }
-  EXPECT_EQ(checked, 45);
+  EXPECT_EQ(checked, 49);
 }
 
 TEST(DiffbotDbc, SyncIsTheHeaderAloneFromTheControllerToTheDrivers) {
@@ -247,7 +247,7 @@ TEST(DiffbotDbc, FirmwareFramesDecodeThroughTheDbc) {
       }
     }
   }
-  EXPECT_EQ(frames, 14 * 4 * (5 + 16));
+  EXPECT_EQ(frames, 15 * 4 * (5 + 16));
 }
 
 TEST(DiffbotDbc, DbcFramesDecodeThroughTheFirmwareAndEqualItsOwnFrames) {

@@ -259,6 +259,26 @@ std::vector<Codec> make_codecs() {
                       if (s == DecodeStatus::kOk) out = {};  // no signals besides CRC and counter
                       return s;
                     }});
+  c.push_back(
+      Codec{MessageKind::kTelemetryCycle,
+            "TelemetryCycle",
+            {scaled("age_min", kMaxCycleAge, 0.01, false), scaled("age_median", kMaxCycleAge, 0.01, false),
+             scaled("age_max", kMaxCycleAge, 0.01, false), int_field("late", kMaxLateCycles)},
+            [](const Values& v, std::uint8_t k, const NodeIds& ids, hal::CanFrame& out) {
+              return encode(TelemetryCycle{f(v, "age_min"), f(v, "age_median"), f(v, "age_max"),
+                                           integer<std::uint16_t>(v, "late")},
+                            k, ids, out);
+            },
+            [](const hal::CanFrame& fr, const NodeIds& ids, Values& out, std::uint8_t& k) {
+              TelemetryCycle m;
+              const DecodeStatus s = decode_struct(fr, ids, m, k);
+              if (s == DecodeStatus::kOk)
+                out = {{"age_min", m.age_min_ms},
+                       {"age_median", m.age_median_ms},
+                       {"age_max", m.age_max_ms},
+                       {"late", m.late}};
+              return s;
+            }});
   return c;
 }
 

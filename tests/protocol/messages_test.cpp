@@ -256,7 +256,7 @@ TEST(MessageRoundTrip, EveryMessageAtItsLimitsAndOnRandomValues) {
       }
     }
   }
-  EXPECT_EQ(checked, 14 * 3 * (5 + 32));
+  EXPECT_EQ(checked, 15 * 3 * (5 + 32));
 }
 
 TEST(MessageRoundTrip, ExactLimitsDecodeToTheHeaderConstants) {
@@ -501,8 +501,9 @@ TEST(MessageDecode, RejectsEveryReservedBitOfEveryMessage) {
     }
   }
   // Reserved bits per message: Command 44, MotorCommand 19, feedback 2 x 2, Reference 20, poses and errors 4
-  // x 6 (SimTruthPose included), heartbeat 0, ident drive 4, CLF 1, Sync 52 (everything after the counter).
-  EXPECT_EQ(reserved, 44 + 19 + 2 + 2 + 20 + 4 + 0 + 4 + 4 + 4 + 4 + 1 + 4 + 52);
+  // x 6 (SimTruthPose included), heartbeat 0, ident drive 4, CLF 1, Sync 52 (everything after the counter),
+  // TelemetryCycle 4.
+  EXPECT_EQ(reserved, 44 + 19 + 2 + 2 + 20 + 4 + 0 + 4 + 4 + 4 + 4 + 1 + 4 + 52 + 4);
 }
 
 TEST(MessageDecode, ValidateAcceptsEveryValidFrameOfEveryKind) {
@@ -633,7 +634,7 @@ TEST(MessageBitFlips, EveryDoubleBitFlipInTheDataIsDetected) {
       }
     }
   }
-  EXPECT_EQ(patterns, 14 * 2016);
+  EXPECT_EQ(patterns, 15 * 2016);
 }
 
 }  // namespace

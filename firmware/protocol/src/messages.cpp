@@ -157,6 +157,16 @@ constexpr std::uint64_t kUsed = kHeaderMask | kValid.mask() | kU1Saturated.mask(
 static_assert(kMargin.max() == kMaxClfMargin && kLyapunov.max() == kMaxLyapunov);
 }  // namespace clf
 
+namespace cycle {
+constexpr Scaled kAgeMin{16, 12, false, 100, 4094};
+constexpr Scaled kAgeMedian{28, 12, false, 100, 4094};
+constexpr Scaled kAgeMax{40, 12, false, 100, 4094};
+constexpr Bits kLate{52, 12};
+constexpr std::uint64_t kUsed =
+    kHeaderMask | kAgeMin.mask() | kAgeMedian.mask() | kAgeMax.mask() | kLate.mask();
+static_assert(kAgeMax.max() == kMaxCycleAge);
+}  // namespace cycle
+
 namespace sync_frame {
 constexpr std::uint64_t kUsed = kHeaderMask;  // no payload: every bit after the counter is reserved
 }  // namespace sync_frame
@@ -632,6 +642,31 @@ DecodeStatus decode(const hal::CanFrame& f, const NodeIds& ids, Sync& out, std::
   return s;
 }
 
+// ---- TelemetryCycle
+
+EncodeStatus encode(const TelemetryCycle& m, std::uint8_t counter, const NodeIds& ids, hal::CanFrame& out) {
+  if (m.late > kMaxLateCycles) return EncodeStatus::kOutOfRange;
+  Writer w;
+  w.put<cycle::kAgeMin>(m.age_min_ms);
+  w.put<cycle::kAgeMedian>(m.age_median_ms);
+  w.put<cycle::kAgeMax>(m.age_max_ms);
+  w.put_bits<cycle::kLate>(std::uint32_t{m.late});
+  return finish(MessageKind::kTelemetryCycle, w, counter, ids, out);
+}
+
+DecodeStatus decode(const hal::CanFrame& f, const NodeIds& ids, TelemetryCycle& out, std::uint8_t& counter) {
+  std::uint64_t word = 0;
+  const DecodeStatus s = open(f, MessageKind::kTelemetryCycle, ids, cycle::kUsed, counter, word);
+  if (s != DecodeStatus::kOk) return s;
+  Reader r(word);
+  TelemetryCycle m;
+  m.age_min_ms = r.get<cycle::kAgeMin>();
+  m.age_median_ms = r.get<cycle::kAgeMedian>();
+  m.age_max_ms = r.get<cycle::kAgeMax>();
+  m.late = static_cast<std::uint16_t>(r.get_bits<cycle::kLate>());
+  return deliver(r, m, out);
+}
+
 // ---- Any kind
 
 DecodeStatus validate(const hal::CanFrame& f, const NodeIds& ids) {
@@ -688,6 +723,10 @@ DecodeStatus validate(const hal::CanFrame& f, const NodeIds& ids) {
     }
     case MessageKind::kSync: {
       Sync m;
+      return decode(f, ids, m, counter);
+    }
+    case MessageKind::kTelemetryCycle: {
+      TelemetryCycle m;
       return decode(f, ids, m, counter);
     }
     case MessageKind::kUnknown:

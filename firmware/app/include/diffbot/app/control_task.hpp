@@ -4,7 +4,8 @@
 ///   read:   drain every received frame, check it (decode + E2E), keep the latest usable values per stream;
 ///           take each wheel's new sample from the drives
 ///   update: supervisor, odometry from the wheel samples, reference integration, the controller, limits
-///   write:  voltage command to the drives every tick, heartbeat at 10 Hz, telemetry at 20 Hz
+///   write:  voltage command to the drives every tick, heartbeat and cycle timing at 10 Hz, telemetry at 20
+///   Hz
 ///
 /// The task is a template on its two HAL seams: the CAN bus to the companion computer and the bench
 /// (`hal::CanBus`: the board's bxCAN, SocketCAN, the simulator's buses) and the wheel drives (`hal::MotorIo`:
@@ -479,8 +480,24 @@ class ControlTask {
       hb.overruns = static_cast<std::uint8_t>(counters_.overruns);
       hb.bus_off_count = static_cast<std::uint8_t>(counters_.bus_off);
       send(bus, hb, heartbeat_counter_);
+      send(bus, cycle_telemetry(status_.cycle), cycle_counter_);
     }
     if (tick_index_ % config_.telemetry_every_ticks == 0) write_telemetry(bus);
+  }
+
+  /// The last window of the cycle statistics in the telemetry's units (ms; ages past the range saturate).
+  static protocol::TelemetryCycle cycle_telemetry(const CycleSummary& c) {
+    const auto ms = [](std::uint32_t us) {
+      const float v = static_cast<float>(us) * 0.001f;
+      return v < protocol::kMaxCycleAge ? v : protocol::kMaxCycleAge;
+    };
+    protocol::TelemetryCycle t;
+    t.age_min_ms = ms(c.age_min_us);
+    t.age_median_ms = ms(c.age_median_us);
+    t.age_max_ms = ms(c.age_max_us);
+    t.late =
+        static_cast<std::uint16_t>(c.late < protocol::kMaxLateCycles ? c.late : protocol::kMaxLateCycles);
+    return t;
   }
 
   void write_telemetry(Bus& bus) {
@@ -537,6 +554,7 @@ class ControlTask {
   std::uint64_t last_command_us_ = 0;
   bool have_last_command_ = false;
   protocol::AliveCounter heartbeat_counter_{};
+  protocol::AliveCounter cycle_counter_{};
   protocol::AliveCounter telemetry_counters_[5]{};
   WheelFeedback feedback_[2]{};
   core::Twist<S> reference_command_{};

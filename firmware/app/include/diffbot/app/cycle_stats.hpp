@@ -10,8 +10,9 @@
 namespace diffbot::app {
 
 struct CycleSummary {
-  std::uint32_t age_min_us = 0;     ///< youngest sample age at a tick, over the window
-  std::uint32_t age_median_us = 0;  ///< to the bin (100 us): the upper edge of the bin holding the median
+  std::uint32_t age_min_us = 0;  ///< youngest sample age at a tick, over the window
+  std::uint32_t age_median_us =
+      0;  ///< to the bin (100 us): the lower edge of the bin holding it, in [min, max]
   std::uint32_t age_max_us = 0;
   std::uint32_t ticks = 0;  ///< ticks in the window
   std::uint32_t late = 0;   ///< of them, ticks without both wheels' samples of their cycle
@@ -55,7 +56,10 @@ class CycleStats {
         break;
       }
     }
-    window_.age_median_us = (median_bin + 1u) * kBinUs;
+    const std::uint32_t edge = median_bin * kBinUs;
+    window_.age_median_us = edge < window_.age_min_us   ? window_.age_min_us
+                            : edge > window_.age_max_us ? window_.age_max_us
+                                                        : edge;
     last_ = window_;
     window_ = CycleSummary{};
     histogram_.fill(0u);

@@ -68,11 +68,12 @@ enum class MessageKind : std::uint8_t {
   kTelemetryIdentPose,
   kTelemetryIdentDrive,
   kTelemetryClf,
-  kSimTruthPose,  ///< simulation only: the emulated plant's true pose (diffbot-drive-emu), never hardware
-  kSync,          ///< start of a control period (appended: the other enumerators keep their values)
-  kUnknown,       ///< not a frame of this protocol (identify() only)
+  kSimTruthPose,    ///< simulation only: the emulated plant's true pose (diffbot-drive-emu), never hardware
+  kSync,            ///< start of a control period (appended: the other enumerators keep their values)
+  kTelemetryCycle,  ///< the control cycle's timing statistics (appended)
+  kUnknown,         ///< not a frame of this protocol (identify() only)
 };
-inline constexpr std::size_t kMessageKindCount = 14;  ///< every kind but kUnknown
+inline constexpr std::size_t kMessageKindCount = 15;  ///< every kind but kUnknown
 static_assert(static_cast<std::size_t>(MessageKind::kUnknown) == kMessageKindCount);
 
 /// What the protocol fixes about a message; the DBC carries the same facts.
@@ -105,6 +106,8 @@ inline constexpr std::array<MessageInfo, kMessageKindCount> kMessages{{
     {MessageKind::kSimTruthPose, "SimTruthPose", 0x7D0, NodeRole::kDriver, NodeRole::kDriver, 10},
     // CANopen's SYNC identifier is 0x080; ours adds the controller's node id like every frame it sends.
     {MessageKind::kSync, "Sync", 0x080, NodeRole::kController, NodeRole::kController, 10},
+    {MessageKind::kTelemetryCycle, "TelemetryCycle", 0x350, NodeRole::kController, NodeRole::kController,
+     100},
 }};
 
 /// One entry per kind, in kind order (a missing entry would otherwise be a silent all-zero one).
@@ -190,6 +193,9 @@ static_assert([] {
     case 0x080:
       kind = MessageKind::kSync;
       break;
+    case 0x350:
+      kind = MessageKind::kTelemetryCycle;
+      break;
     default:
       return MessageKind::kUnknown;
   }
@@ -268,10 +274,12 @@ inline constexpr float kMaxTrackingPosition = 3.2767f;  ///< tracking error x, y
 inline constexpr float kMaxTrackingHeading = 3.2767f;   ///< tracking error theta [rad]; 0.1 mrad
 inline constexpr float kMaxIdentPosition = 0.32767f;    ///< identification error x, y [m]; 0.01 mm
 inline constexpr float kMaxIdentHeading = 0.32767f;     ///< identification error theta [rad]; 0.01 mrad
-inline constexpr float kMaxIdentWheelSpeed = 2.047f;  ///< identification error nu [rad/s]; 1 mrad/s (12 bit)
-inline constexpr float kMaxIdentCurrent = 2.047f;     ///< identification error i [A]; 1 mA (12 bit)
-inline constexpr float kMaxClfMargin = 4.0f;          ///< V_bar of Definition 1 [1]; 1e-6 (24 bit)
-inline constexpr float kMaxLyapunov = 40.0f;          ///< V = 1/2 z^T P z >= 0 [1]; 1e-5 (24 bit)
+inline constexpr float kMaxIdentWheelSpeed = 2.047f;   ///< identification error nu [rad/s]; 1 mrad/s (12 bit)
+inline constexpr float kMaxIdentCurrent = 2.047f;      ///< identification error i [A]; 1 mA (12 bit)
+inline constexpr float kMaxCycleAge = 40.94f;          ///< feedback age [ms]; 0.01 ms (12 bit, unsigned)
+inline constexpr std::uint16_t kMaxLateCycles = 4095;  ///< late cycles per window (12 bit)
+inline constexpr float kMaxClfMargin = 4.0f;           ///< V_bar of Definition 1 [1]; 1e-6 (24 bit)
+inline constexpr float kMaxLyapunov = 40.0f;           ///< V = 1/2 z^T P z >= 0 [1]; 1e-5 (24 bit)
 
 // ---- Messages
 
@@ -405,6 +413,16 @@ struct TelemetryClf {
   bool u2_saturated = false;
 };
 
+/// Timing of the control cycle over the task's last window of 100 ticks (controller telemetry, 10 Hz): how
+/// old the older wheel sample was when the task computed, and how many ticks were released by the SYNC
+/// deadline without both samples of their cycle. Ages above kMaxCycleAge are sent as kMaxCycleAge.
+struct TelemetryCycle {
+  float age_min_ms = 0.0f;
+  float age_median_ms = 0.0f;
+  float age_max_ms = 0.0f;
+  std::uint16_t late = 0;  ///< 0..kMaxLateCycles
+};
+
 /// SIMULATION ONLY. The true pose of the emulated plant (driver emulator -> vision renderer, test scripts),
 /// 100 Hz. Real motor drivers never send it and the controller never reads it (its filters drop it): it lets
 /// a process that renders the synthetic camera, or a test that measures the goal error, see the plant that
@@ -455,6 +473,8 @@ struct Sync {};
                                   hal::CanFrame& out);
 [[nodiscard]] EncodeStatus encode(const Sync& m, std::uint8_t counter, const NodeIds& ids,
                                   hal::CanFrame& out);
+[[nodiscard]] EncodeStatus encode(const TelemetryCycle& m, std::uint8_t counter, const NodeIds& ids,
+                                  hal::CanFrame& out);
 
 // ---- Decoders: frame -> struct
 // Checks, in order: format (standard id, no RTR), identifier, dlc, CRC, reserved bits, signal values.
@@ -485,6 +505,8 @@ struct Sync {};
 [[nodiscard]] DecodeStatus decode(const hal::CanFrame& f, const NodeIds& ids, SimTruthPose& out,
                                   std::uint8_t& counter);
 [[nodiscard]] DecodeStatus decode(const hal::CanFrame& f, const NodeIds& ids, Sync& out,
+                                  std::uint8_t& counter);
+[[nodiscard]] DecodeStatus decode(const hal::CanFrame& f, const NodeIds& ids, TelemetryCycle& out,
                                   std::uint8_t& counter);
 
 /// Checks everything a decoder checks before the payload (format, identifier of `kind`, dlc, CRC) and reads
