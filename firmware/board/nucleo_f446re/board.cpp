@@ -143,6 +143,36 @@ void MicrosecondClock::on_interrupt() {
   }
 }
 
+// --- Deadline wake: TIM2 channel 1 -------------------------------------------------------------------------
+
+// Output compare, frozen mode (CCMR1 and CCER at reset: no pin, no preload, CCR1 takes effect at once);
+// CC1IF is set when CNT matches CCR1 (RM0390 17.3.8 output compare mode, 17.4.13 TIMx_CCR1).
+void DeadlineWaiter::start() {
+  Timer& t = tim2();
+  t.ccr1 = 0xFFFFFFFFu;
+  t.sr = ~tim::kSrCc1;
+  t.dier = t.dier | tim::kDierCc1;
+  seen_ = events_;
+}
+
+void DeadlineWaiter::wait_until(std::uint64_t deadline_us) {
+  // TIM2 counts the low word of the microsecond time; the deadline is less than a wrap ahead.
+  tim2().ccr1 = static_cast<std::uint32_t>(deadline_us);
+  // Masked, an interrupt that comes from here on still ends the WFI (it pends) and is taken after
+  // enable_irq(); one taken since the last call (after the task last polled) is in events_: no sleep.
+  cortex_m::disable_irq();
+  if (events_ == seen_ && clock_.now_us() < deadline_us) cortex_m::wfi();
+  cortex_m::enable_irq();
+  seen_ = events_;
+}
+
+void DeadlineWaiter::on_compare_interrupt() {
+  if (tim2().sr & tim::kSrCc1) {
+    tim2().sr = ~tim::kSrCc1;
+    events_ = events_ + 1u;
+  }
+}
+
 // --- Task release: TIM6 ------------------------------------------------------------------------------------
 
 void TickTimer::start() {
@@ -227,6 +257,7 @@ Board& start_board() {
   b.clock_source = init_system_clock();
   if (b.clock_source == ClockSource::kFailed) panic("clock tree");
   b.clock.start();
+  b.waiter.start();
   rcc().apb1enr = rcc().apb1enr | rcc::kApb1Can1;
   (void)rcc().apb1enr;
   b.can_init = b.can.init(BxCanConfig{});
@@ -245,10 +276,16 @@ Board& start_board() {
 // --- Interrupt handlers named in the vector table (startup.cpp)
 // ---------------------------------------------
 extern "C" {
-void diffbot_tim2_irq() { diffbot::board::nucleo::board().clock.on_interrupt(); }
+void diffbot_tim2_irq() {
+  diffbot::board::nucleo::board().clock.on_interrupt();
+  diffbot::board::nucleo::board().waiter.on_compare_interrupt();
+}
 void diffbot_tim6_irq() { diffbot::board::nucleo::board().timer.on_interrupt(); }
 void diffbot_can1_tx_irq() { diffbot::board::nucleo::board().can.on_tx_interrupt(); }
-void diffbot_can1_rx0_irq() { diffbot::board::nucleo::board().can.on_rx0_interrupt(); }
+void diffbot_can1_rx0_irq() {
+  diffbot::board::nucleo::board().can.on_rx0_interrupt();
+  diffbot::board::nucleo::board().waiter.on_frame_interrupt();  // wakes the synchronous period's poll
+}
 void diffbot_can1_sce_irq() { diffbot::board::nucleo::board().can.on_status_interrupt(); }
 
 // Used by fault.cpp, which must not depend on the task type.

@@ -4,7 +4,8 @@
 ///
 /// Pins (docs/firmware.md): CAN1_RX PA11, CAN1_TX PA12 (AF9) to a 3.3 V transceiver; motor-driver enable
 /// PB5 (push-pull, high = enabled, low at reset and on any fault); LED LD2 PA5.
-/// Interrupt priorities: TIM2 (clock wrap) 0, CAN1 TX/RX0/SCE 1, TIM6 (release) 2; faults above them all.
+/// Interrupt priorities: TIM2 (clock wrap, deadline compare) 0, CAN1 TX/RX0/SCE 1, TIM6 (release) 2; faults
+/// above them all.
 /// Target only. Every call O(1), no allocation; start_board() is init time and bounded.
 
 #include <cstdint>
@@ -55,6 +56,25 @@ class TickTimer final {
 };
 static_assert(hal::PeriodicTimer<TickTimer>);
 
+/// The synchronous period's sleep: WFI until a CAN frame arrives (CAN1 RX0) or the deadline passes (TIM2
+/// channel 1 output compare on the microsecond clock, always enabled; a match re-arms only at the next
+/// wrap, 71.6 min later, and then wakes the core once for nothing). The ISRs only count events.
+class DeadlineWaiter final {
+ public:
+  explicit DeadlineWaiter(const MicrosecondClock& clock) : clock_(clock) {}
+  void start();  ///< after the microsecond clock
+  /// Sets the compare to `deadline_us` and sleeps until an interrupt; returns at once when an event came
+  /// since the last call or the deadline has passed. Main loop only.
+  void wait_until(std::uint64_t deadline_us);
+  void on_compare_interrupt();                           ///< TIM2 ISR
+  void on_frame_interrupt() { events_ = events_ + 1u; }  ///< CAN1 RX0 ISR
+
+ private:
+  const MicrosecondClock& clock_;
+  volatile std::uint32_t events_ = 0;
+  std::uint32_t seen_ = 0;
+};
+
 /// IWDG from the 32 kHz LSI: reload 400 at /4, 50 ms nominal (34..94 ms over the LSI's 17..47 kHz spread),
 /// five ticks. Once started it cannot be stopped; it is frozen while a debugger halts the core.
 class Watchdog final {
@@ -85,6 +105,7 @@ inline constexpr std::uint32_t kFaultMagic = 0xFA017EC0u;
 struct Board {
   MicrosecondClock clock;
   TickTimer timer;
+  DeadlineWaiter waiter{clock};
   CanBus can{block<f446::Can>(f446::kCan1Base), clock};
   ClockSource clock_source = ClockSource::kFailed;
   f446::BxCanInitResult can_init = f446::BxCanInitResult::kNoInitAck;
@@ -95,7 +116,8 @@ struct Board {
 /// The board's single instance (statically constructed; interrupts reach it).
 Board& board();
 
-/// Init time: clock tree, pins (driver disabled), microsecond clock, CAN at 500 kbit/s, task release timer.
+/// Init time: clock tree, pins (driver disabled), microsecond clock and its deadline compare, CAN at
+/// 500 kbit/s, task release timer.
 /// The watchdog starts in run_control_loop(). Panics (safe state) if the clock tree cannot run at 180 MHz.
 Board& start_board();
 
@@ -106,9 +128,12 @@ void set_driver_enable(bool on);
 using SafeStateHook = void (*)(void* context);
 void set_safe_state_hook(SafeStateHook hook, void* context);
 
-/// The 100 Hz loop: wait for the release, run one period (board/control_loop.hpp: tick with the microsecond
-/// time, report a late tick to the task), feed the watchdog only after a healthy tick that finished before
-/// the next release. The task offers tick(now_us), healthy(), report_overrun() and enter_safe_state().
+/// The 100 Hz loop: wait for the release, run one period (board/control_loop.hpp), feed the watchdog only
+/// after a healthy tick that finished before the next release. The task offers tick(now_us), healthy(),
+/// report_overrun() and enter_safe_state(). A task that also offers the synchronous cycle (SyncPeriodTask)
+/// and whose configuration asks for it runs run_sync_period(): the Sync at the release, then WFI until a
+/// frame or the deadline compare (release + sync_deadline_us), polling after each wake-up, then the tick.
+/// Otherwise run_period(): the tick at the release. Either way a late tick is reported to the task.
 /// LED: slow blink (1 Hz) healthy, fast blink (5 Hz) unhealthy or late, steady on = fault (then the
 /// watchdog resets the chip); for the first 3 s after a watchdog reset, a double flash per second instead
 /// of the slow blink.
@@ -118,10 +143,19 @@ template <class Task>
   set_safe_state_hook([](void* t) { static_cast<Task*>(t)->enter_safe_state(); }, &task);
   Watchdog::start();
   set_driver_enable(true);
+  bool sync = false;
+  if constexpr (SyncPeriodTask<Task>) sync = task.sync();
   std::uint32_t tick = 0;
   for (;;) {
     (void)b.timer.wait_next();
-    const bool good = run_period(task, b.timer, b.clock.now_us()).feed_watchdog;
+    // Synchronous: run_sync_period() (control_loop.hpp), spelled out so the tick is inlined only once.
+    std::uint64_t now_us = 0;
+    if constexpr (SyncPeriodTask<Task>) {
+      now_us = sync ? await_sync_due(task, b.clock, b.waiter) : b.clock.now_us();
+    } else {
+      now_us = b.clock.now_us();
+    }
+    const bool good = run_period(task, b.timer, now_us).feed_watchdog;
     if (good) Watchdog::feed();
     ++tick;
     const std::uint32_t phase = tick % 100u;

@@ -1,5 +1,6 @@
 // The board image: the real control task (firmware/app) on NUCLEO-F446RE's bxCAN, with the motor driver of
-// the native protocol on the same bus, released at 100 Hz.
+// the native protocol on the same bus, released at 100 Hz. The default configuration runs the synchronous
+// cycle: the Sync at each release, the computation once both wheels answered it or at the deadline.
 #include "board.hpp"
 #include "diffbot/app/control_task.hpp"
 #include "diffbot/app/native_drives.hpp"

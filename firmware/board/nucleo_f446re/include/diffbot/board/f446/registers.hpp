@@ -120,13 +120,18 @@ struct Timer {
   Reg32 cnt;    // 0x24
   Reg32 psc;    // 0x28
   Reg32 arr;    // 0x2C
+  Reg32 rsv30;  // 0x30: reserved (no RCR on TIM2..TIM5 or TIM6)
+  Reg32 ccr1;   // 0x34: capture/compare 1 (TIM2..TIM5 only; 32 bits on TIM2)
 };
 static_assert(offsetof(Timer, arr) == 0x2C);
+static_assert(offsetof(Timer, ccr1) == 0x34);
 namespace tim {
 inline constexpr std::uint32_t kCr1Enable = 1u << 0;
 inline constexpr std::uint32_t kCr1UpdateOnOverflowOnly = 1u << 2;  // URS: UG does not raise an interrupt
 inline constexpr std::uint32_t kDierUpdate = 1u << 0;
+inline constexpr std::uint32_t kDierCc1 = 1u << 1;  // CC1IE
 inline constexpr std::uint32_t kSrUpdate = 1u << 0;
+inline constexpr std::uint32_t kSrCc1 = 1u << 1;  // CC1IF, rc_w0
 inline constexpr std::uint32_t kEgrUpdate = 1u << 0;
 }  // namespace tim
 
