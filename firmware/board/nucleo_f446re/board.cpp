@@ -192,7 +192,15 @@ void TickTimer::start() {
 }
 
 bool TickTimer::wait_next() {
-  while (releases_ == consumed_) cortex_m::wfi();
+  // Masked around the check: a release between the check and the WFI still ends the WFI (it pends), so
+  // the loop never sleeps through it until the next interrupt.
+  for (;;) {
+    cortex_m::disable_irq();
+    const bool released = releases_ != consumed_;
+    if (!released) cortex_m::wfi();
+    cortex_m::enable_irq();
+    if (released) break;
+  }
   const std::uint32_t now = releases_;
   overruns_ += now - consumed_ - 1u;
   consumed_ = now;
