@@ -30,6 +30,7 @@ struct DriveEmulatorConfig {
   std::uint32_t command_timeout_us = 100000;  ///< no usable motor command for this long: 0 V
   bool sync = true;                           ///< sample on Sync frames; false: on the feedback timer
   /// Synchronous: a Sync this much overdue (after the last one plus the measured period) is taken as lost.
+  /// 0 suits the simulation's exact clocks; a process on an operating system needs its scheduling jitter.
   std::uint32_t sync_flywheel_margin_us = 0;
   std::uint32_t feedback_period_us = 10000;      ///< free-running: 100 Hz
   double feedback_jitter_us = 0.0;               ///< free-running: each feedback up to this late
@@ -148,12 +149,14 @@ class DriveEmulator {
     // The period between two consecutive Syncs, on this clock: what the flywheel runs at.
     const auto step = static_cast<std::uint8_t>((counter - last_sync_counter_) & protocol::kAliveCounterMask);
     if (have_sync_ && step >= 1 && now_us > last_sync_us_) sync_period_us_ = (now_us - last_sync_us_) / step;
+    const bool already_sampled = have_sync_ && step == 0;
     have_sync_ = true;
     last_sync_us_ = now_us;
     last_sync_counter_ = counter;
     next_sync_us_ = now_us + sync_period_us_;
-    // A Sync for a cycle the flywheel already sampled is answered again: the controller drops the repeat.
-    send_feedback(bus, now_us, counter);
+    // A late Sync for a cycle the flywheel already sampled re-anchors the flywheel but is not answered: a
+    // second feedback frame with the same counter would be a repeat on the controller's stream.
+    if (!already_sampled) send_feedback(bus, now_us, counter);
   }
 
   void send_feedback(Bus& bus, std::uint64_t now_us, std::uint8_t counter) {

@@ -13,6 +13,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <optional>
@@ -181,6 +182,8 @@ sim::DriveEmulatorConfig build_emulator_config(const Options& o, const sim::Scen
   config.feedback_period_us = o.feedback_period_us;
   // Lock-step: this process is the clock and sends the feedback of every step itself.
   if (o.lockstep) config.sync = false;
+  // On an operating system a Sync can be a few steps late: the flywheel waits a fifth of the period first.
+  config.sync_flywheel_margin_us = std::max<std::uint32_t>(o.feedback_period_us / 5, 2 * o.step_us);
   return config;
 }
 
