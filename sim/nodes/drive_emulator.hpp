@@ -146,16 +146,23 @@ class DriveEmulator {
     if (!config_.sync || !r.usable) return;
     ++counters_.syncs;
     const std::uint8_t counter = protocol::frame_counter(f);
-    // The period between two consecutive Syncs, on this clock: what the flywheel runs at.
+    // The period between two consecutive Syncs, on this clock: what the flywheel runs at. Only a measurement
+    // within 10 % of the nominal period counts (a process that starts late reads queued Syncs back to back).
     const auto step = static_cast<std::uint8_t>((counter - last_sync_counter_) & protocol::kAliveCounterMask);
-    if (have_sync_ && step >= 1 && now_us > last_sync_us_) sync_period_us_ = (now_us - last_sync_us_) / step;
-    const bool already_sampled = have_sync_ && step == 0;
+    if (have_sync_ && step >= 1 && step <= 4 && now_us > last_sync_us_) {
+      const std::uint64_t period = (now_us - last_sync_us_) / step;
+      const std::uint64_t nominal = config_.feedback_period_us;
+      if (10 * period >= 9 * nominal && 10 * period <= 11 * nominal) sync_period_us_ = period;
+    }
+    if (!have_sync_ || sync_period_us_ == 0) sync_period_us_ = config_.feedback_period_us;
+    // A Sync for a cycle the flywheel already sampled (its counter, or one behind it) is late: it
+    // re-anchors the flywheel but is not answered, since a second frame would repeat or step back the
+    // controller's stream.
+    const bool already_sampled = have_sync_ && (step == 0 || step > 8);
     have_sync_ = true;
     last_sync_us_ = now_us;
-    last_sync_counter_ = counter;
+    if (!already_sampled) last_sync_counter_ = counter;
     next_sync_us_ = now_us + sync_period_us_;
-    // A late Sync for a cycle the flywheel already sampled re-anchors the flywheel but is not answered: a
-    // second feedback frame with the same counter would be a repeat on the controller's stream.
     if (!already_sampled) send_feedback(bus, now_us, counter);
   }
 

@@ -8,9 +8,13 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <optional>
 #include <sstream>
+#include <vector>
 
+#include "diffbot/hal/virtual_can.hpp"
 #include "diffbot/protocol/messages.hpp"
+#include "nodes/drive_emulator.hpp"
 #include "runner/metrics.hpp"
 #include "scenario/scenario_keys.hpp"
 #include "tracking_bars.hpp"
@@ -247,6 +251,90 @@ TEST(BusLoop, SameSeedSameCanLog) {
   (void)run_virtual_bus(s, &b);
   EXPECT_EQ(a.str(), b.str());
   EXPECT_FALSE(a.str().empty());
+}
+
+}  // namespace
+}  // namespace diffbot::sim
+
+namespace diffbot::sim {
+namespace {
+
+/// The drive emulator alone on a virtual bus, with a port that plays the controller's Sync stream.
+struct SyncRig {
+  SyncRig()
+      : bus(clock, hal::VirtualCanFaults{}, 7),
+        controller(bus.attach("controller")),
+        drive_port(bus.attach("drive")) {
+    DriveEmulatorConfig c;
+    c.sync_flywheel_margin_us = 2000;
+    drive.emplace(c);
+  }
+  void sync(std::uint8_t counter) {
+    hal::CanFrame f;
+    ASSERT_EQ(protocol::encode(protocol::Sync{}, counter, protocol::NodeIds{}, f),
+              protocol::EncodeStatus::kOk);
+    ASSERT_EQ(controller.send(f), hal::CanTxResult::kQueued);
+  }
+  /// Runs the emulator every 500 us up to `until_us`, collecting the right wheel's feedback counters.
+  void run_until(std::uint64_t until_us) {
+    while (clock.now_us() < until_us) {
+      clock.advance(500);
+      drive->poll(drive_port, clock.now_us());
+      drive->advance(500e-6, core::Vec2<double>::Zero());
+      hal::CanRxFrame rx;
+      while (controller.receive(rx))
+        if (protocol::identify(rx.frame.id, protocol::NodeIds{}) ==
+            protocol::MessageKind::kMotorFeedbackRight)
+          counters.push_back(protocol::frame_counter(rx.frame));
+    }
+  }
+  hal::ManualClock clock;
+  hal::VirtualCanBus bus;
+  hal::VirtualCanPort& controller;
+  hal::VirtualCanPort& drive_port;
+  std::optional<DriveEmulator<hal::VirtualCanPort>> drive;
+  std::vector<std::uint8_t> counters;
+};
+
+void expect_consecutive(const std::vector<std::uint8_t>& c) {
+  for (std::size_t i = 1; i < c.size(); ++i)
+    EXPECT_EQ(c[i], (c[i - 1] + 1) & protocol::kAliveCounterMask) << "feedback " << i;
+}
+
+TEST(DriveEmulatorSync, SyncsReadCloseTogetherByALateStartKeepTheFeedbackInSequence) {
+  // A process that starts late reads its first two Syncs 2 ms apart (they were queued): that spacing is not
+  // the controller's period, so the flywheel must not run at it and sample ahead of the stream.
+  SyncRig r;
+  r.sync(1);
+  r.run_until(2000);
+  r.sync(2);
+  for (std::uint8_t k = 3; k <= 8; ++k) {
+    r.run_until(10000u * (k - 2u));
+    r.sync(k);
+  }
+  r.run_until(70000);
+  ASSERT_EQ(r.counters.size(), 8u);
+  expect_consecutive(r.counters);
+  EXPECT_EQ(r.drive->counters().syncs_missed, 0u);
+}
+
+TEST(DriveEmulatorSync, ALostSyncIsSampledOnTheFlywheelAndItsLateArrivalIsNotAnsweredAgain) {
+  SyncRig r;
+  std::uint8_t k = 0;
+  for (; k < 6; ++k) {
+    r.sync(k);
+    r.run_until(10000u * (k + 1u));
+  }
+  // The Sync of cycle 6 is 3 ms late: past the 2 ms margin, the flywheel has sampled cycle 6 already.
+  r.run_until(63000);
+  r.sync(6);
+  r.run_until(70000);
+  r.sync(7);
+  r.run_until(80000);
+  ASSERT_EQ(r.counters.size(), 8u);
+  expect_consecutive(r.counters);
+  EXPECT_EQ(r.counters.back(), 7u);
+  EXPECT_EQ(r.drive->counters().syncs_missed, 1u);
 }
 
 }  // namespace
