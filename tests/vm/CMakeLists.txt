@@ -2,6 +2,7 @@
 #   vm.socketcan  the SocketCAN backend: a statically linked GoogleTest program on vcan interfaces
 #   vm.harness    run_vm_test.sh itself
 #   vm.robot      the robot as three processes (diffbot-drive-emu, diffbot-vision, diffbot-fw) on vcan0
+#   vm.robot_sync the same on their timers in the SYNC cycle, the drive's clock 0.5 % fast
 # Also, without a VM: the host-side parts of the robot's processes (bench_nodes_* unit tests) and their
 # command lines where the host kernel can answer (no CAN support, permission denied).
 # The VM tests are skipped under the sanitizers (no static link) and where QEMU or busybox-static are missing.
@@ -52,3 +53,13 @@ add_test(NAME vm.robot
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/robot_vm_test.sh $<TARGET_FILE_DIR:diffbot-fw>
                  --cache ${PROJECT_SOURCE_DIR}/build/vm-cache --timeout 200)
 set_tests_properties(vm.robot PROPERTIES LABELS "vm" TIMEOUT 300 RESOURCE_LOCK qemu)
+
+# The robot on its timers in the SYNC cycle, the drive's clock 0.5 % fast (so the phase between the drive's
+# steps and the controller's periods sweeps the whole period 15 times in the run): the TelemetryCycle windows
+# are checked. A quarter of real time; about 2.5 minutes. Heartbeat intervals within 30 ms: the guest's
+# scheduling under TCG, not the firmware.
+add_test(NAME vm.robot_sync
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/robot_vm_test.sh $<TARGET_FILE_DIR:diffbot-fw>
+                 --mode realtime --scale 0.25 --drive-clock-rate 0.005 --check --heartbeat-jitter=0.03
+                 --check --expect-sync=4 --cache ${PROJECT_SOURCE_DIR}/build/vm-cache --timeout 200)
+set_tests_properties(vm.robot_sync PROPERTIES LABELS "vm" TIMEOUT 300 RESOURCE_LOCK qemu)

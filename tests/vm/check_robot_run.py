@@ -70,6 +70,35 @@ def describe(fr):
     return ""
 
 
+def check_cycle(frames, deadline_ms):
+    """The cycle statistics the firmware reports while the robot runs: every window's feedback ages within
+    the SYNC deadline at the median, and at most 10 % late ticks in any window."""
+    state = None
+    windows = []
+    for fr in frames:
+        if fr["message"] == "Heartbeat":
+            state = STATES.get(int(fr["signals"]["state"]))
+        elif fr["message"] == "TelemetryCycle" and state == "running" and fr["signals"]["age_max"] > 0:
+            # Every heartbeat repeats the last closed window: count each window once.
+            w = {k: fr["signals"][k] for k in ("age_min", "age_median", "age_max", "late")}
+            if not windows or w != windows[-1]:
+                windows.append(w)
+    if len(windows) < 5:
+        fail(f"only {len(windows)} TelemetryCycle windows while running")
+        return
+    lo = min(w["age_min"] for w in windows)
+    med = sorted(w["age_median"] for w in windows)[len(windows) // 2]
+    hi = max(w["age_max"] for w in windows)
+    late = sum(int(w["late"]) for w in windows)
+    worst = max(int(w["late"]) for w in windows)
+    text = (f"SYNC cycle over {len(windows)} windows of 100 ticks: feedback age min {lo:.2f} ms, median of the "
+            f"medians {med:.2f} ms, max {hi:.2f} ms; late ticks {late} in all, at most {worst} in a window")
+    if lo <= 0.0 or med > deadline_ms or worst > 10:
+        fail(f"{text} (wanted a median age in (0, {deadline_ms:.1f}] ms and at most 10 late ticks per window)")
+    else:
+        ok(text)
+
+
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--run", required=True, help="directory the guest's files came back to")
@@ -81,6 +110,10 @@ def main():
     ap.add_argument("--period", type=float, default=0.01)
     ap.add_argument("--mode", choices=("lockstep", "realtime"), default="lockstep")
     ap.add_argument("--scale", type=float, default=1.0, help="realtime: the processes' --time-scale")
+    ap.add_argument("--heartbeat-jitter", type=float, default=0.01,
+                    help="how far a heartbeat interval may stray from 100 ms [s]")
+    ap.add_argument("--expect-sync", type=float, default=0.0, metavar="DEADLINE_MS",
+                    help="the SYNC cycle with this deadline: check the TelemetryCycle windows while running")
     args = ap.parse_args()
     run = args.run
     frames = load_frames(args.decoded)
@@ -129,13 +162,18 @@ def main():
     else:
         gaps = [b["tick_t"] - a["tick_t"] for a, b in zip(hb, hb[1:])]
         rate = (len(hb) - 1) / (hb[-1]["tick_t"] - hb[0]["tick_t"])
-        outside = [g for g in gaps if not 0.09 - 1e-9 <= g <= 0.11 + 1e-9]
+        jitter = args.heartbeat_jitter
+        outside = [g for g in gaps if not 0.1 - jitter - 1e-9 <= g <= 0.1 + jitter + 1e-9]
         text = (f"heartbeat {len(hb)} frames, {rate:.3f} Hz over {hb[-1]['tick_t'] - hb[0]['tick_t']:.2f} s, intervals "
                 f"{min(gaps) * 1000:.0f}..{max(gaps) * 1000:.0f} ms")
         if abs(rate - 10.0) > 1.0 or outside:
-            fail(f"{text}; {len(outside)} intervals outside 90..110 ms")
+            fail(f"{text}; {len(outside)} intervals outside {100 - jitter * 1000:.0f}..{100 + jitter * 1000:.0f} ms")
         else:
             ok(text)
+
+    # --- the SYNC cycle: TelemetryCycle, one window of 100 ticks per second -----------------------------------
+    if args.expect_sync > 0.0:
+        check_cycle(frames, args.expect_sync)
 
     # --- the injected fault: last reference, brake, heartbeat with the fault bit -----------------------------
     refs = by.get("Reference", [])

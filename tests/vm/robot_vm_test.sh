@@ -9,27 +9,34 @@
 #   - the killed vision: diffbot-fw brakes within one tick after the reference timeout and its heartbeat
 #     carries the fault; the open errors of every process; the canplayer replay of the log.
 #
-# Usage: robot_vm_test.sh BIN_DIR [--mode lockstep|realtime] [--scale S] [--keep-out DIR] [harness options...]
+# Usage: robot_vm_test.sh BIN_DIR [--mode lockstep|realtime] [--scale S] [--drive-clock-rate R] [--check ARG]
+#                         [--keep-out DIR] [harness options...]
 #   BIN_DIR holds diffbot-fw, diffbot-drive-emu, diffbot-vision, diffbot-candecode, diffbot-canframe and
 #   deny_can_socket. Default mode lockstep (simulated time advances when every process is done; the emulated
 #   CPU renders a camera frame 10-60 times slower than the host). realtime runs the processes on their timers
-#   at --scale S of real time (default 0.4) and reports the tick overruns.
+#   at --scale S of real time (default 0.4) and reports the tick overruns; the firmware runs the SYNC cycle
+#   and --drive-clock-rate R runs the drive's clock (1 + R) times as fast as the controller's. --check ARG
+#   passes ARG on to check_robot_run.py (repeatable).
 # Exit status: 0 every check passed; 1 a check or the VM run failed; 2 bad usage.
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
 repo="$(cd "$here/../.." && pwd)"
-[ $# -ge 1 ] && [ -d "$1" ] || { echo "usage: robot_vm_test.sh BIN_DIR [--mode lockstep|realtime] [--scale S] [--keep-out DIR] [harness options]" >&2; exit 2; }
+[ $# -ge 1 ] && [ -d "$1" ] || { echo "usage: robot_vm_test.sh BIN_DIR [--mode lockstep|realtime] [--scale S] [--drive-clock-rate R] [--check ARG] [--keep-out DIR] [harness options]" >&2; exit 2; }
 bin="$(cd "$1" && pwd)"
 shift
 mode=lockstep
 scale=0.4
+drive_rate=0
 keep_out=""
+check_args=()
 harness=()
 while [ $# -gt 0 ]; do
   case "$1" in
     --mode) mode="$2"; shift 2 ;;
     --scale) scale="$2"; shift 2 ;;
+    --drive-clock-rate) drive_rate="$2"; shift 2 ;;
     --keep-out) keep_out="$2"; shift 2 ;;
+    --check) check_args+=("$2"); shift 2 ;;
     *) harness+=("$1"); shift ;;
   esac
 done
@@ -57,8 +64,11 @@ camera="--width 320 --height 240 --focal 200 --cx 160 --cy 120 --supersampling 4
     echo 'FW_ARGS="--lockstep"'
     echo "VISION_ARGS=\"--lockstep-fifo /tmp/lockstep.fifo $camera\""
   else
-    echo "DRIVE_ARGS=\"--time-scale $scale --rt-priority 60 --step-us 2000\""
-    echo "FW_ARGS=\"--time-scale $scale --rt-priority 70 --overrun-limit 3\""
+    # The drive's oscillator runs (1 + drive_rate) times the controller's: its time scale is that much
+    # larger. The SYNC deadline covers the emulator's 2 ms polling step, the answer and the guest's jitter.
+    drive_scale=$(awk -v s="$scale" -v r="$drive_rate" 'BEGIN { printf "%.6f", s * (1 + r) }')
+    echo "DRIVE_ARGS=\"--time-scale $drive_scale --rt-priority 60 --step-us 2000\""
+    echo "FW_ARGS=\"--time-scale $scale --rt-priority 70 --overrun-limit 3 --set bus.sync_deadline_us=4000\""
     echo "VISION_ARGS=\"--time-scale $scale $camera\""
   fi
   # Simulated seconds after enable: kill the vision process, start a new one, stop.
@@ -109,5 +119,6 @@ fi
 real_scale=1
 [ "$mode" = realtime ] && real_scale="$scale"
 /usr/bin/python3 "$here/check_robot_run.py" --run "$out" --decoded "$work/bus.jsonl" \
-  --replay-decoded "$work/replay.jsonl" --mode "$mode" --scale "$real_scale" || die "robot checks failed"
+  --replay-decoded "$work/replay.jsonl" --mode "$mode" --scale "$real_scale" ${check_args[@]+"${check_args[@]}"} ||
+  die "robot checks failed"
 say "all checks passed in $(($(date +%s) - start_s))s"
