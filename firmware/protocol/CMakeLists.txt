@@ -2,7 +2,8 @@
 # exceptions, no RTTI, no I/O; builds for the host and for arm-none-eabi with the strict warning set.
 add_library(diffbot_protocol STATIC
   src/e2e.cpp
-  src/messages.cpp)
+  src/messages.cpp
+  src/vesc.cpp)
 target_include_directories(diffbot_protocol PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(diffbot_protocol PUBLIC diffbot_hal)
 target_compile_features(diffbot_protocol PUBLIC cxx_std_20)
