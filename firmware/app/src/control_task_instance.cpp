@@ -1,9 +1,9 @@
-// Instantiates the control task with the native drives, around IONC and around each baseline of Table 1,
-// against a minimal bus with the firmware's warning set, so every host build proves the task compiles under
-// the rules the MCU build enforces.
+// Instantiates the control task with the drive seam (native and VESC links), around IONC and around each
+// baseline of Table 1, against a minimal bus with the firmware's warning set, so every host build proves the
+// task compiles under the rules the MCU build enforces.
 
 #include "diffbot/app/control_task.hpp"
-#include "diffbot/app/native_drives.hpp"
+#include "diffbot/app/drive_link.hpp"
 #include "diffbot/core/baseline_defaults.hpp"
 
 namespace diffbot::app {
@@ -22,10 +22,14 @@ static_assert(hal::CanBus<NullBus>);
 
 }  // namespace
 
-using Drives = NativeDrives<NullBus>;
+using Drives = DriveLink<NullBus>;
+static_assert(hal::CanMotorIo<NativeDrives<NullBus>>);
+static_assert(hal::CanMotorIo<VescDrives<NullBus>>);
 static_assert(hal::CanMotorIo<Drives>);
 
 template class NativeDrives<NullBus>;
+template class VescDrives<NullBus>;
+template class DriveLink<NullBus>;
 template class ControlTask<NullBus, Drives>;
 template class ControlTask<NullBus, Drives, core::Nbc<float>>;
 template class ControlTask<NullBus, Drives, core::Hosm<float>>;
