@@ -33,3 +33,12 @@ target_link_libraries(diffbot-nucleo-f446re PRIVATE diffbot_board_nucleo_f446re 
 target_compile_options(diffbot-nucleo-f446re PRIVATE ${DIFFBOT_IMAGE_OPTIMIZATION})
 diffbot_firmware_warnings(diffbot-nucleo-f446re)
 diffbot_add_image(diffbot-nucleo-f446re LINKER_SCRIPT ${_ld} NO_STDIO)
+# Which drive link the image configures at start (both are in the image): docs/drives.md.
+set(DIFFBOT_NUCLEO_DRIVE native CACHE STRING "Drives of the NUCLEO image: native or vesc")
+set_property(CACHE DIFFBOT_NUCLEO_DRIVE PROPERTY STRINGS native vesc)
+if(NOT DIFFBOT_NUCLEO_DRIVE MATCHES "^(native|vesc)$")
+  message(FATAL_ERROR "DIFFBOT_NUCLEO_DRIVE must be native or vesc, not '${DIFFBOT_NUCLEO_DRIVE}'")
+endif()
+if(DIFFBOT_NUCLEO_DRIVE STREQUAL "vesc")
+  target_compile_definitions(diffbot-nucleo-f446re PRIVATE DIFFBOT_NUCLEO_DRIVE_VESC=1)
+endif()

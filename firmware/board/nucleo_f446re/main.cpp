@@ -1,15 +1,22 @@
-// The board image: the real control task (firmware/app) on NUCLEO-F446RE's bxCAN, with the motor driver of
-// the native protocol on the same bus, released at 100 Hz. The default configuration runs the synchronous
-// cycle: the Sync at each release, the computation once both wheels answered it or at the deadline.
+// The board image: the real control task (firmware/app) on NUCLEO-F446RE's bxCAN, with the two wheel drives
+// on the same bus behind the drive seam (app/drive_link.hpp), released at 100 Hz. Both drive links are in
+// the image; the build option DIFFBOT_NUCLEO_DRIVE (native | vesc) picks the one this image configures
+// (docs/drives.md). Native drives run the synchronous cycle: the Sync at each release, the computation once
+// both wheels answered it or at the deadline. VESCs send on their own timers: the task ticks at the release.
 #include "board.hpp"
 #include "diffbot/app/control_task.hpp"
-#include "diffbot/app/native_drives.hpp"
+#include "diffbot/app/drive_link.hpp"
+
+#ifndef DIFFBOT_NUCLEO_DRIVE_VESC
+#define DIFFBOT_NUCLEO_DRIVE_VESC 0
+#endif
 
 namespace {
 
 namespace nucleo = diffbot::board::nucleo;
-using Drives = diffbot::app::NativeDrives<nucleo::CanBus>;
-using Task = diffbot::app::ControlTask<nucleo::CanBus, Drives>;
+namespace app = diffbot::app;
+using Drives = app::DriveLink<nucleo::CanBus>;
+using Task = app::ControlTask<nucleo::CanBus, Drives>;
 
 // The drives only keep the bus's address here, so the order of static construction does not matter.
 Drives g_drives(nucleo::board().can);
@@ -20,8 +27,15 @@ diffbot::board::BoundTask<Task, nucleo::CanBus, Drives> g_bound(g_task, nucleo::
 
 int main() {
   nucleo::start_board();
-  const diffbot::app::TaskConfig<> config{};
-  if (!g_drives.configure(config.ids, config.e2e) || !g_task.configure(config))
+  app::TaskConfig<> config{};
+  app::DriveLinkConfig drives{};
+  drives.protocol = DIFFBOT_NUCLEO_DRIVE_VESC ? app::DriveProtocol::kVesc : app::DriveProtocol::kNative;
+  drives.ids = config.ids;
+  drives.e2e = config.e2e;
+  config.sync = app::drive_protocol_syncs(drives.protocol);
+  if (drives.protocol == app::DriveProtocol::kVesc)
+    config.odometry.counts_per_wheel_rev = app::vesc_counts_per_wheel_rev(drives.vesc);
+  if (!g_drives.configure(drives) || !g_task.configure(config))
     diffbot::board::panic("task configuration refused");
   nucleo::run_control_loop(g_bound);
 }
