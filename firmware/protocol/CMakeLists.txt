@@ -17,3 +17,5 @@ endif()
 
 # The DBC: single source of truth for every frame; host tools and tests find it here.
 set(DIFFBOT_PROTOCOL_DBC ${CMAKE_CURRENT_SOURCE_DIR}/diffbot.dbc CACHE INTERNAL "diffbot CAN database")
+# The VESC motor controllers' frames (the vesc.hpp codec), for the same tools and tests.
+set(DIFFBOT_VESC_DBC ${CMAKE_CURRENT_SOURCE_DIR}/vesc.dbc CACHE INTERNAL "VESC CAN database")
