@@ -45,6 +45,11 @@ std::int16_t get_i16(const std::uint8_t* p) {
   return static_cast<std::int16_t>(static_cast<std::uint16_t>((std::uint16_t{p[0]} << 8) | p[1]));
 }
 
+// Divides by the (exactly representable) scale instead of multiplying by its inexact inverse: the result is
+// then the float nearest raw / scale (51000 mA gives 51.0f, not 51.000004f), exactly so for every raw value
+// below 2^24.
+float from_fixed(std::int32_t raw, float scale) { return static_cast<float>(raw) / scale; }
+
 hal::CanFrame frame(Packet p, std::uint8_t controller_id, std::uint8_t dlc) {
   hal::CanFrame f;
   f.id = frame_id(p, controller_id);
@@ -93,7 +98,8 @@ EncodeStatus encode(const SetCurrent& m, std::uint8_t controller_id, hal::CanFra
 EncodeStatus encode(const Status& m, std::uint8_t controller_id, hal::CanFrame& out) {
   std::int32_t current = 0, duty = 0;
   if (const EncodeStatus s = to_i16(m.current, 10.0f, current); s != EncodeStatus::kOk) return s;
-  if (const EncodeStatus s = to_i16(m.duty, 1000.0f, duty); s != EncodeStatus::kOk) return s;
+  // The decoder rejects a duty beyond +-1, so the encoder does not make one.
+  if (const EncodeStatus s = to_fixed(m.duty, 1000.0f, -1000, 1000, duty); s != EncodeStatus::kOk) return s;
   hal::CanFrame f = frame(Packet::kStatus, controller_id, 8);
   put_i32(&f.data[0], m.erpm);
   put_i16(&f.data[4], current);
@@ -130,7 +136,7 @@ DecodeStatus decode(const hal::CanFrame& f, std::uint8_t controller_id, SetDuty&
     return s;
   const std::int32_t raw = get_i32(f.data.data());
   if (raw < -100000 || raw > 100000) return DecodeStatus::kOutOfRange;
-  out.duty = static_cast<float>(raw) * 1e-5f;
+  out.duty = from_fixed(raw, 1e5f);
   return DecodeStatus::kOk;
 }
 
@@ -138,7 +144,7 @@ DecodeStatus decode(const hal::CanFrame& f, std::uint8_t controller_id, SetCurre
   if (const DecodeStatus s = check(f, Packet::kSetCurrent, controller_id, 4, true); s != DecodeStatus::kOk)
     return s;
   // The 6-byte form carries an off delay after the current (ignored here, as the current is the same).
-  out.current = static_cast<float>(get_i32(f.data.data())) * 1e-3f;
+  out.current = from_fixed(get_i32(f.data.data()), 1e3f);
   return DecodeStatus::kOk;
 }
 
@@ -147,9 +153,10 @@ DecodeStatus decode(const hal::CanFrame& f, std::uint8_t controller_id, Status& 
     return s;
   Status m;
   m.erpm = get_i32(&f.data[0]);
-  m.current = static_cast<float>(get_i16(&f.data[4])) * 0.1f;
-  m.duty = static_cast<float>(get_i16(&f.data[6])) * 1e-3f;
-  if (std::fabs(m.duty) > kMaxDuty + 1e-6f) return DecodeStatus::kOutOfRange;
+  const std::int16_t duty = get_i16(&f.data[6]);
+  if (duty < -1000 || duty > 1000) return DecodeStatus::kOutOfRange;
+  m.current = from_fixed(get_i16(&f.data[4]), 10.0f);
+  m.duty = from_fixed(duty, 1000.0f);
   out = m;
   return DecodeStatus::kOk;
 }
@@ -157,10 +164,10 @@ DecodeStatus decode(const hal::CanFrame& f, std::uint8_t controller_id, Status& 
 DecodeStatus decode(const hal::CanFrame& f, std::uint8_t controller_id, Status4& out) {
   if (const DecodeStatus s = check(f, Packet::kStatus4, controller_id, 8, false); s != DecodeStatus::kOk)
     return s;
-  out.temp_fet = static_cast<float>(get_i16(&f.data[0])) * 0.1f;
-  out.temp_motor = static_cast<float>(get_i16(&f.data[2])) * 0.1f;
-  out.current_in = static_cast<float>(get_i16(&f.data[4])) * 0.1f;
-  out.pid_pos = static_cast<float>(get_i16(&f.data[6])) * 0.02f;
+  out.temp_fet = from_fixed(get_i16(&f.data[0]), 10.0f);
+  out.temp_motor = from_fixed(get_i16(&f.data[2]), 10.0f);
+  out.current_in = from_fixed(get_i16(&f.data[4]), 10.0f);
+  out.pid_pos = from_fixed(get_i16(&f.data[6]), 50.0f);
   return DecodeStatus::kOk;
 }
 
@@ -168,7 +175,7 @@ DecodeStatus decode(const hal::CanFrame& f, std::uint8_t controller_id, Status5&
   if (const DecodeStatus s = check(f, Packet::kStatus5, controller_id, 6, false); s != DecodeStatus::kOk)
     return s;
   out.tachometer = get_i32(&f.data[0]);
-  out.input_voltage = static_cast<float>(get_i16(&f.data[4])) * 0.1f;
+  out.input_voltage = from_fixed(get_i16(&f.data[4]), 10.0f);
   return DecodeStatus::kOk;
 }
 

@@ -86,7 +86,8 @@ struct Status5 {
 /// Commands for VESC `controller_id` (0..255; 255 = every VESC). kNotFinite/kOutOfRange name a bad value.
 [[nodiscard]] EncodeStatus encode(const SetDuty& m, std::uint8_t controller_id, hal::CanFrame& out);
 [[nodiscard]] EncodeStatus encode(const SetCurrent& m, std::uint8_t controller_id, hal::CanFrame& out);
-/// Status frames (the drive emulator sends them). Values beyond their integer's range are kOutOfRange.
+/// Status frames (the drive emulator sends them). Values beyond their integer's range, and a STATUS duty
+/// beyond +-1 (which the decoder rejects), are kOutOfRange.
 [[nodiscard]] EncodeStatus encode(const Status& m, std::uint8_t controller_id, hal::CanFrame& out);
 [[nodiscard]] EncodeStatus encode(const Status4& m, std::uint8_t controller_id, hal::CanFrame& out);
 [[nodiscard]] EncodeStatus encode(const Status5& m, std::uint8_t controller_id, hal::CanFrame& out);
