@@ -20,8 +20,11 @@ diffbot_add_gtest(e2e_test SOURCES e2e_test.cpp LIBS diffbot_protocol)
 diffbot_add_gtest(counters_test SOURCES counters_test.cpp LIBS diffbot_protocol)
 diffbot_add_gtest(fixed_point_test SOURCES fixed_point_test.cpp LIBS diffbot_protocol)
 diffbot_add_gtest(messages_test SOURCES messages_test.cpp LIBS diffbot_protocol_test_support)
-diffbot_add_gtest(dbc_agreement_test SOURCES dbc_agreement_test.cpp LIBS diffbot_protocol_test_support diffbot_dbc)
-target_compile_definitions(dbc_agreement_test PRIVATE DIFFBOT_PROTOCOL_DBC_PATH="${DIFFBOT_PROTOCOL_DBC}")
+# vesc_test.cpp (the VESC codec and vesc.dbc) shares this binary to keep link time down.
+diffbot_add_gtest(dbc_agreement_test SOURCES dbc_agreement_test.cpp vesc_test.cpp
+                  LIBS diffbot_protocol_test_support diffbot_dbc)
+target_compile_definitions(dbc_agreement_test PRIVATE DIFFBOT_PROTOCOL_DBC_PATH="${DIFFBOT_PROTOCOL_DBC}"
+                                                      DIFFBOT_VESC_DBC_PATH="${DIFFBOT_VESC_DBC}")
 
 # The bench tools' libraries.
 diffbot_add_gtest(dbc_test SOURCES dbc_test.cpp LIBS diffbot_dbc)
