@@ -20,7 +20,8 @@ endif()
 
 add_executable(diffbot-candecode candecode_main.cpp)
 target_link_libraries(diffbot-candecode PRIVATE diffbot_canbench CLI11::CLI11)
-target_compile_definitions(diffbot-candecode PRIVATE DIFFBOT_DEFAULT_DBC="${DIFFBOT_PROTOCOL_DBC}")
+target_compile_definitions(diffbot-candecode PRIVATE DIFFBOT_DEFAULT_DBC="${DIFFBOT_PROTOCOL_DBC}"
+                                                     DIFFBOT_DEFAULT_VESC_DBC="${DIFFBOT_VESC_DBC}")
 diffbot_host_warnings(diffbot-candecode)
 
 add_executable(diffbot-canframe canframe_main.cpp)

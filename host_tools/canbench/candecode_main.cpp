@@ -1,8 +1,10 @@
 // diffbot-candecode: decodes a `candump -L` log through the DBC and prints a table, or one JSON object per
-// frame.
+// frame. Extended frames that the diffbot DBC does not name are decoded through the VESC DBC (vesc.dbc, the
+// VESC motor controllers' frames), so a bus with both reads in one pass.
 //
 //   candump -L can0 | diffbot-candecode
 //   diffbot-candecode --json bench.log > bench.jsonl
+//   diffbot-candecode --vesc-dbc my_vesc_ids.dbc bench.log      # VESCs at other controller ids
 //
 // Exit status: 0 all lines decoded; 1 some lines were malformed (each reported on stderr with its line
 // number); 2 bad usage, unreadable log or DBC.
@@ -23,13 +25,16 @@
 #ifndef DIFFBOT_DEFAULT_DBC
 #define DIFFBOT_DEFAULT_DBC "firmware/protocol/diffbot.dbc"
 #endif
+#ifndef DIFFBOT_DEFAULT_VESC_DBC
+#define DIFFBOT_DEFAULT_VESC_DBC "firmware/protocol/vesc.dbc"
+#endif
 
 namespace {
 
-std::string default_dbc() {
-  const std::string relative = "firmware/protocol/diffbot.dbc";
+/// The repository's file when run from its root, else the one of the build's source tree.
+std::string default_path(const std::string& relative, const char* built_in) {
   if (std::filesystem::exists(relative)) return relative;
-  return DIFFBOT_DEFAULT_DBC;
+  return built_in;
 }
 
 }  // namespace
@@ -37,8 +42,10 @@ std::string default_dbc() {
 int main(int argc, char** argv) {
   using namespace diffbot;
   namespace dbc = diffbot::tools::dbc;
-  CLI::App app{"Decode a candump -L log with the diffbot DBC"};
-  std::string dbc_path = default_dbc();
+  CLI::App app{"Decode a candump -L log with the diffbot DBC (and VESC frames with the VESC DBC)"};
+  std::string dbc_path = default_path("firmware/protocol/diffbot.dbc", DIFFBOT_DEFAULT_DBC);
+  std::string vesc_dbc_path = default_path("firmware/protocol/vesc.dbc", DIFFBOT_DEFAULT_VESC_DBC);
+  bool no_vesc = false;
   std::string log_path = "-";
   bool json = false;
   std::optional<unsigned> controller_id;
@@ -46,6 +53,9 @@ int main(int argc, char** argv) {
   std::optional<unsigned> vision_id;
   app.add_option("log", log_path, "candump -L log file ('-' or none: standard input)");
   app.add_option("--dbc", dbc_path, "DBC file")->capture_default_str();
+  app.add_option("--vesc-dbc", vesc_dbc_path, "DBC of the VESC frames (extended identifiers not in --dbc)")
+      ->capture_default_str();
+  app.add_flag("--no-vesc", no_vesc, "decode with --dbc alone")->excludes("--vesc-dbc");
   app.add_flag("--json", json, "one JSON object per frame instead of the table");
   app.add_option("--controller-id", controller_id,
                  "controller node id (0..15); default: the DBC's identifiers")
@@ -62,8 +72,10 @@ int main(int argc, char** argv) {
   }
 
   dbc::Database db;
+  std::optional<dbc::Database> vesc_db;
   try {
     db = dbc::parse_file(dbc_path);
+    if (!no_vesc) vesc_db = dbc::parse_file(vesc_dbc_path);
   } catch (const dbc::DbcError& e) {
     std::fprintf(stderr, "diffbot-candecode: DBC %s\n", e.what());
     return 2;
@@ -91,6 +103,16 @@ int main(int argc, char** argv) {
 
   try {
     tools::FrameDecoder decoder(db, ids);
+    std::optional<tools::FrameDecoder> vesc_decoder;
+    if (vesc_db) vesc_decoder.emplace(*vesc_db);
+    // The diffbot DBC first: it keeps its meaning for every frame it names; the VESC DBC only adds names
+    // for extended frames it does not know.
+    const auto decode = [&](const hal::CanFrame& f) {
+      tools::DecodedFrame d = decoder.decode(f);
+      if (d.message == nullptr && vesc_decoder && (f.flags & hal::kCanFlagExtended))
+        d = vesc_decoder->decode(f);
+      return d;
+    };
     if (!json) std::printf("%s\n", tools::table_header().c_str());
     std::string line;
     std::size_t number = 0;
@@ -107,7 +129,7 @@ int main(int argc, char** argv) {
         continue;
       }
       const tools::DecodedFrame decoded =
-          (record->fd || record->error_frame) ? tools::DecodedFrame{} : decoder.decode(record->frame);
+          (record->fd || record->error_frame) ? tools::DecodedFrame{} : decode(record->frame);
       if (json) {
         std::printf("%s\n", tools::dump_line(tools::to_json(number, *record, decoded)).c_str());
       } else {
