@@ -3,6 +3,8 @@
 //   cansend can0 $(diffbot-canframe reference --v 0.2 --omega 0 --counter 3)
 //   diffbot-canframe command estop
 //   diffbot-canframe sync --counter 5
+//   cansend can0 $(diffbot-canframe vesc-duty --id 10 --duty 0.5)      # VESC frames (vesc.hpp)
+//   diffbot-canframe vesc-status --id 11 --erpm 3000 --current 4.2 --duty 0.3
 //
 // Exit status: 0 printed; 2 bad usage or a value the encoder refuses (the reason is printed).
 
@@ -15,6 +17,7 @@
 
 #include "candump.hpp"
 #include "diffbot/protocol/messages.hpp"
+#include "diffbot/protocol/vesc.hpp"
 
 namespace {
 
@@ -213,6 +216,54 @@ int main(int argc, char** argv) {
       return protocol::encode(protocol::Sync{}, c, ids, f);
     };
   });
+
+  // VESC frames: the VESC's controller id instead of the node ids, and no alive counter.
+  namespace vesc = protocol::vesc;
+  unsigned vesc_id = 0;
+  const auto add_vesc = [&](const char* name, const char* what) {
+    auto* sub = app.add_subcommand(name, what);
+    sub->add_option("--id", vesc_id, "VESC controller id 0..255 (255: every VESC, commands only)")
+        ->required()
+        ->check(CLI::Range(0u, 255u));
+    return sub;
+  };
+  const auto vesc_encoder = [&](const auto& message) {
+    return [&message, &vesc_id](std::uint8_t, const protocol::NodeIds&, hal::CanFrame& f) {
+      return vesc::encode(message, static_cast<std::uint8_t>(vesc_id), f);
+    };
+  };
+
+  vesc::SetDuty vesc_duty;
+  auto* vd = add_vesc("vesc-duty", "VESC SET_DUTY (0): duty cycle command");
+  vd->add_option("--duty", vesc_duty.duty, "duty cycle -1..1")->required();
+  vd->callback([&] { encode = vesc_encoder(vesc_duty); });
+
+  vesc::SetCurrent vesc_current;
+  auto* vc = add_vesc("vesc-current", "VESC SET_CURRENT (1): motor current command");
+  vc->add_option("--current", vesc_current.current, "motor current [A]")->required();
+  vc->callback([&] { encode = vesc_encoder(vesc_current); });
+
+  vesc::Status vesc_status;
+  auto* vs = add_vesc("vesc-status", "VESC STATUS (9): ERPM, motor current, duty");
+  vs->add_option("--erpm", vesc_status.erpm, "electrical rpm (int32)")->required();
+  vs->add_option("--current", vesc_status.current, "motor current [A]")->required();
+  vs->add_option("--duty", vesc_status.duty, "duty cycle -1..1")->required();
+  vs->callback([&] { encode = vesc_encoder(vesc_status); });
+
+  vesc::Status4 vesc_status4;
+  auto* v4 = add_vesc("vesc-status4", "VESC STATUS_4 (16): temperatures, input current, PID position");
+  v4->add_option("--temp-fet", vesc_status4.temp_fet, "power stage temperature [degC]")->required();
+  v4->add_option("--temp-motor", vesc_status4.temp_motor, "motor temperature [degC]")->required();
+  v4->add_option("--current-in", vesc_status4.current_in, "input current [A]")->required();
+  v4->add_option("--pid-pos", vesc_status4.pid_pos, "PID position [deg]")->required();
+  v4->callback([&] { encode = vesc_encoder(vesc_status4); });
+
+  vesc::Status5 vesc_status5;
+  auto* v5 = add_vesc("vesc-status5", "VESC STATUS_5 (27): tachometer, input voltage");
+  v5->add_option("--tacho", vesc_status5.tachometer, "tachometer [1/6 electrical revolution] (int32)")
+      ->required();
+  v5->add_option("--vin", vesc_status5.input_voltage, "input voltage [V]")->required();
+  v5->callback([&] { encode = vesc_encoder(vesc_status5); });
 
   try {
     app.parse(argc, argv);
