@@ -35,5 +35,6 @@ target_compile_definitions(frame_decoder_test PRIVATE DIFFBOT_PROTOCOL_DBC_PATH=
 # The command-line tools end to end.
 add_test(NAME protocol_cli
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TARGET_FILE:diffbot-canframe>
-                 $<TARGET_FILE:diffbot-candecode> ${DIFFBOT_PROTOCOL_DBC} ${CMAKE_CURRENT_SOURCE_DIR}/data)
+                 $<TARGET_FILE:diffbot-candecode> ${DIFFBOT_PROTOCOL_DBC} ${CMAKE_CURRENT_SOURCE_DIR}/data
+                 ${DIFFBOT_VESC_DBC})
 set_tests_properties(protocol_cli PROPERTIES LABELS "unit;cli")

@@ -1,11 +1,12 @@
 #!/usr/bin/env bash
 # Checks diffbot-canframe and diffbot-candecode end to end: output formats, exit status, bad input.
-# Usage: cli_test.sh <diffbot-canframe> <diffbot-candecode> <dbc> <data dir>
+# Usage: cli_test.sh <diffbot-canframe> <diffbot-candecode> <dbc> <data dir> <vesc dbc>
 set -u
 canframe=$1
 candecode=$2
 dbc=$3
 data=$4
+vesc_dbc=$5
 failures=0
 
 check() {  # check <description> <expected exit status> <expected stdout regex> -- command...
@@ -74,6 +75,39 @@ check "unreadable dbc" 2 '^$' -- "$candecode" --dbc /nonexistent.dbc "$data/benc
 check "node id remap" 0 'Reference +crc ok #0 initial +v_r=0.100' -- bash -c \
   "echo \"(1.0) can0 \$('$canframe' --vision-id 7 reference --v 0.1 --omega 0)\" | '$candecode' --dbc '$dbc' --vision-id 7"
 check "bad option" 2 '^$' -- "$candecode" --no-such-option
+
+# VESC frames (extended identifiers, big-endian, no CRC): diffbot-canframe's bytes, refusals, and their
+# decoding through the VESC DBC next to the diffbot one.
+check "vesc comm_can.md example: 51 A to VESC 23" 0 '^00000117#0000C738$' -- "$canframe" vesc-current --id 23 --current 51
+check "vesc duty" 0 '^0000000A#0000C350$' -- "$canframe" vesc-duty --id 10 --duty 0.5
+check "vesc duty to every VESC" 0 '^000000FF#FFFF3CB0$' -- "$canframe" vesc-duty --id 255 --duty -0.5
+check "vesc status" 0 '^0000090A#FFFFFC18007B01F4$' -- "$canframe" vesc-status --id 10 --erpm -1000 --current 12.3 --duty 0.5
+check "vesc status4" 0 '^0000100B#01C7FF9C00202328$' -- \
+  "$canframe" vesc-status4 --id 11 --temp-fet 45.5 --temp-motor -10 --current-in 3.2 --pid-pos 180
+check "vesc status5" 0 '^00001B0B#075BCD1501E20000$' -- "$canframe" vesc-status5 --id 11 --tacho 123456789 --vin 48.2
+check "vesc duty beyond 1 refused" 2 '^$' -- "$canframe" vesc-duty --id 10 --duty 1.5
+check "vesc status duty beyond 1 refused" 2 '^$' -- "$canframe" vesc-status --id 10 --erpm 0 --current 0 --duty -1.01
+check "vesc NaN refused" 2 '^$' -- "$canframe" vesc-current --id 10 --current nan
+check "vesc erpm beyond int32 refused" 2 '^$' -- "$canframe" vesc-status --id 10 --erpm 3000000000 --current 0 --duty 0
+check "vesc id 256 refused" 2 '^$' -- "$canframe" vesc-duty --id 256 --duty 0
+check "vesc id required" 2 '^$' -- "$canframe" vesc-duty --duty 0
+check "help lists the vesc frames" 0 'vesc-status5' -- "$canframe" --help
+vstatus=$("$canframe" vesc-status --id 10 --erpm -1000 --current 12.3 --duty 0.5)
+vstatus5=$("$canframe" vesc-status5 --id 11 --tacho 123456789 --vin 48.2)
+vduty=$("$canframe" vesc-duty --id 11 --duty -0.25)
+check "vesc -> candecode table" 0 '0000090A +VescStatusRight +- +erpm=-1000 erpm +current=12.3 A +duty=0.500$' -- \
+  bash -c "echo '(1.000000) can0 $vstatus' | '$candecode' --dbc '$dbc' --vesc-dbc '$vesc_dbc' | tail -1"
+check "vesc -> candecode json" 0 '"message":"VescStatus5Left".*"signals":\{"input_voltage":48\.2,"tachometer":123456789\.0\}' -- \
+  bash -c "echo '(1.000000) can0 $vstatus5' | '$candecode' --dbc '$dbc' --vesc-dbc '$vesc_dbc' --json"
+check "vesc and native frames in one log" 0 'Sync +crc ok #3 initial.*VescSetDutyLeft +- +duty=-0.25000' -- \
+  bash -c "printf '(1.0) can0 %s\n(1.1) can0 %s\n' '$sync3' '$vduty' | '$candecode' --dbc '$dbc' --vesc-dbc '$vesc_dbc' | tr '\n' ' '"
+check "vesc id not in the DBC stays undecoded" 0 '0000090C +\? ' -- bash -c \
+  "echo \"(1.0) can0 \$('$canframe' vesc-status --id 12 --erpm 1 --current 0 --duty 0)\" | '$candecode' --dbc '$dbc' --vesc-dbc '$vesc_dbc' | tail -1"
+check "--no-vesc decodes with --dbc alone" 0 '0000090A +\? ' -- \
+  bash -c "echo '(1.000000) can0 $vstatus' | '$candecode' --dbc '$dbc' --no-vesc | tail -1"
+check "bench log json unchanged with the vesc dbc" 0 '^same$' -- bash -c "'$candecode' --dbc '$dbc' --vesc-dbc '$vesc_dbc' --json '$data/bench.log' 2>/dev/null > /tmp/cli_test_json.$$; \
+  test \$? -eq 1 && diff -q /tmp/cli_test_json.$$ '$data/bench.jsonl' >/dev/null && echo same"
+check "unreadable vesc dbc" 2 '^$' -- "$candecode" --dbc "$dbc" --vesc-dbc /nonexistent.dbc "$data/bench.log"
 
 rm -f /tmp/cli_test_stderr.$$ /tmp/cli_test_json.$$
 if [ "$failures" -ne 0 ]; then
