@@ -157,6 +157,22 @@ TEST(VescCodec, Status5RoundTripLayoutAndTheShortForm) {
   EXPECT_EQ(back.tachometer, std::numeric_limits<std::int32_t>::min());  // wraps as int32
 }
 
+// Above 16384 A the float is coarser than a mA, so the bytes change on re-encoding, but decoding again gives
+// the same float (found by fuzz_decode_vesc: rounding twice, int32 to float and then the quotient, did not).
+TEST(VescCodec, HugeSetCurrentIsStableUnderReencoding) {
+  for (const std::vector<std::uint8_t>& bytes :
+       {std::vector<std::uint8_t>{0x09, 0x00, 0x00, 0x2A}, std::vector<std::uint8_t>{0xFF, 0x00, 0x60, 0x00},
+        std::vector<std::uint8_t>{0x77, 0x35, 0x94, 0x00}}) {
+    SetCurrent once;
+    ASSERT_EQ(decode(raw_frame(Packet::kSetCurrent, kRight, bytes), kRight, once), DecodeStatus::kOk);
+    hal::CanFrame f;
+    ASSERT_EQ(encode(once, kRight, f), EncodeStatus::kOk);
+    SetCurrent twice;
+    ASSERT_EQ(decode(f, kRight, twice), DecodeStatus::kOk);
+    EXPECT_EQ(twice.current, once.current);
+  }
+}
+
 // ---- Rounding: to nearest, where the VESC's own encoder truncates toward zero.
 
 TEST(VescCodec, EncodersRoundToTheNearestStep) {
@@ -379,8 +395,8 @@ const std::vector<PacketCase>& cases() {
        true,
        {{"current", kMaxCommandCurrent}},
        [](std::mt19937& rng, std::uint8_t id, hal::CanFrame& f) {
-         // Whole and small currents alike: the float struct holds every mA step up to 2^24 mA.
-         const std::int64_t span = (rng() & 1u) ? 16777000 : 2000000000;
+         // Realistic and huge currents: the float struct holds every mA step only below 2^14 A.
+         const std::int64_t span = (rng() & 1u) ? 16383999 : 2000000000;
          return encode(SetCurrent{static_cast<float>(random_raw(rng, -span, span) * 1e-3)}, id, f) ==
                 EncodeStatus::kOk;
        },

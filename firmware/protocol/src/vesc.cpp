@@ -45,10 +45,13 @@ std::int16_t get_i16(const std::uint8_t* p) {
   return static_cast<std::int16_t>(static_cast<std::uint16_t>((std::uint16_t{p[0]} << 8) | p[1]));
 }
 
-// Divides by the (exactly representable) scale instead of multiplying by its inexact inverse: the result is
-// then the float nearest raw / scale (51000 mA gives 51.0f, not 51.000004f), exactly so for every raw value
-// below 2^24.
-float from_fixed(std::int32_t raw, float scale) { return static_cast<float>(raw) / scale; }
+// raw / scale rounded once to float: the nearest float (51000 mA gives 51.0f, where multiplying by the
+// inexact 1e-3f gives 51.000004f), for every int32 raw value. Rounding once also makes
+// decode(encode(decode(x))) equal decode(x) where the float is coarser than the raw step (SET_CURRENT above
+// 16384 A).
+float from_fixed(std::int32_t raw, float scale) {
+  return static_cast<float>(static_cast<double>(raw) / static_cast<double>(scale));
+}
 
 hal::CanFrame frame(Packet p, std::uint8_t controller_id, std::uint8_t dlc) {
   hal::CanFrame f;
