@@ -1,4 +1,4 @@
-# libFuzzer targets (clang only): one per message decoder, the E2E checker, and the bench tools' candump and DBC
+# libFuzzer targets (clang only): one per message decoder, one for the VESC decoders, the E2E checker, and the bench tools' candump and DBC
 # readers. Built only with DIFFBOT_BUILD_FUZZERS=ON (`cmake --preset fuzz`); run them with run_smoke.sh.
 if(NOT DIFFBOT_BUILD_FUZZERS)
   return()
@@ -46,6 +46,8 @@ foreach(entry ${_decoders})
                      DEFINES DIFFBOT_FUZZ_MESSAGE=${message} DIFFBOT_FUZZ_KIND=${kind})
 endforeach()
 
+# The five VESC decoders in one target (each input is offered to all of them).
+diffbot_add_fuzzer(fuzz_decode_vesc SOURCES fuzz_decode_vesc.cpp LIBS diffbot_protocol)
 diffbot_add_fuzzer(fuzz_e2e SOURCES fuzz_e2e.cpp LIBS diffbot_protocol)
 diffbot_add_fuzzer(fuzz_candump SOURCES fuzz_candump.cpp LIBS diffbot_canbench)
 diffbot_add_fuzzer(fuzz_dbc SOURCES fuzz_dbc.cpp LIBS diffbot_dbc)
@@ -54,5 +56,6 @@ diffbot_add_fuzzer(fuzz_dbc SOURCES fuzz_dbc.cpp LIBS diffbot_dbc)
 add_executable(fuzz_make_seeds make_seeds.cpp ${CMAKE_SOURCE_DIR}/tests/protocol/message_table.cpp)
 target_include_directories(fuzz_make_seeds PRIVATE ${CMAKE_SOURCE_DIR}/tests/protocol)
 target_link_libraries(fuzz_make_seeds PRIVATE diffbot_protocol diffbot_canbench)
-target_compile_definitions(fuzz_make_seeds PRIVATE DIFFBOT_PROTOCOL_DBC_PATH="${DIFFBOT_PROTOCOL_DBC}")
+target_compile_definitions(fuzz_make_seeds PRIVATE DIFFBOT_PROTOCOL_DBC_PATH="${DIFFBOT_PROTOCOL_DBC}"
+                                                  DIFFBOT_VESC_DBC_PATH="${DIFFBOT_VESC_DBC}")
 diffbot_host_warnings(fuzz_make_seeds)

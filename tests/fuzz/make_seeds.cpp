@@ -1,6 +1,7 @@
 // Writes the seed corpora of the fuzz targets from valid frames: make_seeds <output dir>.
 // One subdirectory per target; decoder seeds are every sample frame of that message in the decode input
-// format (control byte, 8 data bytes), as they are and with the CRC-repair bit set.
+// format (control byte, 8 data bytes), as they are and with the CRC-repair bit set. The VESC target gets
+// frames of every VESC packet in its own input format (fuzz_decode_vesc.cpp).
 
 #include <cstdio>
 #include <filesystem>
@@ -10,6 +11,7 @@
 
 #include "candump.hpp"
 #include "diffbot/protocol/messages.hpp"
+#include "diffbot/protocol/vesc.hpp"
 #include "message_table.hpp"
 
 namespace {
@@ -80,6 +82,40 @@ int main(int argc, char** argv) {
     const std::string line = "(1700000000.000000) vcan0 " + tools::format_frame(f);
     write(root / "fuzz_candump", n++, std::vector<std::uint8_t>(line.begin(), line.end()));
   }
+  // VESC: control byte (0: extended, dlc 8), packet, frame's controller id, receiver's id, data. Both wheels,
+  // a command to every VESC, extremes, and STATUS_5 in the older 6-byte form (control bit 2, dlc in 4..7).
+  {
+    namespace vesc = protocol::vesc;
+    std::vector<hal::CanFrame> frames;
+    const auto add = [&](protocol::EncodeStatus s, const hal::CanFrame& f) {
+      if (s == protocol::EncodeStatus::kOk) frames.push_back(f);
+    };
+    for (const std::uint8_t id : {std::uint8_t(10), std::uint8_t(11), vesc::kBroadcastId}) {
+      hal::CanFrame f;
+      add(vesc::encode(vesc::SetDuty{0.5f}, id, f), f);
+      add(vesc::encode(vesc::SetDuty{-1.0f}, id, f), f);
+      add(vesc::encode(vesc::SetCurrent{51.0f}, id, f), f);
+      add(vesc::encode(vesc::SetCurrent{-vesc::kMaxCommandCurrent}, id, f), f);
+      add(vesc::encode(vesc::Status{-3000, 12.3f, 0.25f}, id, f), f);
+      add(vesc::encode(vesc::Status{2147483647, -3276.8f, 1.0f}, id, f), f);
+      add(vesc::encode(vesc::Status4{45.5f, 60.0f, 3.2f, 180.0f}, id, f), f);
+      add(vesc::encode(vesc::Status5{123456789, 48.2f}, id, f), f);
+    }
+    for (const hal::CanFrame& f : frames) {
+      const auto packet = static_cast<std::uint8_t>(f.id >> 8);
+      const auto id = static_cast<std::uint8_t>(f.id & 0xFF);
+      const auto receiver = static_cast<std::uint8_t>(id == vesc::kBroadcastId ? 10 : id);
+      std::vector<std::uint8_t> bytes{0x00, packet, id, receiver};
+      bytes.insert(bytes.end(), f.data.begin(), f.data.end());
+      write(root / "fuzz_decode_vesc", n++, bytes);
+      if (packet == static_cast<std::uint8_t>(vesc::Packet::kStatus5)) {
+        bytes[0] = 0x64;  // dlc 6
+        write(root / "fuzz_decode_vesc", n++, bytes);
+      }
+      const std::string line = "(1700000000.000000) vcan0 " + tools::format_frame(f);
+      write(root / "fuzz_candump", n++, std::vector<std::uint8_t>(line.begin(), line.end()));
+    }
+  }
   // E2E: in-order, lossy, repeated and corrupted sequences with ticks in between.
   const std::vector<std::vector<std::uint8_t>> e2e{
       {1, 0, 0x80, 1, 0x80, 2, 0x80, 3, 0x80, 15, 0, 1},
@@ -92,6 +128,10 @@ int main(int argc, char** argv) {
   const std::vector<std::uint8_t> text((std::istreambuf_iterator<char>(dbc)),
                                        std::istreambuf_iterator<char>());
   write(root / "fuzz_dbc", n++, text);
+  std::ifstream vesc_dbc(DIFFBOT_VESC_DBC_PATH, std::ios::binary);
+  const std::vector<std::uint8_t> vesc_text((std::istreambuf_iterator<char>(vesc_dbc)),
+                                            std::istreambuf_iterator<char>());
+  write(root / "fuzz_dbc", n++, vesc_text);
   const std::string small =
       "VERSION \"\"\nBU_: A B\nBO_ 100 M: 8 A\n SG_ s : 7|12@0- (0.5,1) [0|0] \"u\" B\n";
   write(root / "fuzz_dbc", n++, std::vector<std::uint8_t>(small.begin(), small.end()));
