@@ -7,6 +7,13 @@
 // the same message name and the same value for every signal as diffbot-candecode's JSON line of that log line,
 // and every frame candied does not decode must be one diffbot-candecode did not decode either. Signals outside
 // their DBC range are skipped (candied clamps them to [min, max], diffbot-candecode reports them as they are).
+// Extended frames (8 hex digits) are looked up under the DBC's identifier, which has bit 31 set.
+//
+// Big-endian (@0) signals: the DBC convention (Vector) gives a Motorola signal's start bit as its most
+// significant bit; candied 2.2.0 reads it as the least significant one (bit-dream/candied issue #59), so it
+// would decode every such signal from the wrong bits. candied is therefore given a copy of the DBC with each
+// Motorola start bit moved to its LSB, and the number of signals moved is printed. CANDIED_AS_IS=1 loads the
+// DBC unchanged instead (to see candied's own reading).
 // Exit status 0 when everything agrees, 1 on a disagreement, 2 on bad usage.
 'use strict';
 const fs = require('fs');
@@ -18,8 +25,18 @@ if (process.argv.length !== 5) {
 }
 const [dbcPath, logPath, jsonPath] = process.argv.slice(2);
 
+// A Motorola signal's MSB start bit -> its LSB, walking down the sawtooth numbering (7..0, 15..8, ...).
+let moved = 0;
+const toLsb = (text) => text.replace(
+    /^(\s*SG_\s+\w+\s*(?:\w+\s*)?:\s*)(\d+)\|(\d+)@0/gm, (all, head, start, length) => {
+      let p = Number(start);
+      for (let k = 1; k < Number(length); k++) p = (p % 8 === 0) ? p + 15 : p - 1;
+      moved++;
+      return `${head}${p}|${length}@0`;
+    });
+const text = fs.readFileSync(dbcPath, 'ascii');
 const dbc = new Dbc();
-const data = dbc.load(fs.readFileSync(dbcPath, 'ascii'));
+const data = dbc.load(process.env.CANDIED_AS_IS === '1' ? text : toLsb(text));
 if (dbc.errors.size !== 0) {
   for (const [line, errs] of dbc.errors) console.error(`candied: ${dbcPath}:${line}: ${errs}`);
   process.exit(1);
@@ -39,11 +56,12 @@ const fail = (n, what) => { console.error(`${logPath}:${n}: ${what}`); failures+
 const lines = fs.readFileSync(logPath, 'utf8').split('\n');
 lines.forEach((text, index) => {
   const n = index + 1;
-  const m = /^\s*\(\d+\.\d+\)\s+\S+\s+([0-9A-Fa-f]{3})#([0-9A-Fa-f]{0,16})\s*$/.exec(text);
-  if (!m) return;  // not a classic standard data frame: nothing for candied to decode
-  const id = parseInt(m[1], 16);
+  const m = /^\s*\(\d+\.\d+\)\s+\S+\s+([0-9A-Fa-f]{3}|[0-9A-Fa-f]{8})#([0-9A-Fa-f]{0,16})\s*$/.exec(text);
+  if (!m) return;  // not a classic data frame: nothing for candied to decode
+  const extended = m[1].length === 8;
+  const id = extended ? ((parseInt(m[1], 16) | 0x80000000) >>> 0) : parseInt(m[1], 16);
   const payload = (m[2].match(/../g) || []).map((b) => parseInt(b, 16));
-  const decoded = can.decode(can.createFrame(id, payload));
+  const decoded = can.decode(can.createFrame(id, payload, extended));
   const mine = ours.get(n);
   if (!mine) return fail(n, 'no diffbot-candecode output for this line');
   if (decoded === undefined) {
@@ -58,12 +76,17 @@ lines.forEach((text, index) => {
     if (!names.delete(name)) { fail(n, `signal ${name} missing in diffbot-candecode output`); continue; }
     if (mine.out_of_range.includes(name)) continue;
     const a = bound.value, b = mine.signals[name];
-    if (Math.abs(a - b) > 1e-9 * Math.max(1, Math.abs(a))) fail(n, `${decoded.name}.${name}: candied ${a} vs ${b}`);
+    // Written so that NaN (candied's value for bits it cannot place) is a disagreement, not a pass.
+    if (!(Math.abs(a - b) <= 1e-9 * Math.max(1, Math.abs(a)))) {
+      fail(n, `${decoded.name}.${name}: candied ${a} vs ${b}`);
+      continue;
+    }
     signals++;
   }
   for (const name of names) fail(n, `signal ${name} missing in candied output`);
 });
-console.log(`candied ${require('candied/package.json').version}: DBC loaded with 0 errors, ${data.messages.size} ` +
+console.log(`candied ${require('candied/package.json').version}: ${dbcPath.split('/').pop()} loaded with 0 errors` +
+            (moved ? ` (${moved} Motorola start bits moved to the LSB for candied)` : '') + `, ${data.messages.size} ` +
             `messages; ${frames} frames and ${signals} signal values agree, ${undecoded} frames undecoded by both, ` +
             `${failures} disagreements`);
 process.exit(failures === 0 ? 0 : 1);

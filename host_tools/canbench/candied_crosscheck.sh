@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
 # Random frames of every message through diffbot-canframe, decoded by diffbot-candecode and by candied (npm),
-# compared value by value (candied_crosscheck.cjs). Needs node and candied:
+# compared value by value (candied_crosscheck.cjs): the diffbot messages with diffbot.dbc, then the VESC
+# frames (both default VESCs, the broadcast id and an id the DBC does not list) with vesc.dbc. Needs node
+# and candied:
 #   (cd /tmp/candied && npm install candied)
 #   host_tools/canbench/candied_crosscheck.sh /tmp/candied/node_modules [frames per message, default 20]
 set -euo pipefail
@@ -10,6 +12,7 @@ modules=${1:?usage: candied_crosscheck.sh <node_modules containing candied> [fra
 per_message=${2:-20}
 bin=${DIFFBOT_BIN:-$root/build/host/bin}
 dbc=$root/firmware/protocol/diffbot.dbc
+vesc_dbc=$root/firmware/protocol/vesc.dbc
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 
@@ -48,3 +51,26 @@ for ((i = 0; i < per_message; i++)); do
 done
 "$bin/diffbot-candecode" --dbc "$dbc" --json "$log" > "$work/decoded.jsonl"
 NODE_PATH=$modules node "$here/candied_crosscheck.cjs" "$dbc" "$log" "$work/decoded.jsonl"
+
+vesc_log=$work/vesc.log
+t=0
+for ((i = 0; i < per_message; i++)); do
+  for id in 10 11 255 12; do
+    cmds=(
+      "vesc-duty --duty $(uniform -1 1 5)"
+      "vesc-current --current $(uniform -2000 2000 3)"
+      "vesc-status --erpm $(uniform -2147483648 2147483647 0) --current $(uniform -3276.8 3276.7 1) --duty $(uniform -1 1 3)"
+      "vesc-status4 --temp-fet $(uniform -3276.8 3276.7 1) --temp-motor $(uniform -40 150 1) --current-in $(uniform -3276.8 3276.7 1) --pid-pos $(uniform -655.36 655.34 2)"
+      "vesc-status5 --tacho $(uniform -2147483648 2147483647 0) --vin $(uniform -3276.8 3276.7 1)"
+    )
+    for cmd in "${cmds[@]}"; do
+      # Status frames have no broadcast form.
+      if [ "$id" = 255 ] && [[ "$cmd" == vesc-status* ]]; then continue; fi
+      t=$((t + 1000))
+      # shellcheck disable=SC2086
+      printf '(1700000000.%06d) vcan0 %s\n' "$t" "$("$bin/diffbot-canframe" $cmd --id "$id")" >> "$vesc_log"
+    done
+  done
+done
+"$bin/diffbot-candecode" --dbc "$dbc" --vesc-dbc "$vesc_dbc" --json "$vesc_log" > "$work/vesc_decoded.jsonl"
+NODE_PATH=$modules node "$here/candied_crosscheck.cjs" "$vesc_dbc" "$vesc_log" "$work/vesc_decoded.jsonl"
