@@ -1,6 +1,6 @@
 #pragma once
-/// Exact length on the wire of a classic CAN data frame with an 11-bit identifier, bit stuffing included,
-/// for bus-load figures. O(dlc), no allocation.
+/// Exact length on the wire of a classic CAN data frame, 11-bit (base format) or 29-bit (extended format)
+/// identifier, bit stuffing included, for bus-load figures. O(dlc), no allocation.
 
 #include <cstdint>
 
@@ -23,14 +23,27 @@ class CanCrc15 {
 };
 
 /// Bits from start-of-frame to the end of the interframe space, with the stuff bits the frame really needs.
+/// Base format: SOF, 11-bit id, RTR, IDE, r0, DLC, data, CRC. Extended format (kCanFlagExtended): SOF, the
+/// identifier's top 11 bits, SRR and IDE (both recessive), its low 18 bits, RTR, r1, r0, DLC, data, CRC.
+/// Stuffing covers SOF to the end of the CRC in both.
 [[nodiscard]] inline unsigned can_frame_bits(const CanFrame& f) {
-  // The stuffed region: SOF, identifier, RTR, IDE, r0, DLC, data, CRC.
-  bool bits[1 + 11 + 3 + 4 + 64 + 15];
+  bool bits[1 + 11 + 2 + 18 + 3 + 4 + 64 + 15];
   unsigned n = 0;
+  const bool extended = (f.flags & kCanFlagExtended) != 0;
   bits[n++] = false;  // SOF
-  for (int i = 10; i >= 0; --i) bits[n++] = ((f.id >> i) & 1u) != 0;
-  bits[n++] = false;  // RTR: data frame
-  bits[n++] = false;  // IDE: standard identifier
+  if (extended) {
+    const std::uint32_t id = f.id & kCanExtendedIdMask;
+    for (int i = 28; i >= 18; --i) bits[n++] = ((id >> i) & 1u) != 0;
+    bits[n++] = true;  // SRR
+    bits[n++] = true;  // IDE: extended identifier
+    for (int i = 17; i >= 0; --i) bits[n++] = ((id >> i) & 1u) != 0;
+    bits[n++] = false;  // RTR: data frame
+    bits[n++] = false;  // r1
+  } else {
+    for (int i = 10; i >= 0; --i) bits[n++] = ((f.id >> i) & 1u) != 0;
+    bits[n++] = false;  // RTR: data frame
+    bits[n++] = false;  // IDE: standard identifier
+  }
   bits[n++] = false;  // r0
   const unsigned dlc = f.dlc > kCanMaxDlc ? kCanMaxDlc : f.dlc;
   for (int i = 3; i >= 0; --i) bits[n++] = ((dlc >> i) & 1u) != 0;
@@ -58,8 +71,8 @@ class CanCrc15 {
 }
 
 /// The worst case of the same frame: one stuff bit per four bits of the stuffed region after the first.
-[[nodiscard]] constexpr unsigned can_frame_bits_worst_case(unsigned dlc) {
-  const unsigned stuffed_region = 34u + 8u * dlc;
+[[nodiscard]] constexpr unsigned can_frame_bits_worst_case(unsigned dlc, bool extended = false) {
+  const unsigned stuffed_region = (extended ? 54u : 34u) + 8u * dlc;
   return stuffed_region + (stuffed_region - 1u) / 4u + 13u;
 }
 
