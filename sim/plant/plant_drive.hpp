@@ -134,6 +134,9 @@ class PlantDrive {
     return static_cast<std::uint16_t>(static_cast<std::int64_t>(counts) & 0xFFFF);
   }
 
+  /// A wheel's angle since the start [rad], unbounded (for encoders of another resolution or width).
+  [[nodiscard]] double wheel_angle(unsigned wheel) const { return wheel_angle_[wheel]; }
+
   [[nodiscard]] const PlantDriveConfig& config() const { return config_; }
 
  private:
