@@ -85,6 +85,10 @@ nlohmann::ordered_json bus_json(const BusReport& b) {
   for (const NodeCounters& n : b.nodes) {
     for (const auto& [k, v] : n.counters) j["nodes"][n.name][k] = v;
   }
+  j["load_1m"] = b.load_1m;
+  if (b.vesc) {
+    for (const auto& [k, v] : *b.vesc) j["vesc"][k] = v;
+  }
   return j;
 }
 
@@ -142,6 +146,11 @@ void print_summary(std::ostream& out, const Scenario& s, const std::string& cont
     for (const auto& [k, v] : n.counters) {
       if (v != 0) out << ' ' << k << '=' << v;
     }
+    out << '\n';
+  }
+  if (b.vesc) {
+    out << "  vesc link:";
+    for (const auto& [k, v] : *b.vesc) out << ' ' << k << '=' << v;
     out << '\n';
   }
   out << "  controller states:";

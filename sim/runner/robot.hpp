@@ -41,8 +41,13 @@ class ScenarioReferences {
 };
 
 /// The in-process world of a scenario: its true plant as the task's drives, at the start pose, with the
-/// scenario's sensor noise. Throws std::invalid_argument naming a bad plant setting.
+/// scenario's sensor noise. Throws std::invalid_argument naming a bad plant setting, ScenarioError for VESC
+/// drives (drive.protocol = vesc runs over the virtual bus only).
 [[nodiscard]] inline std::unique_ptr<InProcessWorld<GaussianNoise>> in_process_world(const Scenario& s) {
+  if (s.drive.protocol != app::DriveProtocol::kNative)
+    throw ScenarioError(
+        "drive.protocol = vesc needs the virtual bus (diffbot-sim --bus virtual): the in-process world has "
+        "no CAN drives");
   const PlantDriveConfig drive = plant_drive_config(s);
   PlantState<double> x0 = PlantState<double>::Zero();
   x0.segment<3>(0) = s.start;

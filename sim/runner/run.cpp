@@ -6,7 +6,7 @@
 #include <type_traits>
 
 #include "bus/local_time_port.hpp"
-#include "diffbot/app/native_drives.hpp"
+#include "diffbot/app/drive_link.hpp"
 #include "diffbot/hal/virtual_can.hpp"
 #include "runner/controller_dispatch.hpp"
 #include "runner/robot.hpp"
@@ -16,12 +16,13 @@ namespace diffbot::sim {
 namespace {
 
 /// The virtual-bus world: the drive emulator with the plant on its own port, reached by the task through
-/// the native protocol; the bus carries the scenario's faults.
+/// its drive link: the native protocol (DriveEmulator) or two VESCs (VescEmulator), by drive.protocol; the
+/// bus carries the scenario's faults.
 class VirtualBusWorld {
  public:
   using Port = hal::VirtualCanPort;
   using TaskPort = LocalTimePort<Port>;  // the controller stamps frames on its own clock
-  using Motors = app::NativeDrives<TaskPort>;
+  using Motors = app::DriveLink<TaskPort>;
 
   VirtualBusWorld(const Scenario& s, std::ostream* canlog, const NodeClock& controller_clock)
       : bus_(clock_, faults(s), s.seed ^ 0x5bd1e995ULL),
@@ -31,18 +32,27 @@ class VirtualBusWorld {
         bench_(bus_.attach("bench")),
         task_port_(fw_, controller_clock),
         drive_clock_(node_clock(s.clock.drive, s.seed ^ 0xd1b54a32d192ed03ULL)),
-        emulator_(drive_emulator_config(s, s.bus.micro_step_us)),
+        scenario_(s),
         motors_(task_port_) {
     if (canlog != nullptr) bus_.set_log(canlog, "vbus0");
     if (s.bus.bus_off_duration > 0.0)
       bus_.inject_bus_off(fw_, microseconds(s.bus.bus_off_start), microseconds(s.bus.bus_off_duration));
     State7 x0 = State7::Zero();
     x0.segment<3>(0) = s.start;
-    emulator_.set_state(x0);
+    if (s.drive.protocol == app::DriveProtocol::kVesc) {
+      vesc_ = std::make_unique<VescEmulator<Port>>(vesc_emulator_config(s, s.bus.micro_step_us));
+      vesc_->set_state(x0);
+      if (s.drive.vesc.left_silent_at > 0.0)
+        vesc_->silence(
+            1, std::max<std::uint64_t>(1, drive_clock_.local(microseconds(s.drive.vesc.left_silent_at))));
+    } else {
+      emulator_ = std::make_unique<DriveEmulator<Port>>(drive_emulator_config(s, s.bus.micro_step_us));
+      emulator_->set_state(x0);
+    }
   }
 
   [[nodiscard]] bool configure(const app::TaskConfig<float>& task) {
-    return motors_.configure(task.ids, task.e2e);
+    return motors_.configure(drive_link_config(scenario_, task));
   }
 
   TaskPort& task_port() { return task_port_; }
@@ -54,10 +64,24 @@ class VirtualBusWorld {
     clock_.set(now_us);
     bus_.poll();
   }
-  void poll(std::uint64_t now_us) { emulator_.poll(driver_, drive_clock_.local(now_us)); }
-  void advance(double dt, const core::Vec2<double>& tau_d) { emulator_.advance(dt, tau_d); }
-  [[nodiscard]] const State7& state() const { return emulator_.state(); }
-  [[nodiscard]] const State7& sampled() const { return emulator_.sampled_state(); }
+  void poll(std::uint64_t now_us) {
+    if (vesc_) {
+      vesc_->poll(driver_, drive_clock_.local(now_us));
+    } else {
+      emulator_->poll(driver_, drive_clock_.local(now_us));
+    }
+  }
+  void advance(double dt, const core::Vec2<double>& tau_d) {
+    if (vesc_) {
+      vesc_->advance(dt, tau_d);
+    } else {
+      emulator_->advance(dt, tau_d);
+    }
+  }
+  [[nodiscard]] const State7& state() const { return vesc_ ? vesc_->state() : emulator_->state(); }
+  [[nodiscard]] const State7& sampled() const {
+    return vesc_ ? vesc_->sampled_state() : emulator_->sampled_state();
+  }
 
   template <class Task>
   BusReport report(const Task& task, std::uint64_t elapsed_us, std::uint32_t references_sent,
@@ -72,6 +96,7 @@ class VirtualBusWorld {
     report.reordered = bs.reordered;
     report.corrupted_ids = bs.corrupted_ids;
     report.load_500k = bus_.load(500000.0, elapsed_us);
+    report.load_1m = bus_.load(1000000.0, elapsed_us);
 
     NodeCounters fw{"controller", {}};
     add_can_counters(fw, fw_.counters());
@@ -90,12 +115,36 @@ class VirtualBusWorld {
     report.nodes.push_back(fw);
     NodeCounters dr{"driver", {}};
     add_can_counters(dr, driver_.counters());
-    const DriveEmulatorCounters& ec = emulator_.counters();
-    dr.counters.push_back({"commands_applied", ec.commands_applied});
-    dr.counters.push_back({"commands_corrupt", ec.commands_corrupt});
-    dr.counters.push_back({"commands_stale", ec.commands_stale});
-    dr.counters.push_back({"command_timeouts", ec.timeouts});
-    dr.counters.push_back({"feedback_sent", ec.feedback_sent});
+    if (vesc_) {
+      const VescEmulatorCounters& vc = vesc_->counters();
+      dr.counters.push_back({"duty_commands", vc.duty_commands});
+      dr.counters.push_back({"releases", vc.releases});
+      dr.counters.push_back({"current_commands", vc.current_commands});
+      dr.counters.push_back({"commands_rejected", vc.commands_rejected});
+      dr.counters.push_back({"duty_clamped", vc.duty_clamped});
+      dr.counters.push_back({"command_timeouts", vc.timeouts});
+      dr.counters.push_back({"status_sent", vc.status_sent});
+      const app::VescCounters& c = motors_.vesc().vesc_counters();
+      report.vesc =
+          std::vector<std::pair<std::string, std::uint64_t>>{{"status", c.status},
+                                                             {"status5", c.status5},
+                                                             {"implausible_speed", c.implausible_speed},
+                                                             {"implausible_current", c.implausible_current},
+                                                             {"implausible_step", c.implausible_step},
+                                                             {"implausible_vin", c.implausible_vin},
+                                                             {"stale", c.stale},
+                                                             {"gaps", c.gaps},
+                                                             {"released_no_vin", c.released_no_vin},
+                                                             {"duty_clamped", c.duty_clamped},
+                                                             {"other_packets", c.other_packets}};
+    } else {
+      const DriveEmulatorCounters& ec = emulator_->counters();
+      dr.counters.push_back({"commands_applied", ec.commands_applied});
+      dr.counters.push_back({"commands_corrupt", ec.commands_corrupt});
+      dr.counters.push_back({"commands_stale", ec.commands_stale});
+      dr.counters.push_back({"command_timeouts", ec.timeouts});
+      dr.counters.push_back({"feedback_sent", ec.feedback_sent});
+    }
     report.nodes.push_back(dr);
     NodeCounters vi{"vision", {}};
     add_can_counters(vi, vision_.counters());
@@ -143,7 +192,9 @@ class VirtualBusWorld {
   Port& bench_;
   TaskPort task_port_;
   NodeClock drive_clock_;
-  DriveEmulator<Port> emulator_;
+  const Scenario& scenario_;
+  std::unique_ptr<DriveEmulator<Port>> emulator_;  // drive.protocol = native
+  std::unique_ptr<VescEmulator<Port>> vesc_;       // drive.protocol = vesc
   Motors motors_;
 };
 

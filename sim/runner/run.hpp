@@ -30,7 +30,10 @@ struct BusReport {
   std::uint64_t frames = 0, bits = 0, lost = 0, corrupted = 0, duplicated = 0, reordered = 0;
   std::vector<std::uint32_t> corrupted_ids;  ///< identifier of every corrupted frame
   double load_500k = 0.0;                    ///< share of the wire's time at 500 kbit/s
+  double load_1m = 0.0;                      ///< and at 1 Mbit/s
   std::vector<NodeCounters> nodes;
+  /// drive.protocol = vesc: the task's VESC link counters (app::VescCounters), by field name.
+  std::optional<std::vector<std::pair<std::string, std::uint64_t>>> vesc;
 };
 
 /// How a run ended, from the task's supervisor.

@@ -7,6 +7,7 @@
 
 #include <Eigen/Core>
 
+#include "diffbot/app/drive_link.hpp"
 #include "diffbot/core/baseline_defaults.hpp"
 #include "diffbot/core/defaults.hpp"
 #include "plant/plant.hpp"
@@ -74,11 +75,37 @@ struct ClockSet {
   ClockSettings vision{};
 };
 
+/// Off-the-shelf VESC controllers as the drives (drive.vesc.*, drive.protocol = vesc): the settings of the
+/// firmware's link (app::VescConfig) and of the emulated VESCs, one key each where they must agree.
+struct VescSettings {
+  double right_id = 10;  ///< controller id of the right wheel's VESC
+  double left_id = 11;
+  double right_sign = 1;  ///< +1 or -1: motor direction per forward wheel direction
+  double left_sign = 1;
+  double pole_pairs = 1;                                 ///< ERPM per mechanical rpm (1: a brushed DC motor)
+  double gear_ratio = 62.55;                             ///< motor turns per wheel turn
+  double tacho_per_motor_rev = 6;                        ///< tachometer steps per motor turn
+  app::VinSource vin_source = app::VinSource::kStatus5;  ///< where the task takes V_in from
+  double vin = 24.0;       ///< the emulated supply [V]; with vin_source = fixed, the task's supply too
+  double vin_noise = 0.0;  ///< std of the emulated V_in measurement [V]
+  double vin_min = 10.0;   ///< the task's plausible V_in range [V]
+  double vin_max = 60.0;
+  double status_rate_hz = 500;  ///< STATUS and STATUS_5 per second, per VESC (VESC Tool)
+  double duty_max = 0.95;       ///< the VESCs' duty limit, and the task's clamp
+  double duty_ramp = 0.0;       ///< the VESCs' duty ramp [1/s]; 0: none
+  double timeout_ms = 500;      ///< the VESCs' command timeout
+  double left_silent_at = 0.0;  ///< [s] the left VESC stops sending (a dead controller); 0: never
+};
+
 /// The motor driver (drive.*).
 struct DriveSettings {
+  /// native: our motor driver (MotorCommand/MotorFeedback, E2E, the Sync cycle); vesc: two VESCs.
+  app::DriveProtocol protocol = app::DriveProtocol::kNative;
   /// true: the driver samples on the controller's Sync frame and answers with its counter (the task's
   /// synchronous cycle); false: it samples and sends on its own timer, and the task ticks on its own.
+  /// VESCs always send on their own timers: with drive.protocol = vesc the task runs free whatever this says.
   bool sync = true;
+  VescSettings vesc{};
 };
 
 /// Where the reference twist comes from.

@@ -13,6 +13,7 @@
 #include "nodes/bench_node.hpp"
 #include "nodes/drive_emulator.hpp"
 #include "nodes/reference_source.hpp"
+#include "nodes/vesc_emulator.hpp"
 #include "plant/plant.hpp"
 #include "plant/plant_drive.hpp"
 #include "runner/robot_loop.hpp"
@@ -31,13 +32,50 @@ namespace diffbot::sim {
   return NodeClock(c.offset_us, c.rate, c.jitter_us, seed);
 }
 
+/// Whether the task runs the synchronous cycle: drive.sync, and only with drives that answer a Sync.
+[[nodiscard]] inline bool task_syncs(const Scenario& s) {
+  return s.drive.sync && app::drive_protocol_syncs(s.drive.protocol);
+}
+
+/// The firmware's VESC link from drive.vesc.* (vesc_config_valid() judges it; validate_scenario() names the
+/// keys).
+[[nodiscard]] inline app::VescConfig vesc_config(const Scenario& s) {
+  const VescSettings& v = s.drive.vesc;
+  app::VescConfig c;
+  c.right_id = static_cast<std::uint8_t>(v.right_id);
+  c.left_id = static_cast<std::uint8_t>(v.left_id);
+  c.right_sign = static_cast<float>(v.right_sign);
+  c.left_sign = static_cast<float>(v.left_sign);
+  c.pole_pairs = static_cast<float>(v.pole_pairs);
+  c.gear_ratio = static_cast<float>(v.gear_ratio);
+  c.tacho_per_motor_rev = static_cast<float>(v.tacho_per_motor_rev);
+  c.vin_source = v.vin_source;
+  c.vin_fixed = static_cast<float>(v.vin);
+  c.vin_min = static_cast<float>(v.vin_min);
+  c.vin_max = static_cast<float>(v.vin_max);
+  c.duty_max = static_cast<float>(v.duty_max);
+  c.status_period_us = static_cast<std::uint32_t>(std::llround(1e6 / v.status_rate_hz));
+  return c;
+}
+
+/// The task's drive link: the native protocol with the task's ids and E2E, or the VESC link.
+template <typename S = float>
+[[nodiscard]] app::DriveLinkConfig drive_link_config(const Scenario& s, const app::TaskConfig<S>& task) {
+  app::DriveLinkConfig d;
+  d.protocol = s.drive.protocol;
+  d.ids = task.ids;
+  d.e2e = task.e2e;
+  d.vesc = vesc_config(s);
+  return d;
+}
+
 /// The firmware task: period T, the reference watchdog (vision.reference_timeout), IONC's settings, the
 /// reference limits, the odometry and the cycle (drive.sync, bus.sync_deadline_us), in the controller's
 /// scalar. Over the bus a free-running sample's age counts its transfer (bus.latency_us).
 template <typename S = float>
 [[nodiscard]] app::TaskConfig<S> task_config(const Scenario& s, bool virtual_bus = true) {
   app::TaskConfig<S> c;
-  c.sync = s.drive.sync;
+  c.sync = task_syncs(s);
   c.sync_deadline_us = static_cast<std::uint32_t>(std::llround(s.bus.sync_deadline_us));
   c.feedback_transfer_us = virtual_bus ? static_cast<std::uint32_t>(std::llround(s.bus.latency_us)) : 0u;
   c.period_us = static_cast<std::uint32_t>(microseconds(s.T));
@@ -79,6 +117,33 @@ template <typename S = float>
   return d;
 }
 
+/// The two emulated VESCs from drive.vesc.*, with the scenario's true plant, sensor noise and the drive's
+/// timer jitter (clock.drive.jitter_us), advanced in steps of step_us as drive_emulator_config().
+[[nodiscard]] inline VescEmulatorConfig vesc_emulator_config(const Scenario& s, double step_us) {
+  const VescSettings& v = s.drive.vesc;
+  VescEmulatorConfig e;
+  e.plant = s.plant;
+  e.plant.substeps = std::max(1, static_cast<int>(std::lround(s.plant.substeps * step_us / (s.T * 1e6))));
+  e.right_id = static_cast<std::uint8_t>(v.right_id);
+  e.left_id = static_cast<std::uint8_t>(v.left_id);
+  e.right_sign = v.right_sign;
+  e.left_sign = v.left_sign;
+  e.pole_pairs = v.pole_pairs;
+  e.gear_ratio = v.gear_ratio;
+  e.tacho_per_motor_rev = v.tacho_per_motor_rev;
+  e.vin = v.vin;
+  e.vin_noise = v.vin_noise;
+  e.duty_max = v.duty_max;
+  e.duty_ramp = v.duty_ramp;
+  e.command_timeout_us = static_cast<std::uint32_t>(std::llround(v.timeout_ms * 1e3));
+  e.status_period_us = static_cast<std::uint32_t>(std::llround(1e6 / v.status_rate_hz));
+  e.status_jitter_us = s.clock.drive.jitter_us;
+  e.speed_noise = s.noise.wheel_speed;
+  e.current_noise = s.noise.current;
+  e.seed = s.seed;
+  return e;
+}
+
 [[nodiscard]] inline BenchSchedule bench_schedule(const Scenario& s) {
   BenchSchedule b;
   b.enable_at_us = microseconds(s.bus.enable_at);
@@ -100,7 +165,7 @@ template <typename S = float>
 [[nodiscard]] inline LoopSchedule loop_schedule(const Scenario& s, bool virtual_bus) {
   LoopSchedule l;
   l.period_us = microseconds(s.T);
-  l.sync = s.drive.sync;
+  l.sync = task_syncs(s);
   if (virtual_bus) {  // in process every node shares the world's clock
     l.controller = node_clock(s.clock.controller, s.seed ^ 0x94d049bb133111ebULL);
     l.vision = node_clock(s.clock.vision, s.seed ^ 0xbf58476d1ce4e5b9ULL);

@@ -272,6 +272,62 @@ void add_bool(Registry& r, const std::string& name, std::function<bool&(Scenario
 /// positive definite whatever the rest, Ra > 0 for PI's wheel model, La > 0 for the current dynamics, and
 /// R, r of at least a millimetre keep that matrix from cancelling to a zero determinant in float32. The upper
 /// bounds are generous for a wheeled robot and keep the float32 firmware build finite.
+/// A motor direction: +1 or -1 (also "+1").
+void add_sign(Registry& r, const std::string& name, std::function<double&(Scenario&)> ref) {
+  const std::string range = "+1 or -1";
+  r.push_back({name, Key{[ref, range](Scenario& s, const std::string& k, const std::string& v) {
+                           const double d = parse_double(k, v, v, range);
+                           if (d != 1.0 && d != -1.0) bad_value(k, v, "is not a direction", range);
+                           ref(s) = d;
+                         },
+                         [ref](const Scenario& s) { return fmt_number(ref(for_reading(s))); }, range}});
+}
+
+/// drive.protocol and the VESC drives' keys (drive.vesc.*): one key per setting the firmware's link and
+/// the emulated VESCs must agree on.
+void add_vesc_keys(Registry& r) {
+  add_enum<app::DriveProtocol>(
+      r, "drive.protocol", [](Scenario& s) -> app::DriveProtocol& { return s.drive.protocol; },
+      {{"native", app::DriveProtocol::kNative}, {"vesc", app::DriveProtocol::kVesc}});
+  // 255 addresses every VESC: it cannot be one wheel's.
+  add_number(r, "drive.vesc.right_id", whole(0.0, 254.0, "a VESC controller id"),
+             [](Scenario& s) -> double& { return s.drive.vesc.right_id; });
+  add_number(r, "drive.vesc.left_id", whole(0.0, 254.0, "a VESC controller id"),
+             [](Scenario& s) -> double& { return s.drive.vesc.left_id; });
+  add_sign(r, "drive.vesc.right_sign", [](Scenario& s) -> double& { return s.drive.vesc.right_sign; });
+  add_sign(r, "drive.vesc.left_sign", [](Scenario& s) -> double& { return s.drive.vesc.left_sign; });
+  add_number(r, "drive.vesc.pole_pairs", positive(1e3, "a pole-pair count", "ERPM per rpm"),
+             [](Scenario& s) -> double& { return s.drive.vesc.pole_pairs; });
+  add_number(r, "drive.vesc.gear_ratio", positive(1e5, "a gear ratio", "motor turns per wheel turn"),
+             [](Scenario& s) -> double& { return s.drive.vesc.gear_ratio; });
+  add_number(r, "drive.vesc.tacho_per_motor_rev",
+             positive(1e6, "a tachometer resolution", "steps per motor turn"),
+             [](Scenario& s) -> double& { return s.drive.vesc.tacho_per_motor_rev; });
+  add_enum<app::VinSource>(r, "drive.vesc.vin_source",
+                           [](Scenario& s) -> app::VinSource& { return s.drive.vesc.vin_source; },
+                           {{"status5", app::VinSource::kStatus5}, {"fixed", app::VinSource::kFixed}});
+  // STATUS_5 carries V_in as an int16 of 0.1 V.
+  add_number(r, "drive.vesc.vin", positive(3000.0, "a supply voltage", "V"),
+             [](Scenario& s) -> double& { return s.drive.vesc.vin; });
+  add_number(r, "drive.vesc.vin_noise", non_negative(100.0, "a standard deviation", "V"),
+             [](Scenario& s) -> double& { return s.drive.vesc.vin_noise; });
+  add_number(r, "drive.vesc.vin_min", positive(3000.0, "a supply voltage", "V"),
+             [](Scenario& s) -> double& { return s.drive.vesc.vin_min; });
+  add_number(r, "drive.vesc.vin_max", positive(3000.0, "a supply voltage", "V"),
+             [](Scenario& s) -> double& { return s.drive.vesc.vin_max; });
+  // VESC Tool offers status rates up to 1 kHz; below 50 Hz a status is older than the 100 Hz tick's period.
+  add_number(r, "drive.vesc.status_rate_hz", closed(50.0, 1000.0, "a status rate", "Hz"),
+             [](Scenario& s) -> double& { return s.drive.vesc.status_rate_hz; });
+  add_number(r, "drive.vesc.duty_max", positive(1.0, "a duty limit"),
+             [](Scenario& s) -> double& { return s.drive.vesc.duty_max; });
+  add_number(r, "drive.vesc.duty_ramp", with_note(non_negative(1e6, "a duty ramp", "1/s"), "0: no ramp"),
+             [](Scenario& s) -> double& { return s.drive.vesc.duty_ramp; });
+  add_number(r, "drive.vesc.timeout_ms", positive(1e6, "a command timeout", "ms"),
+             [](Scenario& s) -> double& { return s.drive.vesc.timeout_ms; });
+  add_number(r, "drive.vesc.left_silent_at", with_note(time_of_run(), "0: never"),
+             [](Scenario& s) -> double& { return s.drive.vesc.left_silent_at; });
+}
+
 void add_params(Registry& r, const std::string& prefix,
                 std::function<core::RobotParams<double>&(Scenario&)> p) {
   add_number(r, prefix + "R", closed(1e-3, 10.0, "a half width", "m"),
@@ -545,6 +601,7 @@ Registry build_registry() {
   add_number(r, "bus.sync_deadline_us", whole(1.0, 1e6, "a whole number of microseconds", "us"),
              [](Scenario& s) -> double& { return s.bus.sync_deadline_us; });
   add_bool(r, "drive.sync", [](Scenario& s) -> bool& { return s.drive.sync; });
+  add_vesc_keys(r);
   for (const char* node : {"controller", "drive", "vision"}) {
     const std::string n = node;
     auto clock_of = [n](Scenario& s) -> ClockSettings& {
@@ -634,6 +691,23 @@ void validate_bus_timing(const Scenario& s) {
                         " s: the reference sender would never go silent");
 }
 
+/// The VESC link's settings together (with drive.protocol = vesc only: the native run does not use them).
+void validate_vesc(const Scenario& s) {
+  if (s.drive.protocol != app::DriveProtocol::kVesc) return;
+  const VescSettings& v = s.drive.vesc;
+  if (v.right_id == v.left_id)
+    throw ScenarioError("drive.vesc.right_id = drive.vesc.left_id = " + fmt_number(v.right_id) +
+                        ": the two VESCs need different controller ids");
+  if (!(v.vin_min < v.vin_max))
+    throw ScenarioError("drive.vesc.vin_min = " + fmt_number(v.vin_min) +
+                        " V is not below drive.vesc.vin_max = " + fmt_number(v.vin_max) + " V");
+  if (v.vin_source == app::VinSource::kFixed && !(v.vin >= v.vin_min && v.vin <= v.vin_max))
+    throw ScenarioError("drive.vesc.vin = " + fmt_number(v.vin) +
+                        " V with drive.vesc.vin_source = fixed is outside [" + fmt_number(v.vin_min) + ", " +
+                        fmt_number(v.vin_max) +
+                        "] V (drive.vesc.vin_min, drive.vesc.vin_max): the task would refuse its own supply");
+}
+
 /// Every controller, in both scalars the runs use, must accept the settings it would be built from: a run
 /// or a campaign may pick any of them, and the firmware task runs in float32.
 template <typename S>
@@ -713,6 +787,7 @@ void validate_scenario(const Scenario& s) {
                         " s give " + fmt_number(std::round(ticks)) + " control ticks: a run has 1 to " +
                         fmt_number(kMaxTicks));
   validate_bus_timing(s);
+  validate_vesc(s);
   (void)odometry_settings(s);  // bus.counts_per_rev against reference.wheel_speed_max and T
   try {
     const Plant plant(s.plant);
