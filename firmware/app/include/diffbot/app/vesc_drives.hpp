@@ -131,6 +131,9 @@ class VescDrives {
     Wheel& w = wheel_[wheel];
     w.fresh = false;
     out = w.sample;
+    // The position is the latest tachometer: a VESC sends STATUS before STATUS_5 in each status cycle
+    // (comm_can.c), so the one current when the STATUS arrived is a whole status period old.
+    out.encoder_count = static_cast<std::uint16_t>(static_cast<std::uint32_t>(w.tacho));
     out.fault = w.sample.fault || w.fault_pending || !vin_usable(w, w.sample.received_us);
     w.fault_pending = false;
     return true;
