@@ -16,7 +16,8 @@
 ///   - sends STATUS (ERPM, motor current, duty) and then STATUS_5 (tachometer, V_in) on its own timer at
 ///     status_period_us, each event up to status_jitter_us late (the node's NodeClock), in that order, as
 ///     comm_can.c's status thread does. ERPM is whole, current in 0.1 A steps, V_in in 0.1 V steps
-///     (measurement noise optional), the tachometer in whole steps of tacho_per_motor_rev per motor turn.
+///     (measurement noise optional; the supply may step at a set time), the tachometer in whole steps of
+///     tacho_per_motor_rev per motor turn.
 /// The motor runs sign x wheel: a mirrored motor (sign -1) turns backwards for a forward wheel; ERPM is
 /// motor rpm x pole_pairs, and the motor turns gear_ratio times per wheel turn. The settings mirror
 /// app::VescConfig's so that one scenario configures both sides. Times are on the emulator's own clock.
@@ -40,13 +41,15 @@ struct VescEmulatorConfig {
   std::uint8_t left_id = 11;   ///< and of the left wheel's
   double right_sign = 1.0;     ///< +1 or -1: motor direction per forward wheel direction
   double left_sign = 1.0;
-  double pole_pairs = 1.0;                    ///< ERPM per mechanical rpm
-  double gear_ratio = 62.55;                  ///< motor turns per wheel turn
-  double tacho_per_motor_rev = 6.0;           ///< tachometer steps per motor turn
-  double vin = 24.0;                          ///< the supply both VESCs run from [V]
-  double vin_noise = 0.0;                     ///< std of the V_in measurement [V]
-  double duty_max = 0.95;                     ///< the VESC's duty limit (VESC Tool, "Maximum Duty Cycle")
-  double duty_ramp = 0.0;                     ///< duty per second the applied duty may move; 0: no ramp
+  double pole_pairs = 1.0;           ///< ERPM per mechanical rpm
+  double gear_ratio = 62.55;         ///< motor turns per wheel turn
+  double tacho_per_motor_rev = 6.0;  ///< tachometer steps per motor turn
+  double vin = 24.0;                 ///< the supply both VESCs run from [V]
+  double vin_noise = 0.0;            ///< std of the V_in measurement [V]
+  std::uint64_t vin_step_at_us = 0;  ///< the supply steps to vin_step_to at this time, own clock; 0: never
+  double vin_step_to = 24.0;         ///< [V]
+  double duty_max = 0.95;            ///< the VESC's duty limit (VESC Tool, "Maximum Duty Cycle")
+  double duty_ramp = 0.0;            ///< duty per second the applied duty may move; 0: no ramp
   std::uint32_t command_timeout_us = 500000;  ///< VESC Tool "Timeout": no command this long releases
   std::uint32_t status_period_us = 2000;      ///< status rate (500 Hz)
   double status_jitter_us = 0.0;              ///< each status event up to this late
@@ -81,6 +84,7 @@ inline void check_vesc_emulator_config(const VescEmulatorConfig& c) {
   if (!positive(c.tacho_per_motor_rev)) bad("tacho_per_motor_rev must be > 0");
   if (!positive(c.vin) || c.vin > 3000.0) bad("vin must be in (0, 3000] V (STATUS_5's int16 of 0.1 V)");
   if (!(c.vin_noise >= 0.0) || !std::isfinite(c.vin_noise)) bad("vin_noise must be >= 0");
+  if (!positive(c.vin_step_to) || c.vin_step_to > 3000.0) bad("vin_step_to must be in (0, 3000] V");
   if (!positive(c.duty_max) || c.duty_max > 1.0) bad("duty_max must be in (0, 1]");
   if (!(c.duty_ramp >= 0.0) || !std::isfinite(c.duty_ramp)) bad("duty_ramp must be >= 0 (0: no ramp)");
   if (c.command_timeout_us == 0) bad("timeout must be > 0");
@@ -100,7 +104,7 @@ class VescEmulator {
     const Plant checked(c.plant);  // the plant's own validation, with its messages
     PlantDriveConfig d;
     d.robot = checked.params();
-    d.u_max = c.vin;  // duty <= 1: the motor never sees more than the supply
+    d.u_max = 3000.0;  // the supply bounds the voltage (|duty| <= 1 x V_in); this only guards the plant
     d.integrator = c.plant.integrator;
     d.substeps = c.plant.substeps;
     d.speed_noise = c.speed_noise;
@@ -116,6 +120,7 @@ class VescEmulator {
       vesc_[k].timer = NodeTimer(c.status_period_us, 0);
     }
     vin_rng_ = GaussianNoise(c.seed ^ 0x7f4a7c159e3779b9ULL);
+    vin_ = c.vin;
   }
 
   /// Drains commands received by now_us, moves the applied duty, then sends each VESC's status if due.
@@ -126,6 +131,7 @@ class VescEmulator {
     const double dt = have_time_ && now_us > last_us_ ? static_cast<double>(now_us - last_us_) * 1e-6 : 0.0;
     have_time_ = true;
     last_us_ = now_us;
+    if (config_.vin_step_at_us > 0 && now_us >= config_.vin_step_at_us) vin_ = config_.vin_step_to;
     for (Vesc& v : vesc_) {
       const bool live = v.have_command && now_us - v.command_us <= config_.command_timeout_us;
       if (!live && v.live) {
@@ -143,8 +149,8 @@ class VescEmulator {
       }
     }
     // Wheel voltage: the motor's duty x V_in, turned into the wheel's direction.
-    const hal::VoltageCommand u{static_cast<float>(vesc_[0].sign * vesc_[0].duty * config_.vin),
-                                static_cast<float>(vesc_[1].sign * vesc_[1].duty * config_.vin),
+    const hal::VoltageCommand u{static_cast<float>(vesc_[0].sign * vesc_[0].duty * vin_),
+                                static_cast<float>(vesc_[1].sign * vesc_[1].duty * vin_),
                                 !(vesc_[0].released && vesc_[1].released)};
     (void)drive_.write(u);
     for (unsigned k = 0; k < 2; ++k) {
@@ -161,8 +167,7 @@ class VescEmulator {
   /// The VESC of `wheel` (0 right, 1 left) stops sending from its time from_us on (a dead controller or a
   /// broken CAN transceiver); 0: sends again.
   void silence(unsigned wheel, std::uint64_t from_us) { vesc_[wheel & 1u].silent_from_us = from_us; }
-  /// The V_in both VESCs report from now on (a failing supply measurement); the motors still see `vin`.
-  void set_reported_vin(double v) { reported_vin_ = v; }
+
   /// Adds this to the ERPM both VESCs report from now on (a corrupted speed measurement).
   void set_erpm_offset(std::int32_t e) { erpm_offset_ = e; }
 
@@ -255,8 +260,7 @@ class VescEmulator {
     // The tachometer is an int32 that wraps; two's complement keeps differences right across the wrap.
     st5.tachometer = static_cast<std::int32_t>(static_cast<std::uint32_t>(
         static_cast<std::int64_t>(std::floor(motor_turns * config_.tacho_per_motor_rev)) & 0xFFFFFFFFLL));
-    const double vin = reported_vin_ > 0.0 ? reported_vin_ : config_.vin;
-    st5.input_voltage = static_cast<float>(std::fmax(0.0, vin + vin_rng_(config_.vin_noise)));
+    st5.input_voltage = static_cast<float>(std::fmax(0.0, vin_ + vin_rng_(config_.vin_noise)));
     hal::CanFrame f;
     send(bus, protocol::vesc::encode(st, v.id, f), f);
     send(bus, protocol::vesc::encode(st5, v.id, f), f);
@@ -274,7 +278,7 @@ class VescEmulator {
   PlantDrive<GaussianNoise> drive_;
   GaussianNoise vin_rng_{};
   Vesc vesc_[2]{};
-  double reported_vin_ = 0.0;
+  double vin_ = 0.0;  ///< the supply now
   std::int32_t erpm_offset_ = 0;
   bool have_time_ = false;
   std::uint64_t last_us_ = 0;

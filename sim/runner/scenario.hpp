@@ -86,9 +86,11 @@ struct VescSettings {
   double gear_ratio = 62.55;                             ///< motor turns per wheel turn
   double tacho_per_motor_rev = 6;                        ///< tachometer steps per motor turn
   app::VinSource vin_source = app::VinSource::kStatus5;  ///< where the task takes V_in from
-  double vin = 24.0;       ///< the emulated supply [V]; with vin_source = fixed, the task's supply too
-  double vin_noise = 0.0;  ///< std of the emulated V_in measurement [V]
-  double vin_min = 10.0;   ///< the task's plausible V_in range [V]
+  double vin = 24.0;          ///< the emulated supply [V]; with vin_source = fixed, the task's supply too
+  double vin_noise = 0.0;     ///< std of the emulated V_in measurement [V]
+  double vin_step_at = 0.0;   ///< [s] the emulated supply steps to vin_step_to (a sag, a surge); 0: never
+  double vin_step_to = 24.0;  ///< [V]
+  double vin_min = 10.0;      ///< the task's plausible V_in range [V]
   double vin_max = 60.0;
   double status_rate_hz = 500;  ///< STATUS and STATUS_5 per second, per VESC (VESC Tool)
   double duty_max = 0.95;       ///< the VESCs' duty limit, and the task's clamp

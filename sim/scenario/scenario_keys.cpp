@@ -311,6 +311,10 @@ void add_vesc_keys(Registry& r) {
              [](Scenario& s) -> double& { return s.drive.vesc.vin; });
   add_number(r, "drive.vesc.vin_noise", non_negative(100.0, "a standard deviation", "V"),
              [](Scenario& s) -> double& { return s.drive.vesc.vin_noise; });
+  add_number(r, "drive.vesc.vin_step_at", with_note(time_of_run(), "0: never"),
+             [](Scenario& s) -> double& { return s.drive.vesc.vin_step_at; });
+  add_number(r, "drive.vesc.vin_step_to", positive(3000.0, "a supply voltage", "V"),
+             [](Scenario& s) -> double& { return s.drive.vesc.vin_step_to; });
   add_number(r, "drive.vesc.vin_min", positive(3000.0, "a supply voltage", "V"),
              [](Scenario& s) -> double& { return s.drive.vesc.vin_min; });
   add_number(r, "drive.vesc.vin_max", positive(3000.0, "a supply voltage", "V"),

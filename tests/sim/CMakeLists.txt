@@ -16,7 +16,7 @@ endif()
 
 # The firmware task, the driver emulator and the reference source over the virtual bus.
 diffbot_add_gtest(bus_loop_tests
-  SOURCES bus_loop_test.cpp
+  SOURCES bus_loop_test.cpp vesc_bus_test.cpp
   LIBS diffbot_sim
   LABELS closed_loop bus)
 
