@@ -115,9 +115,8 @@ class VescEmulator {
     vesc_[1].id = c.left_id;
     vesc_[1].sign = c.left_sign;
     for (unsigned k = 0; k < 2; ++k) {
-      // Independent timers and jitter: two controllers, two oscillators' worth of timing.
-      vesc_[k].clock = NodeClock(0.0, 0.0, c.status_jitter_us, c.seed ^ (0x2545f4914f6cdd1dULL + k));
-      vesc_[k].timer = NodeTimer(c.status_period_us, 0);
+      // Independent jitter: two controllers, two timers.
+      vesc_[k].jitter = NodeClock(0.0, 0.0, c.status_jitter_us, c.seed ^ (0x2545f4914f6cdd1dULL + k));
     }
     vin_rng_ = GaussianNoise(c.seed ^ 0x7f4a7c159e3779b9ULL);
     vin_ = c.vin;
@@ -155,7 +154,16 @@ class VescEmulator {
     (void)drive_.write(u);
     for (unsigned k = 0; k < 2; ++k) {
       Vesc& v = vesc_[k];
-      if (!v.timer.due(now_us, v.clock)) continue;
+      // The timer starts at the first poll (a process starts at any time of its clock) and, after a stall
+      // of more than a period, restarts from now rather than sending the missed statuses in a burst.
+      if (!v.timer_started) {
+        v.next_us = now_us;
+        v.timer_started = true;
+      }
+      if (now_us < v.next_us + v.late_us) continue;
+      v.next_us += config_.status_period_us;
+      if (v.next_us <= now_us) v.next_us = now_us + config_.status_period_us;
+      v.late_us = v.jitter.next_jitter();
       if (v.silent_from_us > 0 && now_us >= v.silent_from_us) continue;
       send_status(bus, k, now_us);
     }
@@ -196,8 +204,10 @@ class VescEmulator {
     bool live = false;
     std::uint64_t command_us = 0;
     std::uint64_t silent_from_us = 0;
-    NodeClock clock{};
-    NodeTimer timer{};
+    NodeClock jitter{};  ///< the timer's lateness
+    bool timer_started = false;
+    std::uint64_t next_us = 0;
+    std::uint64_t late_us = 0;
   };
 
   void on_frame(const hal::CanFrame& f, std::uint64_t now_us) {

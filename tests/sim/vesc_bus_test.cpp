@@ -124,8 +124,8 @@ TEST(VescEmulator, SendsStatusThenStatus5AtItsRateInTheVescsUnits) {
     rig.run(2000);
     drain();
   }
-  // Two frames per VESC per period, both VESCs: 201 periods in 0.4 s (the first at the first poll).
-  EXPECT_EQ(rig.emu.counters().status_sent, 2u * 2u * 201u);
+  // Two frames per VESC per period, both VESCs: 200 periods in 0.4 s (the timer starts at the first poll).
+  EXPECT_EQ(rig.emu.counters().status_sent, 2u * 2u * 200u);
   rig.clock.advance(500);  // the last statuses reach the test's port (bus latency 300 us)
   rig.bus.poll();
   drain();
