@@ -5,6 +5,11 @@
 //
 //   diffbot-drive-emu --can vcan0 [--node-id 2] [--scenario sim/scenarios/paper.yaml] [--set
 //   plant.payload=30]
+//   diffbot-drive-emu --can vcan0 --protocol vesc [--set drive.vesc.status_rate_hz=500 ...]
+//
+// --protocol vesc (or the scenario's drive.protocol = vesc) emulates two VESCs instead (sim::VescEmulator,
+// the simulator's node, configured by the drive.vesc.* keys): SET_DUTY/SET_CURRENT in, STATUS and STATUS_5
+// out at drive.vesc.status_rate_hz on the emulator's own timer; the plant and the SimTruthPose as above.
 //
 // The plant is integrated every --step-us (1 ms) on a grid aligned to multiples of the feedback period on
 // CLOCK_MONOTONIC, so the feedback leaves at offset 0 of every 10 ms and diffbot-fw (offset 2 ms by default)
@@ -27,6 +32,7 @@
 #include "diffbot/bench/truth_pose.hpp"
 #include "diffbot/hal/stop_signal.hpp"
 #include "nodes/drive_emulator.hpp"
+#include "nodes/vesc_emulator.hpp"
 #include "scenario/node_configs.hpp"
 #include "scenario/scenario_keys.hpp"
 
@@ -76,6 +82,7 @@ struct Options {
   bool lockstep = false;
   std::string lockstep_fifo;
   std::uint32_t controller_phase_us = 2000;
+  std::string protocol;  ///< native | vesc; empty: the scenario's drive.protocol
 };
 
 void define_options(CLI::App& app, Options& o) {
@@ -108,6 +115,10 @@ void define_options(CLI::App& app, Options& o) {
                  "with --lockstep: wall-clock seconds to wait for a process before counting it absent")
       ->check(CLI::Range(0.01, 600.0))
       ->capture_default_str();
+  app.add_option("--protocol", o.protocol,
+                 "the drives to emulate: native (our motor driver, the default) or vesc (two VESCs, the "
+                 "drive.vesc.* keys); sets the scenario key drive.protocol")
+      ->check(CLI::IsMember({"native", "vesc"}));
   app.add_option("--controller-phase-us", o.controller_phase_us,
                  "with --lockstep: the controller's tick offset after the feedback (its --phase-us)")
       ->capture_default_str();
@@ -167,6 +178,7 @@ std::optional<sim::Scenario> load_scenario(const Options& o) {
   try {
     if (!o.scenario_path.empty()) sim::load_scenario_file(s, o.scenario_path);
     for (const auto& override_text : o.overrides) sim::apply_override(s, override_text);
+    if (!o.protocol.empty()) sim::set_scenario_key(s, "drive.protocol", o.protocol);
     sim::validate_scenario(s);
   } catch (const sim::ScenarioError& e) {
     std::fprintf(stderr, "%s: %s\n", kProgram, e.what());
@@ -358,6 +370,109 @@ int run_timer_released(tools::PeriodicLoop& loop, Bus& bus, sim::DriveEmulator<B
   return tools::kExitOk;
 }
 
+/// Only the commands for the two VESCs (and the broadcast id) reach the process: every packet of the id.
+void receive_vesc_commands_only(Bus& bus, const sim::VescEmulatorConfig& c) {
+  constexpr std::uint32_t kAnyPacket = 0x1FFF00FFu;  // bits 15..8 free: the packet id
+  const hal::CanFilter filters[3] = {
+      {c.right_id, kAnyPacket}, {c.left_id, kAnyPacket}, {protocol::vesc::kBroadcastId, kAnyPacket}};
+  (void)bus.set_filters(filters, 3);
+}
+
+/// Two VESCs, timer-released: the plant integrated every --step-us, the VESCs' statuses on their own timer,
+/// the SimTruthPose on multiples of its period.
+int run_vesc(tools::PeriodicLoop& loop, Bus& bus, sim::VescEmulator<Bus>& vesc, tools::TruthPoseSender& truth,
+             std::uint64_t truth_period, const tools::ScaledTime& time, const Options& o) {
+  const std::uint64_t end_us =
+      o.bus.duration_s > 0.0 ? time.now_us() + static_cast<std::uint64_t>(o.bus.duration_s * 1e6) : 0;
+  std::uint64_t next_truth_us = 0, truth_failed = 0;
+  std::uint32_t last_commands = 0, last_timeouts = 0;
+  while (loop.wait()) {
+    const std::uint64_t now = loop.release_us();
+    vesc.poll(bus, now);
+    if (truth_period != 0 && now >= next_truth_us) {
+      if (!truth.send(bus, vesc.state().segment<3>(0))) ++truth_failed;
+      next_truth_us = (next_truth_us == 0 ? now : next_truth_us) + truth_period;
+    }
+    const sim::VescEmulatorCounters& c = vesc.counters();
+    if (c.duty_commands > 0 && last_commands == 0) tools::log_line(kProgram, "first SET_DUTY applied");
+    if (c.timeouts != last_timeouts)
+      tools::log_line(kProgram, "a VESC's command timeout (" +
+                                    std::to_string(vesc.config().command_timeout_us / 1000) +
+                                    " ms) passed: motor released");
+    last_commands = c.duty_commands;
+    last_timeouts = c.timeouts;
+    vesc.advance(static_cast<double>(o.step_us * (1 + loop.missed())) * 1e-6);
+    loop.body_done();
+    if (end_us != 0 && now >= end_us) break;
+  }
+  const sim::VescEmulatorCounters& c = vesc.counters();
+  char summary[400];
+  std::snprintf(summary, sizeof summary,
+                "stopping: both motors released; SET_DUTY %u, releases %u, SET_CURRENT other than 0 %u, "
+                "rejected %u, duty clamped %u, timeouts %u, status frames %u, tx dropped %u, truth frames "
+                "failed %llu; final pose %s",
+                c.duty_commands, c.releases, c.current_commands, c.commands_rejected, c.duty_clamped,
+                c.timeouts, c.status_sent, c.tx_dropped, static_cast<unsigned long long>(truth_failed),
+                pose_text(vesc.state().segment<3>(0)).c_str());
+  tools::log_line(kProgram, summary);
+  tools::log_line(kProgram, "timing: " + loop.stats().summary());
+  if (loop.error_errno() != 0) {
+    std::fprintf(stderr, "%s: timer failed (errno %d)\n", kProgram, loop.error_errno());
+    return tools::kExitFailure;
+  }
+  return tools::kExitOk;
+}
+
+/// The VESC emulator at the scenario's start pose. Settings it refuses, and options that do not fit, are
+/// reported and give nothing.
+std::optional<sim::VescEmulator<Bus>> make_vesc(const Options& o, const sim::Scenario& s) {
+  if (o.lockstep) {
+    std::fprintf(stderr, "%s: --lockstep needs the native drives (--protocol native)\n", kProgram);
+    return std::nullopt;
+  }
+  const sim::VescEmulatorConfig config = sim::vesc_emulator_config(s, static_cast<double>(o.step_us));
+  if (config.status_period_us % o.step_us != 0) {
+    std::fprintf(stderr,
+                 "%s: drive.vesc.status_rate_hz: the status period %u us is not a multiple of --step-us %u\n",
+                 kProgram, config.status_period_us, o.step_us);
+    return std::nullopt;
+  }
+  std::optional<sim::VescEmulator<Bus>> vesc;
+  try {
+    vesc.emplace(config);
+  } catch (const std::invalid_argument& e) {
+    std::fprintf(stderr, "%s: %s\n", kProgram, e.what());
+    return std::nullopt;
+  }
+  sim::State7 x0 = sim::State7::Zero();
+  x0.segment<3>(0) = s.start;
+  vesc->set_state(x0);
+  return vesc;
+}
+
+int run_vesc_node(const Options& o, const sim::Scenario& s, std::uint64_t truth_period) {
+  std::optional<sim::VescEmulator<Bus>> vesc = make_vesc(o, s);
+  if (!vesc) return tools::kExitUsage;
+  std::optional<hal::SocketCanBus> socket = tools::open_bus_or_report(kProgram, o.bus.iface);
+  if (!socket) return tools::kExitUsage;
+  const tools::ScaledTime time(o.time_scale);
+  Bus bus(*socket, time);
+  receive_vesc_commands_only(bus, vesc->config());
+  tools::TruthPoseSender truth(o.bus.ids);
+  if (!set_up_process(o.bus)) return tools::kExitFailure;
+  std::optional<tools::PeriodicLoop> loop = make_loop(o, time);
+  if (!loop) return tools::kExitFailure;
+  char start[240];
+  std::snprintf(
+      start, sizeof start,
+      "VESC %u (right) and %u (left) on %s, status every %u us, step %u us, SimTruthPose every %llu "
+      "us, time scale %g; start pose %s",
+      vesc->config().right_id, vesc->config().left_id, o.bus.iface.c_str(), vesc->config().status_period_us,
+      o.step_us, static_cast<unsigned long long>(truth_period), time.scale(), pose_text(s.start).c_str());
+  tools::log_line(kProgram, start);
+  return run_vesc(*loop, bus, *vesc, truth, truth_period, time, o);
+}
+
 int run(int argc, char** argv) {
   Options o;
   if (const std::optional<int> done = parse_command_line(argc, argv, o)) return *done;
@@ -365,6 +480,7 @@ int run(int argc, char** argv) {
   const std::uint64_t truth_period = truth_period_us(o);
   const std::optional<sim::Scenario> s = load_scenario(o);
   if (!s) return tools::kExitUsage;
+  if (s->drive.protocol == app::DriveProtocol::kVesc) return run_vesc_node(o, *s, truth_period);
   const sim::DriveEmulatorConfig config = build_emulator_config(o, *s);
   std::optional<sim::DriveEmulator<Bus>> drive = make_drive(config, *s);
   if (!drive) return tools::kExitUsage;

@@ -2,6 +2,11 @@
 // interface, released by a timerfd every 10 ms.
 //
 //   diffbot-fw --can vcan0 [--node-id 1] [--scenario sim/scenarios/paper.yaml] [--duration 30]
+//   diffbot-fw --can vcan0 --drive vesc [--set drive.vesc.right_id=10 ...]   two VESCs as the drives
+//
+// The drives are reached through the firmware's drive link (app::DriveLink): our motor driver (native, the
+// default) or two VESCs (--drive vesc, or the scenario's drive.protocol; the drive.vesc.* keys configure
+// them). With VESCs the task runs free: they send their status on their own timers.
 //
 // It waits for an enable command on the bus (docs/bench.md has the cansend frames), logs every state change
 // and every newly raised fault bit to stderr, and on SIGINT/SIGTERM (or after --duration) commands 0 V with
@@ -16,7 +21,7 @@
 #include <vector>
 
 #include "diffbot/app/control_task.hpp"
-#include "diffbot/app/native_drives.hpp"
+#include "diffbot/app/drive_link.hpp"
 #include "diffbot/bench/lockstep.hpp"
 #include "diffbot/bench/node_cli.hpp"
 #include "diffbot/bench/sim_time.hpp"
@@ -47,14 +52,14 @@ std::string hex16(std::uint16_t v) {
 template <class TaskBus>
 class TaskRunner {
  public:
-  using Drives = app::NativeDrives<TaskBus>;
+  using Drives = app::DriveLink<TaskBus>;
   using Task = app::ControlTask<TaskBus, Drives>;
 
   TaskRunner(Task& task, TaskBus& bus, unsigned overrun_limit)
       : task_(task), drives_(bus), overrun_limit_(overrun_limit) {}
 
-  [[nodiscard]] bool configure(const app::TaskConfig<>& config) {
-    return drives_.configure(config.ids, config.e2e) && task_.configure(config);
+  [[nodiscard]] bool configure(const app::TaskConfig<>& config, const app::DriveLinkConfig& link) {
+    return drives_.configure(link) && task_.configure(config);
   }
 
   /// Synchronous cycle: the period's start (the Sync goes out), then poll() until the computation is due.
@@ -134,6 +139,13 @@ struct Options {
   double time_scale = 1.0;
   unsigned overrun_limit = 0;
   bool lockstep = false;
+  std::string drive;  ///< native | vesc; empty: the scenario's drive.protocol
+};
+
+/// The task's configuration and its drive link's, from one scenario.
+struct Configs {
+  app::TaskConfig<> task;
+  app::DriveLinkConfig link;
 };
 
 void define_options(CLI::App& app, Options& o) {
@@ -169,6 +181,10 @@ void define_options(CLI::App& app, Options& o) {
       "--lockstep", o.lockstep,
       "tick once per SimTruthPose of diffbot-drive-emu --lockstep instead of on the timer (simulated time "
       "advances only when every process is done with the period)");
+  app.add_option("--drive", o.drive,
+                 "the drives' protocol: native (our motor driver, the default) or vesc (two VESCs; "
+                 "drive.vesc.* keys via --set); sets the scenario key drive.protocol")
+      ->check(CLI::IsMember({"native", "vesc"}));
 }
 
 /// Fills `o` from the command line. Returns the exit status when there is nothing to run: --help (0) or a
@@ -199,25 +215,33 @@ bool options_valid(const Options& o) {
 
 /// The scenario's task configuration at the period of --period-us, with the ids and watchdogs of the command
 /// line. A bad scenario is reported (the key it names) and gives nothing.
-std::optional<app::TaskConfig<>> build_task_config(const Options& o) {
-  app::TaskConfig<> config;
+std::optional<Configs> build_task_config(const Options& o) {
+  Configs c;
+  app::TaskConfig<>& config = c.task;
   try {
     sim::Scenario s;
     if (!o.scenario_path.empty()) sim::load_scenario_file(s, o.scenario_path);
     for (const auto& override_text : o.overrides) sim::apply_override(s, override_text);
+    if (!o.drive.empty()) sim::set_scenario_key(s, "drive.protocol", o.drive);
     s.T = static_cast<double>(o.period_us) * 1e-6;  // the task's period, for the odometry check
     sim::validate_scenario(s);
+    if (o.lockstep && s.drive.protocol != app::DriveProtocol::kNative) {
+      // The lock-step clock is the native emulator's SimTruthPose cycle (docs/bench.md).
+      std::fprintf(stderr, "%s: --lockstep needs the native drives (drive.protocol = native)\n", kProgram);
+      return std::nullopt;
+    }
     config = sim::task_config<float>(s);  // inside the try: the odometry check throws ScenarioError
     // Lock-step runs take the driver emulator's feedback as their clock: free-running by construction.
     if (o.lockstep) config.sync = false;
+    config.ids = o.bus.ids;
+    c.link = sim::drive_link_config(s, config);
   } catch (const sim::ScenarioError& e) {
     std::fprintf(stderr, "%s: %s\n", kProgram, e.what());
     return std::nullopt;
   }
-  config.ids = o.bus.ids;
   config.reference_timeout_us = static_cast<std::uint32_t>(o.reference_timeout_ms * 1000.0);
   config.feedback_timeout_us = static_cast<std::uint32_t>(o.feedback_timeout_ms * 1000.0);
-  return config;
+  return c;
 }
 
 /// Stop signals and the optional real-time scheduling. False (reported) when the handlers cannot be
@@ -232,24 +256,33 @@ bool set_up_process(const tools::BusOptions& bus) {
   return true;
 }
 
-void log_start(const Options& o, const tools::ScaledTime& time) {
-  char start[240];
+void log_start(const Options& o, const Configs& c, const tools::ScaledTime& time) {
+  char drives[96];
+  if (c.link.protocol == app::DriveProtocol::kVesc) {
+    std::snprintf(drives, sizeof drives, "VESC %u (right) and %u (left), free-running", c.link.vesc.right_id,
+                  c.link.vesc.left_id);
+  } else {
+    std::snprintf(drives, sizeof drives, "driver %u, %s", o.bus.ids.driver,
+                  c.task.sync ? "SYNC" : "free-running");
+  }
+  char start[300];
   std::snprintf(
       start, sizeof start,
-      "controller node %u on %s (driver %u, vision %u), period %u us, phase %u us, %s; waiting for an "
-      "enable command",
-      o.bus.ids.controller, o.bus.iface.c_str(), o.bus.ids.driver, o.bus.ids.vision, o.period_us, o.phase_us,
+      "controller node %u on %s (%s, vision %u), period %u us, phase %u us, %s; waiting for an enable "
+      "command",
+      o.bus.ids.controller, o.bus.iface.c_str(), drives, o.bus.ids.vision, o.period_us, o.phase_us,
       o.lockstep ? "lock-step on SimTruthPose" : ("time scale " + std::to_string(time.scale())).c_str());
   tools::log_line(kProgram, start);
 }
 
 /// Lock-step: one tick per SimTruthPose of the driver emulator (lockstep.hpp), at its time plus the phase.
-int run_lockstep(hal::SocketCanBus& socket, const app::TaskConfig<>& config, const Options& o) {
+int run_lockstep(hal::SocketCanBus& socket, const Configs& c, const Options& o) {
+  const app::TaskConfig<>& config = c.task;
   using Runner = TaskRunner<tools::LockstepFollowerBus>;
   tools::LockstepFollowerBus bus(socket, config.ids, config.period_us);
   static Runner::Task task;  // large (the identifier's covariances): not on the stack
   Runner runner(task, bus, o.overrun_limit);
-  if (!runner.configure(config)) return tools::kExitUsage;
+  if (!runner.configure(config, c.link)) return tools::kExitUsage;
   tools::ReleaseStats stats;
   const auto end_us = static_cast<std::uint64_t>(o.bus.duration_s * 1e6);
   while (bus.wait_step(hal::stop_requested())) {
@@ -265,13 +298,16 @@ int run_lockstep(hal::SocketCanBus& socket, const app::TaskConfig<>& config, con
 }
 
 /// Timer-released: one tick per period at the phase on CLOCK_MONOTONIC (scaled by --time-scale).
-int run_timer_released(hal::SocketCanBus& socket, const app::TaskConfig<>& config,
-                       const tools::ScaledTime& time, const Options& o) {
+int run_timer_released(hal::SocketCanBus& socket, const Configs& c, const tools::ScaledTime& time,
+                       const Options& o) {
+  const app::TaskConfig<>& config = c.task;
   Bus bus(socket, time);
   static TaskRunner<Bus>::Task task;  // large (the identifier's covariances): not on the stack
   TaskRunner<Bus> runner(task, bus, o.overrun_limit);
-  if (!runner.configure(config)) {
-    std::fprintf(stderr, "%s: invalid controller configuration (scenario controller.* keys)\n", kProgram);
+  if (!runner.configure(config, c.link)) {
+    std::fprintf(stderr,
+                 "%s: invalid controller or drive configuration (scenario controller.*, drive.* keys)\n",
+                 kProgram);
     return tools::kExitUsage;
   }
   std::string error;
@@ -314,13 +350,13 @@ int run(int argc, char** argv) {
   Options o;
   if (const std::optional<int> done = parse_command_line(argc, argv, o)) return *done;
   if (!options_valid(o)) return tools::kExitUsage;
-  const std::optional<app::TaskConfig<>> config = build_task_config(o);
+  const std::optional<Configs> config = build_task_config(o);
   if (!config) return tools::kExitUsage;
   std::optional<hal::SocketCanBus> socket = tools::open_bus_or_report(kProgram, o.bus.iface);
   if (!socket) return tools::kExitUsage;
   if (!set_up_process(o.bus)) return tools::kExitFailure;
   const tools::ScaledTime time(o.time_scale);
-  log_start(o, time);
+  log_start(o, *config, time);
   return o.lockstep ? run_lockstep(*socket, *config, o) : run_timer_released(*socket, *config, time, o);
 }
 
