@@ -214,6 +214,14 @@ TEST(VescBusLoop, FineTachometerAt500HzMeetsTheBarsAndTracksWithinTwiceTheNative
     EXPECT_LE(v.summary.tracking[a].std, 2.0 * nf.summary.tracking[a].std) << "axis " << a;
   EXPECT_LE(v.summary.tracking[0].std, 2.0 * ns.summary.tracking[0].std);
   EXPECT_LE(v.summary.tracking[2].std, 2.0 * ns.summary.tracking[2].std);
+  // On equal clocks every status lands on the same point of the control period; a VESC clock 0.1 % fast
+  // sweeps the sample age through the status period, as real controllers do.
+  std::vector<std::string> drifting = kFineVesc;
+  drifting.push_back("clock.drive.rate=0.001");
+  const RunResult d = run_virtual_bus(scenario(drifting));
+  expect_tracking_bars(d.summary, "vesc 500 Hz, drive clock 0.1 % fast");
+  for (unsigned a = 0; a < 3; ++a)
+    EXPECT_LE(d.summary.tracking[a].std, 2.0 * nf.summary.tracking[a].std) << "axis " << a;
 }
 
 TEST(VescBusLoop, TenPercentLossMeetsTheFaultedBusBarsAndReachesTheGoal) {
