@@ -228,7 +228,11 @@ class VescDrives {
     if (!(std::fabs(speed) <= config_.max_wheel_speed)) return reject(w, vesc_.implausible_speed);
     if (!(std::fabs(current) <= config_.max_current)) return reject(w, vesc_.implausible_current);
     if (w.have_status) {
-      const float dt = static_cast<float>(rx.timestamp_us - w.last_status_us) * 1e-6f;
+      // The VESC samples one status period apart however close the frames arrive (queued behind other
+      // traffic, or read in one burst): a shorter arrival gap must not tighten the bound.
+      const std::uint64_t gap_us = rx.timestamp_us - w.last_status_us;
+      const float dt =
+          static_cast<float>(gap_us > config_.status_period_us ? gap_us : config_.status_period_us) * 1e-6f;
       // One ERPM step of slack: the integer speed may step by one count at any rate.
       const float allowed = config_.max_wheel_accel * dt + rpm_to_wheel_;
       if (std::fabs(speed - w.sample.speed) > allowed) return reject(w, vesc_.implausible_step);
