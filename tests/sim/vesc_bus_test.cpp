@@ -239,6 +239,16 @@ TEST(VescBusLoop, TenPercentLossMeetsTheFaultedBusBarsAndReachesTheGoal) {
   EXPECT_LE(r.summary.goal_error, 0.02);
 }
 
+TEST(VescBusLoop, StatusesArrivingInBurstsAreNotImplausible) {
+  // Up to 3 ms of extra delay per frame: statuses of one VESC arrive close together or far apart. The
+  // speed-step check bounds the step by the VESC's status period, not the arrival gap.
+  const RunResult r = run_virtual_bus(scenario({"drive.protocol=vesc", "bus.jitter_us=3000"}));
+  EXPECT_EQ(r.outcome, RunOutcome::kCompleted) << r.final_state;
+  ASSERT_TRUE(r.bus);
+  EXPECT_EQ(link_counter(*r.bus, "implausible_step"), 0u);
+  EXPECT_LE(r.summary.goal_error, 0.02);
+}
+
 TEST(VescBusLoop, ASilentVescTurnsTheMotorsOffWithinTheFeedbackTimeout) {
   const RunLog log = record_virtual_bus(scenario({"drive.protocol=vesc", "drive.vesc.left_silent_at=10"}));
   const double timeout = 0.1;  // app::TaskConfig::feedback_timeout_us
