@@ -29,12 +29,14 @@ def ok(text):
     print(f"ok: {text}")
 
 
-def load_frames(path):
+def load_frames(path, vesc_ids=None):
     frames = []
     with open(path) as f:
         for line in f:
             if line.strip():
                 frames.append(json.loads(line))
+    if vesc_ids:
+        vesc_frames(frames, vesc_ids[0], vesc_ids[1], 1.0, 62.55, 24.0)
     # The controller's other frames of a tick (heartbeat, telemetry) follow its motor command and may reach the
     # log after the next SimTruthPose: they take the time of the tick's motor command.
     step = -1
@@ -51,7 +53,43 @@ def load_frames(path):
 
 
 def raw(fr):
-    return f"({fr['time']}) {fr['interface']} {fr['id']:03X}#{fr['data']}"
+    return f"({fr['time']}) {fr['interface']} {fr['id']:0{8 if fr.get('extended') else 3}X}#{fr['data']}"
+
+
+def vesc_frames(frames, right_id, left_id, pole_pairs, gear_ratio, vin):
+    """Gives the VESC frames (29-bit, no DBC message here) the roles of the native ones, so that the checks
+    read them alike: SET_DUTY/SET_CURRENT as MotorCommand (one wheel per frame, SET_CURRENT = disabled),
+    STATUS as MotorFeedbackRight/Left. Returns the number of VESC frames."""
+    n = 0
+    rpm_to_wheel = 2 * math.pi / (60 * pole_pairs * gear_ratio)
+    for fr in frames:
+        if not fr.get("extended") or fr.get("message") is not None:
+            continue
+        packet, ctrl = (fr["id"] >> 8) & 0xFF, fr["id"] & 0xFF
+        if ctrl not in (right_id, left_id) or fr["id"] > 0xFFFF:
+            continue
+        data = bytes.fromhex(fr["data"])
+        right = ctrl == right_id
+        fr["vesc"] = ctrl
+        if packet == 0 and len(data) >= 4:  # SET_DUTY, duty x 1e5
+            u = int.from_bytes(data[:4], "big", signed=True) * 1e-5 * vin
+            fr["message"], fr["signals"] = "MotorCommand", {"u1": u if right else 0.0, "u2": 0.0 if right else u, "enable": 1}
+        elif packet == 1 and len(data) >= 4:  # SET_CURRENT, mA; 0 releases the motor
+            current = int.from_bytes(data[:4], "big", signed=True)
+            fr["message"], fr["signals"] = "MotorCommand", {"u1": 0.0, "u2": 0.0, "enable": 0 if current == 0 else 1}
+        elif packet == 9 and len(data) >= 8:  # STATUS: ERPM, current x 10, duty x 1000
+            erpm = int.from_bytes(data[:4], "big", signed=True)
+            fr["message"] = "MotorFeedbackRight" if right else "MotorFeedbackLeft"
+            fr["signals"] = {"wheel_speed": erpm * rpm_to_wheel,
+                             "current": int.from_bytes(data[4:6], "big", signed=True) / 10}
+        elif packet == 27 and len(data) >= 6:  # STATUS_5: tachometer, V_in x 10
+            fr["message"] = "VescStatus5"
+            fr["signals"] = {"tachometer": int.from_bytes(data[:4], "big", signed=True),
+                             "vin": int.from_bytes(data[4:6], "big", signed=True) / 10}
+        else:
+            continue
+        n += 1
+    return n
 
 
 def describe(fr):
@@ -112,11 +150,14 @@ def main():
     ap.add_argument("--scale", type=float, default=1.0, help="realtime: the processes' --time-scale")
     ap.add_argument("--heartbeat-jitter", type=float, default=0.01,
                     help="how far a heartbeat interval may stray from 100 ms [s]")
+    ap.add_argument("--vesc", metavar="RIGHT_ID,LEFT_ID", default="",
+                    help="the drives are two VESCs with these controller ids (pole pairs 1, gear 62.55, 24 V)")
     ap.add_argument("--expect-sync", type=float, default=0.0, metavar="DEADLINE_MS",
                     help="the SYNC cycle with this deadline: check the TelemetryCycle windows while running")
     args = ap.parse_args()
     run = args.run
-    frames = load_frames(args.decoded)
+    vesc_ids = tuple(int(v) for v in args.vesc.split(",")) if args.vesc else None
+    frames = load_frames(args.decoded, vesc_ids)
     gx, gy = (float(v) for v in args.goal.split(","))
     by = {}
     for fr in frames:
@@ -267,6 +308,21 @@ def main():
         ok(f"no fault but the injected reference timeout (and the restarted stream's counter step) in {len(hb)} heartbeats; "
            f"{sat} heartbeats on a saturated tick")
 
+    # --- VESC drives: both stream their status, and both were released at the end ---------------------------
+    if vesc_ids:
+        for ctrl, name in zip(vesc_ids, ("right", "left")):
+            st = [f for f in frames if f.get("vesc") == ctrl and f["message"].startswith("MotorFeedback")]
+            st5 = [f for f in frames if f.get("vesc") == ctrl and f["message"] == "VescStatus5"]
+            cmds = [f for f in frames if f.get("vesc") == ctrl and f["message"] == "MotorCommand"]
+            vin = sorted({f["signals"]["vin"] for f in st5})
+            rate = len(st) / max(span, 1e-9)
+            text = (f"VESC {ctrl} ({name}): {len(st)} STATUS and {len(st5)} STATUS_5 frames ({rate:.0f} per simulated s), "
+                    f"V_in {vin[:3]}, {len(cmds)} commands, the last {describe(cmds[-1]) if cmds else 'none'}")
+            if not st or not st5 or vin != [24.0] or not cmds or int(cmds[-1]["signals"]["enable"]) != 0:
+                fail(text)
+            else:
+                ok(text)
+
     # --- the goal ------------------------------------------------------------------------------------------
     truth = by.get("SimTruthPose", [])
     if not truth:
@@ -313,7 +369,7 @@ def main():
 
     # --- replay ---------------------------------------------------------------------------------------------
     if args.replay_decoded:
-        replay = load_frames(args.replay_decoded)
+        replay = load_frames(args.replay_decoded, vesc_ids)
         a = [(f["id"], f["data"]) for f in frames]
         b = [(f["id"], f["data"]) for f in replay]
         cp = open(f"{run}/canplayer.exit").read().strip()

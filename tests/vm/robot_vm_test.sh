@@ -10,13 +10,15 @@
 #     carries the fault; the open errors of every process; the canplayer replay of the log.
 #
 # Usage: robot_vm_test.sh BIN_DIR [--mode lockstep|realtime] [--scale S] [--drive-clock-rate R] [--check ARG]
-#                         [--keep-out DIR] [harness options...]
+#                         [--drive native|vesc] [--keep-out DIR] [harness options...]
 #   BIN_DIR holds diffbot-fw, diffbot-drive-emu, diffbot-vision, diffbot-candecode, diffbot-canframe and
 #   deny_can_socket. Default mode lockstep (simulated time advances when every process is done; the emulated
 #   CPU renders a camera frame 10-60 times slower than the host). realtime runs the processes on their timers
 #   at --scale S of real time (default 0.4) and reports the tick overruns; the firmware runs the SYNC cycle
 #   and --drive-clock-rate R runs the drive's clock (1 + R) times as fast as the controller's. --check ARG
-#   passes ARG on to check_robot_run.py (repeatable).
+#   passes ARG on to check_robot_run.py (repeatable). --drive vesc (realtime only) runs two emulated VESCs
+#   (diffbot-drive-emu --protocol vesc, diffbot-fw --drive vesc, ids 10 and 11): their 29-bit frames are not
+#   in the project's DBC; check_robot_run.py --vesc decodes them, and candied reads the rest of the log.
 # Exit status: 0 every check passed; 1 a check or the VM run failed; 2 bad usage.
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
@@ -27,6 +29,7 @@ shift
 mode=lockstep
 scale=0.4
 drive_rate=0
+drive=native
 keep_out=""
 check_args=()
 harness=()
@@ -35,12 +38,22 @@ while [ $# -gt 0 ]; do
     --mode) mode="$2"; shift 2 ;;
     --scale) scale="$2"; shift 2 ;;
     --drive-clock-rate) drive_rate="$2"; shift 2 ;;
+    --drive) drive="$2"; shift 2 ;;
     --keep-out) keep_out="$2"; shift 2 ;;
     --check) check_args+=("$2"); shift 2 ;;
     *) harness+=("$1"); shift ;;
   esac
 done
 case "$mode" in lockstep | realtime) ;; *) echo "robot_vm_test: --mode must be lockstep or realtime" >&2; exit 2 ;; esac
+case "$drive" in native) ;; vesc) [ "$mode" = realtime ] || { echo "robot_vm_test: --drive vesc needs --mode realtime" >&2; exit 2; } ;;
+  *) echo "robot_vm_test: --drive must be native or vesc" >&2; exit 2 ;; esac
+drive_emu_args=""
+fw_drive_args=""
+if [ "$drive" = vesc ]; then
+  drive_emu_args="--protocol vesc"
+  fw_drive_args="--drive vesc"
+  check_args+=("--vesc=10,11")
+fi
 for b in diffbot-fw diffbot-drive-emu diffbot-vision diffbot-candecode diffbot-canframe deny_can_socket; do
   [ -x "$bin/$b" ] || { echo "robot_vm_test: $bin/$b not built" >&2; exit 2; }
 done
@@ -67,8 +80,8 @@ camera="--width 320 --height 240 --focal 200 --cx 160 --cy 120 --supersampling 4
     # The drive's oscillator runs (1 + drive_rate) times the controller's: its time scale is that much
     # larger. The SYNC deadline covers the emulator's 2 ms polling step, the answer and the guest's jitter.
     drive_scale=$(awk -v s="$scale" -v r="$drive_rate" 'BEGIN { printf "%.6f", s * (1 + r) }')
-    echo "DRIVE_ARGS=\"--time-scale $drive_scale --rt-priority 60 --step-us 2000\""
-    echo "FW_ARGS=\"--time-scale $scale --rt-priority 70 --overrun-limit 3 --set bus.sync_deadline_us=4000\""
+    echo "DRIVE_ARGS=\"--time-scale $drive_scale --rt-priority 60 --step-us 2000 $drive_emu_args\""
+    echo "FW_ARGS=\"--time-scale $scale --rt-priority 70 --overrun-limit 3 --set bus.sync_deadline_us=4000 $fw_drive_args\""
     echo "VISION_ARGS=\"--time-scale $scale $camera\""
   fi
   # Simulated seconds after enable: kill the vision process, start a new one, stop.
@@ -108,7 +121,17 @@ say "VM run ${vm_s}s ($mode)"
 modules="${DIFFBOT_NPM_DIR:-$HOME/.cache/diffbot-npm}/node_modules"
 [ -f "$modules/candied/package.json" ] || die "candied is not installed in $modules (run cmake/setup.sh)"
 command -v node >/dev/null || die "node is not installed (run cmake/setup.sh)"
-if NODE_PATH="$modules" node "$repo/host_tools/canbench/candied_crosscheck.cjs" "$dbc" "$out/bus.log" "$work/bus.jsonl" \
+candied_log="$out/bus.log"
+candied_json="$work/bus.jsonl"
+if [ "$drive" = vesc ]; then
+  # The VESC frames (29-bit identifiers, 8 hex digits) are not the DBC's: candied reads the others.
+  grep -v -E '^\([0-9.]+\) [a-z0-9]+ [0-9A-F]{8}#' "$out/bus.log" >"$work/bus_native.log" || true
+  "$bin/diffbot-candecode" --dbc "$dbc" --json "$work/bus_native.log" >"$work/bus_native.jsonl" ||
+    die "diffbot-candecode could not decode the log without the VESC frames"
+  candied_log="$work/bus_native.log"
+  candied_json="$work/bus_native.jsonl"
+fi
+if NODE_PATH="$modules" node "$repo/host_tools/canbench/candied_crosscheck.cjs" "$dbc" "$candied_log" "$candied_json" \
   >"$work/candied.txt" 2>&1; then
   say "ok: $(tail -1 "$work/candied.txt")"
 else
