@@ -186,7 +186,7 @@ TEST(VescEmulator, AnImplausibleErpmIsRejectedAndFaultsTheWheelsSample) {
 TEST(VescBusLoop, DefaultVescReachesTheGoalWithCleanLinkCounters) {
   // The default tachometer (6 steps per motor turn, 375 per wheel turn) quantises the odometry coarsely:
   // the run reaches the goal and meets the sigma bars, but not the mean, saturation or |du| bars (measured:
-  // mean x 1.6 mm, 1.8 % saturated, 13 V mean |du|; docs in the report, not a test).
+  // mean x 1.6 mm, 1.9 % saturated, 13 V mean |du|; docs in the report, not a test).
   const RunResult r = run_virtual_bus(scenario({"drive.protocol=vesc"}));
   EXPECT_EQ(r.outcome, RunOutcome::kCompleted);
   EXPECT_LE(r.summary.goal_error, 0.02);
@@ -226,7 +226,7 @@ TEST(VescBusLoop, FineTachometerAt500HzMeetsTheBarsAndTracksWithinTwiceTheNative
 
 TEST(VescBusLoop, TenPercentLossMeetsTheFaultedBusBarsAndReachesTheGoal) {
   // What holds with 10 % loss: the faulted-bus bars (twice the tracking bars), saturation and the goal.
-  // What does not (measured, reported): sigma x is 11 times the lossless run's, mean |du| 3.1 V.
+  // What does not (measured, reported): sigma x is 12 times the lossless run's, mean |du| 3.2 V.
   std::vector<std::string> o = kFineVesc;
   o.push_back("bus.loss=0.1");
   const RunResult r = run_virtual_bus(scenario(o));
