@@ -57,13 +57,14 @@ def raw(fr):
 
 
 def vesc_frames(frames, right_id, left_id, pole_pairs, gear_ratio, vin):
-    """Gives the VESC frames (29-bit, no DBC message here) the roles of the native ones, so that the checks
-    read them alike: SET_DUTY/SET_CURRENT as MotorCommand (one wheel per frame, SET_CURRENT = disabled),
-    STATUS as MotorFeedbackRight/Left. Returns the number of VESC frames."""
+    """Gives the VESC frames (29-bit; vesc.dbc names them, diffbot.dbc does not) the roles of the native ones,
+    so that the checks read them alike: SET_DUTY/SET_CURRENT as MotorCommand (one wheel per frame,
+    SET_CURRENT = disabled), STATUS as MotorFeedbackRight/Left. Decodes the payload here, whatever the
+    decoder named it (kept as dbc_message). Returns the number of VESC frames."""
     n = 0
     rpm_to_wheel = 2 * math.pi / (60 * pole_pairs * gear_ratio)
     for fr in frames:
-        if not fr.get("extended") or fr.get("message") is not None:
+        if not fr.get("extended"):
             continue
         packet, ctrl = (fr["id"] >> 8) & 0xFF, fr["id"] & 0xFF
         if ctrl not in (right_id, left_id) or fr["id"] > 0xFFFF:
@@ -71,6 +72,7 @@ def vesc_frames(frames, right_id, left_id, pole_pairs, gear_ratio, vin):
         data = bytes.fromhex(fr["data"])
         right = ctrl == right_id
         fr["vesc"] = ctrl
+        fr["dbc_message"] = fr.get("message")
         if packet == 0 and len(data) >= 4:  # SET_DUTY, duty x 1e5
             u = int.from_bytes(data[:4], "big", signed=True) * 1e-5 * vin
             fr["message"], fr["signals"] = "MotorCommand", {"u1": u if right else 0.0, "u2": 0.0 if right else u, "enable": 1}

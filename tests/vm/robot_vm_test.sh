@@ -17,8 +17,9 @@
 #   at --scale S of real time (default 0.4) and reports the tick overruns; the firmware runs the SYNC cycle
 #   and --drive-clock-rate R runs the drive's clock (1 + R) times as fast as the controller's. --check ARG
 #   passes ARG on to check_robot_run.py (repeatable). --drive vesc (realtime only) runs two emulated VESCs
-#   (diffbot-drive-emu --protocol vesc, diffbot-fw --drive vesc, ids 10 and 11): their 29-bit frames are not
-#   in the project's DBC; check_robot_run.py --vesc decodes them, and candied reads the rest of the log.
+#   (diffbot-drive-emu --protocol vesc, diffbot-fw --drive vesc, ids 10 and 11): candied reads their 29-bit
+#   frames with vesc.dbc and the rest with diffbot.dbc; check_robot_run.py --vesc gives them the roles of the
+#   native command and feedback frames for the checks.
 # Exit status: 0 every check passed; 1 a check or the VM run failed; 2 bad usage.
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
@@ -137,6 +138,19 @@ if NODE_PATH="$modules" node "$repo/host_tools/canbench/candied_crosscheck.cjs" 
 else
   head -5 "$work/candied.txt" >&2
   die "candied and diffbot-candecode disagree: $(tail -1 "$work/candied.txt")"
+fi
+if [ "$drive" = vesc ]; then
+  # And the VESC frames with vesc.dbc.
+  grep -E '^\([0-9.]+\) [a-z0-9]+ [0-9A-F]{8}#' "$out/bus.log" >"$work/bus_vesc.log" || die "no VESC frames in the log"
+  "$bin/diffbot-candecode" --json "$work/bus_vesc.log" >"$work/bus_vesc.jsonl" ||
+    die "diffbot-candecode could not decode the VESC frames"
+  if NODE_PATH="$modules" node "$repo/host_tools/canbench/candied_crosscheck.cjs" "$repo/firmware/protocol/vesc.dbc" \
+    "$work/bus_vesc.log" "$work/bus_vesc.jsonl" >"$work/candied_vesc.txt" 2>&1; then
+    say "ok: VESC frames: $(tail -1 "$work/candied_vesc.txt")"
+  else
+    head -5 "$work/candied_vesc.txt" >&2
+    die "candied and diffbot-candecode disagree on the VESC frames: $(tail -1 "$work/candied_vesc.txt")"
+  fi
 fi
 # 3. The rest, from the decoded frames.
 real_scale=1
