@@ -124,11 +124,44 @@ TEST(VescDrives, SpeedCurrentAndPositionAreTheWheelsInTheirOwnSense) {
   EXPECT_NEAR(left.speed, -7000.0f * per_erpm, 1e-6f) << "a mirrored motor's forward is its reverse";
   EXPECT_FLOAT_EQ(right.current, 1.5f);
   EXPECT_FLOAT_EQ(left.current, -1.5f);
-  EXPECT_EQ(right.encoder_count, 1000u);
-  EXPECT_EQ(left.encoder_count, static_cast<std::uint16_t>(65536 - 1000));
+  const auto sub = static_cast<std::uint32_t>(vesc_position_substeps(c));
+  EXPECT_EQ(sub, 512u) << "375 steps per wheel turn, refined up to 2^18 counts";
+  EXPECT_EQ(right.encoder_count, static_cast<std::uint16_t>(1000u * sub));
+  EXPECT_EQ(left.encoder_count, static_cast<std::uint16_t>(0u - 1000u * sub));
   EXPECT_FALSE(right.fault);
   EXPECT_FALSE(r.link.take(0, right)) << "one sample per status";
   EXPECT_EQ(r.link.counters().samples, 2u);
+}
+
+TEST(VescDrives, ThePositionIsTheIntegratedSpeedHeldWithinOneTachometerStep) {
+  VescRig r;
+  const std::uint8_t id = r.config.right_id;
+  const auto sub = vesc_position_substeps(r.config);
+  // 2500 ERPM is 250 tachometer steps per second (6 steps per turn, one pole pair): half a step per status.
+  const auto status_at = [&](int k, bool with_tacho, std::int32_t tacho_offset = 0) {
+    r.status(id, 2500);
+    if (with_tacho) r.status5(id, k / 2 + tacho_offset, 24.0f);
+    r.deliver();
+    hal::WheelSample w;
+    EXPECT_TRUE(r.link.take(0, w));
+    r.clock.advance(2000 - VescRig::kTransferUs);
+    return w.encoder_count;
+  };
+  std::uint16_t last = status_at(0, true);
+  for (int k = 1; k <= 6; ++k) {
+    const std::uint16_t now = status_at(k, true);
+    EXPECT_EQ(static_cast<std::uint16_t>(now - last), sub / 2) << "half a step per status, at status " << k;
+    last = now;
+  }
+  // Lost tachometer frames: the speed carries the position on.
+  for (int k = 7; k <= 9; ++k) {
+    const std::uint16_t now = status_at(k, false);
+    EXPECT_EQ(static_cast<std::uint16_t>(now - last), sub / 2) << "without STATUS_5, at status " << k;
+    last = now;
+  }
+  // A tachometer three steps ahead of the integral (the wheel slipped a step count): pulled to one step off.
+  const std::uint16_t now = status_at(10, true, 3);
+  EXPECT_EQ(static_cast<std::uint16_t>(now - last), sub / 2 + 2 * sub);
 }
 
 TEST(VescDrives, DutyIsTheVoltageOverTheVescsOwnInputVoltageAndDisabledIsARelease) {

@@ -4,14 +4,21 @@
 /// Command: SET_DUTY = sign * u / V_in per wheel, with V_in the VESC's own input voltage from STATUS_5 (or a
 /// configured fixed supply); a disabled command, or one without a usable V_in, is SET_CURRENT 0 (the VESC
 /// releases the motor). Feedback: wheel speed from STATUS's ERPM, current from STATUS, the wheel position
-/// from STATUS_5's tachometer. The VESC sends its status on its own timer, so the task runs free
-/// (TaskConfig::sync false) and ages each sample from its arrival.
+/// from the integrated speed held to STATUS_5's tachometer (below). The VESC sends its status on its own
+/// timer, so the task runs free (TaskConfig::sync false) and ages each sample from its arrival.
 ///
 /// The frames carry no CRC and no counter, so plausibility checks stand in for the E2E checks, each counted:
 /// a speed, current or V_in out of its range, or a speed step faster than max_wheel_accel allows, rejects
 /// the frame and marks that wheel's next sample as faulted (the supervisor latches the fault); a gap of more
 /// than 2.5 status periods counts as a sequence error; a status older than the last one is stale. Every
 /// sample carries fault = true while V_in is missing (none yet, or older than vin_timeout_us) or implausible.
+///
+/// Wheel position. The tachometer is coarse (6 steps per electrical turn: 375 per wheel turn with one pole
+/// pair and the 62.55 gear, 2.5 mm of travel a step) and STATUS_5 is a separate frame from the speed's, so
+/// either may be lost or arrive at another time. The link therefore integrates the STATUS speed (ERPM, fine)
+/// to the STATUS's arrival and holds that integral within one step of each tachometer reading, extrapolated
+/// to the reading's arrival; the sample's position is then that of its own speed's instant, in
+/// vesc_position_substeps() sub-steps per tachometer step (vesc_counts_per_wheel_rev() per wheel turn).
 ///
 /// Contract: configure() at init; the task hands every frame it drains to on_frame() and takes the samples
 /// with take(). Every call O(1), allocation-free, non-blocking; the bus is used from the task only.
@@ -68,9 +75,18 @@ struct VescConfig {
          c.status_period_us > 0;
 }
 
-/// Tachometer steps per wheel revolution (the odometry's counts per revolution with VESC drives).
+/// Sub-steps of the position per tachometer step: the most (a power of two, up to 1024) that keep a wheel
+/// turn within 2^18 counts, the native encoder's order (the odometry's 16-bit differences need it).
+[[nodiscard]] inline std::int32_t vesc_position_substeps(const VescConfig& c) {
+  std::int32_t sub = 1;
+  while (sub < 1024 && c.tacho_per_motor_rev * c.gear_ratio * static_cast<float>(2 * sub) <= 262144.0f)
+    sub *= 2;
+  return sub;
+}
+
+/// Position counts per wheel revolution (the odometry's counts per revolution with VESC drives).
 [[nodiscard]] inline float vesc_counts_per_wheel_rev(const VescConfig& c) {
-  return c.tacho_per_motor_rev * c.gear_ratio;
+  return c.tacho_per_motor_rev * c.gear_ratio * static_cast<float>(vesc_position_substeps(c));
 }
 
 /// The plausibility checks' and the command path's counts, cumulative.
@@ -103,6 +119,8 @@ class VescDrives {
     wheel_[1].id = c.left_id;
     wheel_[1].sign = c.left_sign;
     rpm_to_wheel_ = 2.0f * 3.14159265358979f / (60.0f * c.pole_pairs * c.gear_ratio);
+    steps_per_rad_ = c.tacho_per_motor_rev * c.gear_ratio / (2.0f * 3.14159265358979f);
+    substeps_ = vesc_position_substeps(c);
     return configured_;
   }
 
@@ -129,11 +147,21 @@ class VescDrives {
   bool take(unsigned wheel, hal::WheelSample& out) {
     if (wheel > 1 || !wheel_[wheel].fresh) return false;
     Wheel& w = wheel_[wheel];
+    const Wheel& other = wheel_[1u - wheel];
     w.fresh = false;
     out = w.sample;
-    // The position is the latest tachometer: a VESC sends STATUS before STATUS_5 in each status cycle
-    // (comm_can.c), so the one current when the STATUS arrived is a whole status period old.
-    out.encoder_count = static_cast<std::uint16_t>(static_cast<std::uint32_t>(w.tacho));
+    out.encoder_count = position_count(w);
+    // The controller treats the two wheels as sampled at one instant. When the other wheel's latest status
+    // is older (lost, or its VESC's timer lags), this wheel's previous status, if not used yet, may be
+    // closer to it in time: take that one, and the sample's age covers the rest.
+    if (w.have_previous && other.have_status && other.last_status_us < w.last_status_us &&
+        w.previous.received_us > w.taken_us) {
+      const std::uint64_t t = other.last_status_us;
+      const std::uint64_t d_prev =
+          w.previous.received_us > t ? w.previous.received_us - t : t - w.previous.received_us;
+      if (d_prev < w.last_status_us - t) out = w.previous;
+    }
+    w.taken_us = out.received_us;
     out.fault = w.sample.fault || w.fault_pending || !vin_usable(w, w.sample.received_us);
     w.fault_pending = false;
     return true;
@@ -192,7 +220,13 @@ class VescDrives {
     hal::WheelSample sample{};
     bool have_status = false;
     std::uint64_t last_status_us = 0;
-    std::int32_t tacho = 0;
+    // The position at the last STATUS's arrival: base + frac tachometer steps (wheel-forward sense).
+    std::int32_t base = 0;
+    float frac = 0.0f;
+    bool have_position = false;
+    hal::WheelSample previous{};  ///< the status before the latest, with its position
+    bool have_previous = false;
+    std::uint64_t taken_us = 0;  ///< the arrival of the last sample take() returned
     float vin = 0.0f;
     bool have_vin = false;
     std::uint64_t vin_us = 0;
@@ -241,12 +275,28 @@ class VescDrives {
         ++counters_.sequence_errors;
       }
     }
+    if (w.have_status) {
+      w.previous = w.sample;
+      w.previous.encoder_count = position_count(w);
+      w.have_previous = true;
+    }
+    if (w.have_status && w.have_position) {
+      // Trapezoidal: the speed is sampled at both ends of the interval.
+      const float dt = static_cast<float>(rx.timestamp_us - w.last_status_us) * 1e-6f;
+      w.frac += 0.5f * (w.sample.speed + speed) * steps_per_rad_ * dt;
+      // Whole steps move to the base, so the float part stays precise without tachometer readings.
+      if (w.frac > 1024.0f || w.frac < -1024.0f) {
+        const auto whole = static_cast<std::int32_t>(w.frac);
+        w.base =
+            static_cast<std::int32_t>(static_cast<std::uint32_t>(w.base) + static_cast<std::uint32_t>(whole));
+        w.frac -= static_cast<float>(whole);
+      }
+    }
     w.have_status = true;
     w.last_status_us = rx.timestamp_us;
     w.cycle = static_cast<std::uint8_t>((w.cycle + 1u) % hal::kCycleModulo);
     w.sample.speed = speed;
     w.sample.current = current;
-    w.sample.encoder_count = static_cast<std::uint16_t>(static_cast<std::uint32_t>(w.tacho));
     w.sample.enabled = true;
     w.sample.fault = false;
     w.sample.received_us = rx.timestamp_us;
@@ -265,9 +315,11 @@ class VescDrives {
       ++counters_.rejected;
       return;
     }
-    // The sign turns the tachometer into wheel-forward counts; the odometry takes differences modulo 2^16.
-    w.tacho = w.sign > 0.0f ? m.tachometer
-                            : static_cast<std::int32_t>(0u - static_cast<std::uint32_t>(m.tachometer));
+    // The sign turns the tachometer into wheel-forward steps; differences are taken modulo 2^32.
+    const std::int32_t tacho = w.sign > 0.0f
+                                   ? m.tachometer
+                                   : static_cast<std::int32_t>(0u - static_cast<std::uint32_t>(m.tachometer));
+    hold_to_tachometer(w, tacho, rx.timestamp_us);
     if (config_.vin_source != VinSource::kStatus5) {
       ++vesc_.status5;
       return;
@@ -282,6 +334,34 @@ class VescDrives {
     ++vesc_.status5;
   }
 
+  /// Holds the integrated position within one step of a tachometer reading taken at t_us, and re-bases it
+  /// there. The first reading, or one far off (the VESC restarted), sets the position.
+  void hold_to_tachometer(Wheel& w, std::int32_t tacho, std::uint64_t t_us) {
+    const std::int32_t offset =
+        static_cast<std::int32_t>(static_cast<std::uint32_t>(w.base) - static_cast<std::uint32_t>(tacho));
+    if (!w.have_position || offset > kRebaseSteps || offset < -kRebaseSteps) {
+      w.base = tacho;
+      w.frac = 0.0f;
+      w.have_position = true;
+      return;
+    }
+    float ahead = 0.0f;  // the speed's travel from the last STATUS to this reading
+    if (w.have_status && t_us > w.last_status_us)
+      ahead = w.sample.speed * steps_per_rad_ * static_cast<float>(t_us - w.last_status_us) * 1e-6f;
+    float e = static_cast<float>(offset) + w.frac + ahead;  // estimate - reading, in steps
+    if (e > 1.0f) e = 1.0f;
+    if (e < -1.0f) e = -1.0f;
+    w.base = tacho;
+    w.frac = e - ahead;
+  }
+
+  /// The position of the last STATUS's instant, in sub-steps, modulo 2^16.
+  [[nodiscard]] std::uint16_t position_count(const Wheel& w) const {
+    const auto whole = static_cast<std::uint32_t>(w.base) * static_cast<std::uint32_t>(substeps_);
+    const auto part = static_cast<std::int32_t>(std::lround(w.frac * static_cast<float>(substeps_)));
+    return static_cast<std::uint16_t>(whole + static_cast<std::uint32_t>(part));
+  }
+
   [[nodiscard]] bool vin_usable(const Wheel& w, std::uint64_t now_us) const {
     if (config_.vin_source == VinSource::kFixed) return true;
     return w.have_vin && (now_us < w.vin_us || now_us - w.vin_us <= config_.vin_timeout_us);
@@ -294,7 +374,10 @@ class VescDrives {
   Bus* bus_;
   VescConfig config_{};
   bool configured_ = false;
+  static constexpr std::int32_t kRebaseSteps = 1 << 20;
   float rpm_to_wheel_ = 0.0f;
+  float steps_per_rad_ = 0.0f;
+  std::int32_t substeps_ = 1;
   Wheel wheel_[2]{};
   std::uint64_t now_us_ = 0;
   hal::MotorIoCounters counters_{};
