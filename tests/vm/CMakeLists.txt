@@ -3,6 +3,7 @@
 #   vm.harness    run_vm_test.sh itself
 #   vm.robot      the robot as three processes (diffbot-drive-emu, diffbot-vision, diffbot-fw) on vcan0
 #   vm.robot_sync the same on their timers in the SYNC cycle, the drive's clock 0.5 % fast
+#   vm.robot_vesc the same with two emulated VESCs as the drives (diffbot-fw --drive vesc, docs/drives.md)
 # Also, without a VM: the host-side parts of the robot's processes (bench_nodes_* unit tests) and their
 # command lines where the host kernel can answer (no CAN support, permission denied).
 # The VM tests are skipped under the sanitizers (no static link) and where QEMU or busybox-static are missing.
@@ -63,3 +64,12 @@ add_test(NAME vm.robot_sync
                  --mode realtime --scale 0.25 --drive-clock-rate 0.005 --check --heartbeat-jitter=0.03
                  --check --expect-sync=4 --cache ${PROJECT_SOURCE_DIR}/build/vm-cache --timeout 200)
 set_tests_properties(vm.robot_sync PROPERTIES LABELS "vm" TIMEOUT 300 RESOURCE_LOCK qemu)
+
+# The robot with VESC drives: diffbot-drive-emu --protocol vesc (500 Hz status on its own timer, 0.5 % fast)
+# and diffbot-fw --drive vesc, free-running; every frame decoded with diffbot.dbc or vesc.dbc, and the VESC
+# frames cross-checked by candied on their own. A quarter of real time; about 2.5 minutes.
+add_test(NAME vm.robot_vesc
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/robot_vm_test.sh $<TARGET_FILE_DIR:diffbot-fw>
+                 --mode realtime --scale 0.25 --drive-clock-rate 0.005 --drive vesc --check --heartbeat-jitter=0.03
+                 --cache ${PROJECT_SOURCE_DIR}/build/vm-cache --timeout 200)
+set_tests_properties(vm.robot_vesc PROPERTIES LABELS "vm" TIMEOUT 300 RESOURCE_LOCK qemu)

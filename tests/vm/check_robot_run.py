@@ -295,20 +295,32 @@ def main():
         print("--- end of excerpt ---")
 
     # --- no fault other than those injected ------------------------------------------------------------------
+    # VESCs have no counter: the link counts a status gap of over 2.5 status periods as a sequence error
+    # (informational bit). The emulator process skips the status releases it was scheduled too late for and
+    # says how many in its timing line; only then may the bit appear outside the injected window.
+    skipped = 0
+    if vesc_ids:
+        m = re.search(r"diffbot-drive-emu: timing: releases \d+, missed (\d+)", open(f"{run}/drive.log").read())
+        skipped = int(m.group(1)) if m else 0
     stray = []
     for h in hb:
         st = int(h["signals"]["state"])
         faults = int(h["signals"]["faults"]) & ~FAULT_SATURATION
         inside = window is not None and window[0] <= h["t"] < window[1]
         allowed = FAULT_REFERENCE_TIMEOUT | FAULT_SEQUENCE if inside else 0
+        if skipped > 0:
+            allowed |= FAULT_SEQUENCE
         if st in (0, 4) or (st == 3 and not inside) or faults & ~allowed:
             stray.append(h)
     if stray:
         fail(f"{len(stray)} heartbeats with an unexpected state or fault, first: t={stray[0]['t']:.2f} {describe(stray[0])}")
     else:
         sat = sum(1 for h in hb if int(h["signals"]["faults"]) & FAULT_SATURATION)
+        gap = sum(1 for h in hb if int(h["signals"]["faults"]) & FAULT_SEQUENCE and not (window and window[0] <= h["t"] < window[1]))
+        extra = (f"; {gap} heartbeats carry the sequence bit of a status gap: the VESC emulator skipped {skipped} "
+                 f"status releases it was scheduled too late for") if skipped else ""
         ok(f"no fault but the injected reference timeout (and the restarted stream's counter step) in {len(hb)} heartbeats; "
-           f"{sat} heartbeats on a saturated tick")
+           f"{sat} heartbeats on a saturated tick{extra}")
 
     # --- VESC drives: both stream their status, and both were released at the end ---------------------------
     if vesc_ids:
