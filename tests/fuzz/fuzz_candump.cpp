@@ -13,13 +13,7 @@
 #include "dbc.hpp"
 #include "frame_decoder.hpp"
 
-#define DIFFBOT_CHECK(cond)                                                      \
-  do {                                                                           \
-    if (!(cond)) {                                                               \
-      std::fprintf(stderr, "invariant failed: %s (line %d)\n", #cond, __LINE__); \
-      std::abort();                                                              \
-    }                                                                            \
-  } while (0)
+#include "fuzz_check.hpp"
 
 namespace {
 const diffbot::tools::dbc::Database& database() {

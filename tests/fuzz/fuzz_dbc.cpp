@@ -11,13 +11,7 @@
 
 #include "dbc.hpp"
 
-#define DIFFBOT_CHECK(cond)                                                      \
-  do {                                                                           \
-    if (!(cond)) {                                                               \
-      std::fprintf(stderr, "invariant failed: %s (line %d)\n", #cond, __LINE__); \
-      std::abort();                                                              \
-    }                                                                            \
-  } while (0)
+#include "fuzz_check.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   namespace dbc = diffbot::tools::dbc;

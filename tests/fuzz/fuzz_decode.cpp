@@ -28,13 +28,7 @@ namespace {
 using namespace diffbot;
 using namespace diffbot::protocol;
 
-#define DIFFBOT_CHECK(cond)                                                      \
-  do {                                                                           \
-    if (!(cond)) {                                                               \
-      std::fprintf(stderr, "invariant failed: %s (line %d)\n", #cond, __LINE__); \
-      std::abort();                                                              \
-    }                                                                            \
-  } while (0)
+#include "fuzz_check.hpp"
 
 bool within(float v, float max) { return std::isfinite(v) && v >= -max && v <= max; }
 

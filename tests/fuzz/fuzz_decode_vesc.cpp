@@ -32,13 +32,7 @@ using namespace diffbot;
 using namespace diffbot::protocol;
 using namespace diffbot::protocol::vesc;
 
-#define DIFFBOT_CHECK(cond)                                                      \
-  do {                                                                           \
-    if (!(cond)) {                                                               \
-      std::fprintf(stderr, "invariant failed: %s (line %d)\n", #cond, __LINE__); \
-      std::abort();                                                              \
-    }                                                                            \
-  } while (0)
+#include "fuzz_check.hpp"
 
 std::int32_t i32(const hal::CanFrame& f, std::size_t at) {
   return static_cast<std::int32_t>((std::uint32_t{f.data[at]} << 24) | (std::uint32_t{f.data[at + 1]} << 16) |

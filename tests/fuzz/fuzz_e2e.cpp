@@ -16,13 +16,7 @@ namespace {
 
 using namespace diffbot::protocol;
 
-#define DIFFBOT_CHECK(cond)                                                      \
-  do {                                                                           \
-    if (!(cond)) {                                                               \
-      std::fprintf(stderr, "invariant failed: %s (line %d)\n", #cond, __LINE__); \
-      std::abort();                                                              \
-    }                                                                            \
-  } while (0)
+#include "fuzz_check.hpp"
 
 /// The rules of e2e.hpp restated as simply as possible.
 struct Model {

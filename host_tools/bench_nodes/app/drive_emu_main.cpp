@@ -199,20 +199,26 @@ sim::DriveEmulatorConfig build_emulator_config(const Options& o, const sim::Scen
   return config;
 }
 
-/// The emulator at the scenario's start pose, at rest. A plant it refuses is reported and gives nothing.
-std::optional<sim::DriveEmulator<Bus>> make_drive(const sim::DriveEmulatorConfig& config,
-                                                  const sim::Scenario& s) {
-  std::optional<sim::DriveEmulator<Bus>> drive;
+/// An emulator (native or VESC) at the scenario's start pose, at rest. Settings it refuses are reported and
+/// give nothing.
+template <class Emulator, class Config>
+std::optional<Emulator> emulator_at_start(const Config& config, const sim::Scenario& s) {
+  std::optional<Emulator> emulator;
   try {
-    drive.emplace(config);
+    emulator.emplace(config);
   } catch (const std::invalid_argument& e) {
     std::fprintf(stderr, "%s: %s\n", kProgram, e.what());
     return std::nullopt;
   }
   sim::State7 x0 = sim::State7::Zero();
   x0.segment<3>(0) = s.start;
-  drive->set_state(x0);
-  return drive;
+  emulator->set_state(x0);
+  return emulator;
+}
+
+std::optional<sim::DriveEmulator<Bus>> make_drive(const sim::DriveEmulatorConfig& config,
+                                                  const sim::Scenario& s) {
+  return emulator_at_start<sim::DriveEmulator<Bus>>(config, s);
 }
 
 /// Only the motor commands and the Sync of this driver's controller reach the process.
@@ -437,17 +443,7 @@ std::optional<sim::VescEmulator<Bus>> make_vesc(const Options& o, const sim::Sce
                  kProgram, config.status_period_us, o.step_us);
     return std::nullopt;
   }
-  std::optional<sim::VescEmulator<Bus>> vesc;
-  try {
-    vesc.emplace(config);
-  } catch (const std::invalid_argument& e) {
-    std::fprintf(stderr, "%s: %s\n", kProgram, e.what());
-    return std::nullopt;
-  }
-  sim::State7 x0 = sim::State7::Zero();
-  x0.segment<3>(0) = s.start;
-  vesc->set_state(x0);
-  return vesc;
+  return emulator_at_start<sim::VescEmulator<Bus>>(config, s);
 }
 
 int run_vesc_node(const Options& o, const sim::Scenario& s, std::uint64_t truth_period) {
