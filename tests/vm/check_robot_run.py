@@ -254,8 +254,12 @@ def main():
             fail("diffbot-fw did not log 'running -> fault' with the reference timeout alone")
         else:
             age = float(m.group(1)) / 1000
-            text = f"diffbot-fw braked at reference age {age * 1000:.1f} ms (timeout {args.reference_timeout * 1000:.0f} ms, one tick {args.period * 1000:.0f} ms)"
-            if not args.reference_timeout < age <= args.reference_timeout + args.period + 1e-9:
+            # In the SYNC cycle a tick computes when its feedback is in, up to the deadline after its release,
+            # so two ticks can be a period plus that much apart.
+            wait = args.expect_sync / 1000
+            text = (f"diffbot-fw braked at reference age {age * 1000:.1f} ms (timeout {args.reference_timeout * 1000:.0f} ms, "
+                    f"one tick {args.period * 1000:.0f} ms" + (f", SYNC deadline {wait * 1000:.0f} ms)" if wait else ")"))
+            if not args.reference_timeout < age <= args.reference_timeout + args.period + wait + 1e-9:
                 fail(text)
             else:
                 ok(text)
