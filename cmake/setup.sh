@@ -7,6 +7,7 @@ packages=(
   build-essential cmake ninja-build pkg-config git
   libeigen3-dev libgtest-dev libbenchmark-dev
   libcli11-dev libyaml-cpp-dev nlohmann-json3-dev libpng-dev
+  libopencv-calib3d-dev libopencv-imgproc-dev libturbojpeg0-dev
   python3 python3-matplotlib python3-numpy
   clang clang-14 libclang-rt-14-dev clang-format
   can-utils
