@@ -36,3 +36,24 @@ add_executable(diffbot-vision app/vision_main.cpp)
 # Linux processes (host_tools/bench_nodes).
 target_link_libraries(diffbot-vision PRIVATE diffbot_vision diffbot_camera diffbot_bench_nodes CLI11::CLI11)
 diffbot_host_warnings(diffbot-vision)
+
+# Live capture (docs/vision.md, "Live capture"): V4L2 devices through raw ioctls, YUYV and MJPEG (libturbojpeg)
+# to RGB, side-by-side split and the pairing of two cameras by driver time stamp.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(TURBOJPEG REQUIRED IMPORTED_TARGET libturbojpeg)
+add_library(diffbot_vision_capture STATIC
+  src/yuyv.cpp
+  src/mjpeg.cpp
+  src/side_by_side.cpp
+  src/frame_pairer.cpp
+  src/v4l2_capture.cpp
+  src/live_capture.cpp)
+target_link_libraries(diffbot_vision_capture PUBLIC diffbot_image PRIVATE PkgConfig::TURBOJPEG nlohmann_json::nlohmann_json)
+diffbot_host_warnings(diffbot_vision_capture)
+target_sources(diffbot-vision PRIVATE app/live_run.cpp)
+target_link_libraries(diffbot-vision PRIVATE diffbot_vision_capture)
+
+# Writes rendered or PNG pairs into V4L2 output devices (vivid's loop-back, tests/vm/vivid_vm_test.sh).
+add_executable(diffbot-v4l2-feed app/v4l2_feed_main.cpp)
+target_link_libraries(diffbot-v4l2-feed PRIVATE diffbot_vision_capture diffbot_camera diffbot_linux_time CLI11::CLI11)
+diffbot_host_warnings(diffbot-v4l2-feed)

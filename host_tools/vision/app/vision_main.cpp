@@ -3,6 +3,7 @@
 //   diffbot-vision --desired-render 3.8,-0.8,0 --render 0,0,0
 //   diffbot-vision --desired-left d_l.png --desired-right d_r.png --dir frames/ --json
 //   diffbot-vision --can vcan0 --desired-render 3.8,-0.8,0 --render-from-can
+//   diffbot-vision --desired-render 3.8,-0.8,0 --left /dev/video0 --right /dev/video2 --frames 100
 //
 // Per frame it prints the estimated relative pose and the planner's (v_r, omega_r), or "no-estimate" with the
 // reason. With --can IFACE every reference goes out as a Reference frame (docs/protocol.md), paced at --fps;
@@ -34,6 +35,7 @@
 #include "diffbot/vision/png_io.hpp"
 #include "diffbot/vision/report_format.hpp"
 #include "diffbot/vision/vision_node.hpp"
+#include "live_run.hpp"
 
 namespace {
 
@@ -288,12 +290,40 @@ struct Options {
   bool render_from_can = false;
   double truth_max_age_ms = 100.0, time_scale = 1.0;
   std::string lockstep_fifo;
+  diffbot::tools::LiveRun live;  ///< --left/--right naming /dev/ devices, or --stereo
+  std::string capture_format = "yuyv";
 };
+
+/// --left/--right name V4L2 devices rather than PNG files when they are under /dev/.
+bool is_device(const std::string& path) { return path.rfind("/dev/", 0) == 0; }
+
+/// Live capture flags: --stereo, --format, --max-skew, --frames, --exposure (--width, --height, --fps are
+/// shared with the rendered camera, whose geometry the pipeline assumes).
+CLI::Option* define_capture_cli(CLI::App& app, Options& o) {
+  auto* stereo =
+      app.add_option("--stereo", o.live.capture.stereo,
+                     "V4L2 side-by-side stereo device, 2 x --width wide (--left/--right under /dev/: "
+                     "two V4L2 cameras)");
+  app.add_option("--format", o.capture_format, "V4L2 pixel format")
+      ->check(CLI::IsMember({"yuyv", "mjpeg"}))
+      ->capture_default_str();
+  app.add_option("--max-skew", o.live.capture.max_skew_ms,
+                 "two V4L2 cameras: largest time stamp difference of a pair [ms]; other frames are dropped")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  app.add_option("--frames", o.live.frames, "V4L2: stop after this many pairs (0: until SIGINT/SIGTERM)");
+  app.add_option("--exposure", o.live.capture.settings.exposure,
+                 "V4L2: fixed exposure time, V4L2_CID_EXPOSURE_ABSOLUTE units (100 us)")
+      ->check(CLI::NonNegativeNumber);
+  return stereo;
+}
 
 /// The flags, in the order --help lists them, and the combinations CLI11 rejects by itself.
 void define_cli(CLI::App& app, Options& o) {
-  auto* o_left = app.add_option("--left", o.left, "left image of one pair (PNG)");
-  auto* o_right = app.add_option("--right", o.right, "right image of one pair (PNG)");
+  auto* o_left =
+      app.add_option("--left", o.left, "left image of one pair (PNG), or a V4L2 camera under /dev/");
+  auto* o_right =
+      app.add_option("--right", o.right, "right image of one pair (PNG), or a V4L2 camera under /dev/");
   auto* o_dir = app.add_option("--dir", o.dir, "directory of numbered pairs left_<n>.png, right_<n>.png");
   auto* o_render =
       app.add_option("--render", o.renders, "render the pair at world pose x,y,theta (repeatable)");
@@ -302,7 +332,8 @@ void define_cli(CLI::App& app, Options& o) {
   auto* o_drender =
       app.add_option("--desired-render", o.desired_render, "render the desired pair at x,y,theta");
   app.add_flag("--json", o.json, "one JSON object per frame instead of text");
-  app.add_option("--fps", o.fps, "frame rate for time stamps [Hz]")->check(CLI::PositiveNumber);
+  app.add_option("--fps", o.fps, "frame rate for time stamps; the rate asked of a V4L2 device [Hz]")
+      ->check(CLI::PositiveNumber);
   app.add_option("--colour-patch", o.colour_patch,
                  "PNG patch of the target colour to learn the HSV mask from");
   app.add_option("--save-dir", o.save_dir, "write rendered pairs there as left_<n>.png / right_<n>.png");
@@ -353,13 +384,18 @@ void define_cli(CLI::App& app, Options& o) {
   o_dir->excludes(o_left)->excludes(o_render);
   o_render->excludes(o_left);
   o_drender->excludes(o_dl);
+  define_capture_cli(app, o)->excludes(o_left)->excludes(o_dir)->excludes(o_render)->excludes(o_from_can);
 }
 
 /// What CLI11 cannot express: a source of frames, a desired pair, a valid camera.
 void validate(const Options& o) {
   if (o.render_from_can && o.bus.iface.empty()) throw UsageError("--render-from-can needs --can IFACE");
-  if (o.left.empty() && o.dir.empty() && o.renders.empty() && !o.render_from_can)
-    throw UsageError("give --left/--right, --dir, --render or --can IFACE --render-from-can");
+  if (o.left.empty() && o.dir.empty() && o.renders.empty() && !o.render_from_can &&
+      o.live.capture.stereo.empty()) {
+    throw UsageError("give --left/--right, --dir, --render, --stereo or --can IFACE --render-from-can");
+  }
+  if (!o.left.empty() && is_device(o.left) != is_device(o.right))
+    throw UsageError("--left and --right: two /dev/ devices or two PNG files");
   if (o.desired_left.empty() && o.desired_render.empty()) {
     throw UsageError("give the desired pair: --desired-left/--desired-right or --desired-render");
   }
@@ -476,6 +512,21 @@ int run(int argc, char** argv) {
 
   diffbot::sim::StereoCamera cam(o.camera);
   diffbot::vision::StereoPipeline pipeline = build_pipeline(o, cam);
+  if (!o.live.capture.stereo.empty() || is_device(o.left)) {
+    diffbot::tools::LiveRun live = o.live;
+    if (is_device(o.left)) {
+      live.capture.left = o.left;
+      live.capture.right = o.right;
+    }
+    live.capture.settings.width = o.camera.width;
+    live.capture.settings.height = o.camera.height;
+    live.capture.settings.fps = o.fps;
+    live.capture.settings.format = o.capture_format == "mjpeg" ? diffbot::vision::PixelFormat::kMjpeg
+                                                               : diffbot::vision::PixelFormat::kYuyv;
+    live.json = o.json;
+    return diffbot::tools::run_live(live, std::move(pipeline), o.planner, socket ? &*socket : nullptr,
+                                    o.bus.ids);
+  }
   const std::vector<FramePair> frames = frame_list(o);
   if (!o.save_dir.empty()) fs::create_directories(o.save_dir);
 
