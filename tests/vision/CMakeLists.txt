@@ -8,13 +8,13 @@ diffbot_add_gtest(vision_library_tests
   SOURCES hsv_test.cpp colour_mask_test.cpp segmentation_test.cpp moore_trace_test.cpp shape_test.cpp
           centroid_test.cpp circle_detector_test.cpp stereo_match_test.cpp triangulation_test.cpp
           correspondence_test.cpp rigid_fit_test.cpp pose_conversion_test.cpp can_reference_sink_test.cpp
-          report_format_test.cpp
-  LIBS diffbot_vision nlohmann_json::nlohmann_json)
+          report_format_test.cpp yuyv_test.cpp mjpeg_test.cpp side_by_side_test.cpp frame_pairer_test.cpp
+  LIBS diffbot_vision diffbot_vision_capture nlohmann_json::nlohmann_json)
 
 # These render their input.
 diffbot_add_gtest(vision_render_tests
-  SOURCES stereo_camera_test.cpp camera_bridge_test.cpp reference_sink_test.cpp
-  LIBS diffbot_camera)
+  SOURCES stereo_camera_test.cpp camera_bridge_test.cpp reference_sink_test.cpp yuyv_pipeline_test.cpp
+  LIBS diffbot_camera diffbot_vision_capture)
 
 # The vision node on rendered frames, over the whole paper scenario.
 diffbot_add_gtest(vision_node_tests SOURCES vision_node_test.cpp LIBS diffbot_camera LABELS closed_loop)

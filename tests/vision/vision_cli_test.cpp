@@ -3,6 +3,7 @@
 
 #include <sys/wait.h>
 #include <unistd.h>
+#include <algorithm>
 #include <array>
 #include <cstdio>
 #include <filesystem>
@@ -17,8 +18,9 @@ struct Result {
   std::string out;
 };
 
-Result run(const std::string& args) {
-  const std::string cmd = std::string(DIFFBOT_VISION_CLI) + " " + args + " 2>/dev/null";
+/// `stderr` "2>&1" keeps the error lines in `out`.
+Result run(const std::string& args, const char* stderr_to = "2>/dev/null") {
+  const std::string cmd = std::string(DIFFBOT_VISION_CLI) + " " + args + " " + stderr_to;
   Result r;
   FILE* p = popen(cmd.c_str(), "r");
   if (!p) return r;
@@ -94,6 +96,53 @@ TEST(VisionCli, FrameWithoutEstimateIsReportedAndNotSent) {
   EXPECT_EQ(r.status, 0);
   EXPECT_NE(r.out.find("no-estimate reason=no_target"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("references sent 0"), std::string::npos) << r.out;
+}
+
+}  // namespace
+
+namespace {
+
+// stdout and stderr together, for the one-line device errors.
+Result run_all(const std::string& args) { return run(args, "2>&1"); }
+
+int line_count(const std::string& s) { return static_cast<int>(std::count(s.begin(), s.end(), '\n')); }
+
+TEST(VisionCliCapture, MissingCameraIsOneLineNamingItAndExit2) {
+  const Result r =
+      run_all("--desired-render 3.8,-0.8,0 --left /dev/diffbot-no-video0 --right /dev/diffbot-no-video1");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_EQ(r.out, "diffbot-vision: /dev/diffbot-no-video0: no such device\n");
+}
+
+TEST(VisionCliCapture, ACharacterDeviceThatIsNotV4l2IsRefused) {
+  const Result r = run_all("--desired-render 3.8,-0.8,0 --stereo /dev/null");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_EQ(line_count(r.out), 1) << r.out;
+  EXPECT_NE(r.out.find("/dev/null: not a V4L2 device"), std::string::npos) << r.out;
+}
+
+TEST(VisionCliCapture, ARegularFileUnderDevIsNotAVideoDevice) {
+  if (!std::filesystem::is_directory("/dev/shm")) GTEST_SKIP() << "no /dev/shm";
+  const std::string file = "/dev/shm/diffbot_vision_cli_" + std::to_string(::getpid());
+  std::FILE* f = std::fopen(file.c_str(), "w");
+  ASSERT_NE(f, nullptr);
+  std::fclose(f);
+  const Result r = run_all("--desired-render 3.8,-0.8,0 --left " + file + " --right " + file);
+  std::filesystem::remove(file);
+  EXPECT_EQ(r.status, 2);
+  EXPECT_EQ(r.out, "diffbot-vision: " + file + ": not a video device (not a character device)\n");
+}
+
+TEST(VisionCliCapture, ADeviceAndAFileDoNotMakeAPair) {
+  const Result r = run_all("--desired-render 3.8,-0.8,0 --left /dev/video0 --right right.png");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.out.find("two /dev/ devices or two PNG files"), std::string::npos) << r.out;
+}
+
+TEST(VisionCliCapture, StereoExcludesTheOtherSourcesAndFormatIsChecked) {
+  EXPECT_EQ(run("--desired-render 3.8,-0.8,0 --stereo /dev/video0 --render 0,0,0").status, 2);
+  EXPECT_EQ(run("--desired-render 3.8,-0.8,0 --stereo /dev/video0 --format rgb3").status, 2);
+  EXPECT_EQ(run("--desired-render 3.8,-0.8,0 --stereo /dev/video0 --max-skew 0").status, 2);
 }
 
 }  // namespace

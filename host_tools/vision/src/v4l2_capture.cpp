@@ -30,9 +30,16 @@ std::uint32_t fourcc(PixelFormat f) {
 }
 
 std::string fourcc_name(std::uint32_t f) {
+  // Bit 31 marks the big-endian variant of a format (V4L2's v4l2_fourcc_be).
+  const bool big_endian = (f & (1U << 31)) != 0;
+  f &= ~(1U << 31);
   std::string s;
-  for (int i = 0; i < 4; ++i) s += static_cast<char>((f >> (8 * i)) & 0xFFU);
-  return s;
+  for (int i = 0; i < 4; ++i) {
+    const auto c = static_cast<char>((f >> (8 * i)) & 0xFFU);
+    s += (c >= 0x20 && c < 0x7F) ? c : '?';
+  }
+  while (!s.empty() && s.back() == ' ') s.pop_back();
+  return big_endian ? s + "-BE" : s;
 }
 
 std::string errno_text(int e) {
