@@ -1,9 +1,10 @@
-# Tests on a real kernel CAN stack: Debian's stock kernel under QEMU (run_vm_test.sh). Label `vm`.
+# Tests on a real kernel CAN stack and video path: Debian's stock kernel under QEMU (run_vm_test.sh). Label `vm`.
 #   vm.socketcan  the SocketCAN backend: a statically linked GoogleTest program on vcan interfaces
 #   vm.harness    run_vm_test.sh itself
 #   vm.robot      the robot as three processes (diffbot-drive-emu, diffbot-vision, diffbot-fw) on vcan0
 #   vm.robot_sync the same on their timers in the SYNC cycle, the drive's clock 0.5 % fast
 #   vm.robot_vesc the same with two emulated VESCs as the drives (diffbot-fw --drive vesc, docs/drives.md)
+#   vm.vivid      live V4L2 capture: diffbot-vision on Debian's vivid virtual video driver (docs/vision.md)
 # Also, without a VM: the host-side parts of the robot's processes (bench_nodes_* unit tests) and their
 # command lines where the host kernel can answer (no CAN support, permission denied).
 # The VM tests are skipped under the sanitizers (no static link) and where QEMU or busybox-static are missing.
@@ -73,3 +74,11 @@ add_test(NAME vm.robot_vesc
                  --mode realtime --scale 0.25 --drive-clock-rate 0.005 --drive vesc --check --heartbeat-jitter=0.03
                  --cache ${PROJECT_SOURCE_DIR}/build/vm-cache --timeout 200)
 set_tests_properties(vm.robot_vesc PROPERTIES LABELS "vm" TIMEOUT 300 RESOURCE_LOCK qemu)
+
+# Live capture on a real kernel video path: vivid's looped-back HDMI capture and output devices, fed a
+# rendered pair by diffbot-v4l2-feed, captured by diffbot-vision (two cameras and one side-by-side device),
+# and its clean errors (about 1.5 minutes). Exit 77 (skipped) where the VM cannot be set up.
+add_test(NAME vm.vivid
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/vivid_vm_test.sh $<TARGET_FILE_DIR:diffbot-vision>
+                 --cache ${PROJECT_SOURCE_DIR}/build/vm-cache --timeout 150)
+set_tests_properties(vm.vivid PROPERTIES LABELS "vm" TIMEOUT 180 RESOURCE_LOCK qemu SKIP_RETURN_CODE 77)

@@ -9,7 +9,9 @@
 #   --script FILE      guest script, run by busybox sh in the guest (required)
 #   --bin FILE         host binary put in /opt/diffbot/bin (repeatable); dynamic ones get their ldd libraries
 #   --file SRC[=DEST]  extra file put at DEST in the guest (default /opt/diffbot/share/<basename>)
-#   --module NAME      extra kernel module loaded after the CAN ones, with its dependencies (repeatable)
+#   --module NAME[:PARAMS]
+#                      extra kernel module loaded after the CAN ones, with its dependencies (repeatable);
+#                      PARAMS are its insmod parameters, e.g. 'vivid:n_devs=2 node_types=0x101,0x101'
 #   --vcan NAME        vcan interface created and set up before the script (repeatable; default vcan0)
 #   --out DIR          host directory that receives the guest's $OUT files (default <work dir>/out)
 #   --console FILE     copy of the serial console log (default <work dir>/console.log)
@@ -176,7 +178,7 @@ module_path() {
   grep -m1 -E "^\./lib/modules/[^/]+/kernel/.*/${name}\.ko(\.xz|\.zst|\.gz)?$" "$kdir/contents.txt" || true
 }
 ordered_modules=()
-declare -A module_seen=()
+declare -A module_seen=() module_params=()
 add_module() {  # depth-first: dependencies first
   local name="${1//_/-}" path dep deps
   [ -z "${module_seen[$name]:-}" ] || return 0
@@ -191,7 +193,13 @@ add_module() {  # depth-first: dependencies first
   for dep in $deps; do add_module "$dep"; done
   ordered_modules+=("$path")
 }
-for m in "${kCanModules[@]}" "${extra_modules[@]+"${extra_modules[@]}"}"; do add_module "$m"; done
+for m in "${kCanModules[@]}" "${extra_modules[@]+"${extra_modules[@]}"}"; do
+  if [ "${m#*:}" != "$m" ]; then
+    [[ "${m#*:}" =~ ^[A-Za-z0-9_.,=\ -]*$ ]] || fail 2 "bad module parameters '${m#*:}'"
+    module_params[${m%%:*}]="${m#*:}"
+  fi
+  add_module "${m%%:*}"
+done
 flock -u 9
 
 # --- (b) initramfs ------------------------------------------------------------------------------------
@@ -201,7 +209,8 @@ cp "$busybox_bin" "$root/bin/busybox"
 : >"$root/etc/diffbot/modules"
 for path in "${ordered_modules[@]}"; do
   cp "$kdir/$path" "$root/lib/modules/"
-  echo "/lib/modules/$(basename "$path")" >>"$root/etc/diffbot/modules"
+  name="$(basename "$path" .ko)"
+  echo "/lib/modules/$(basename "$path") ${module_params[$name]:-${module_params[${name//-/_}]:-}}" >>"$root/etc/diffbot/modules"
 done
 printf '%s\n' "${vcans[@]}" >"$root/etc/diffbot/vcans"
 echo "$((timeout_s - 25))" >"$root/etc/diffbot/script_timeout"
@@ -239,9 +248,10 @@ exec </dev/null >/dev/console 2>&1
 dmesg -n 1
 status=0
 say() { echo "diffbot-vm: $*"; }
-for m in $(cat /etc/diffbot/modules); do
-  insmod "$m" || { say "insmod $m failed"; status=120; }
-done
+while read -r m params; do
+  # shellcheck disable=SC2086 # the parameters are separate words
+  insmod "$m" $params || { say "insmod $m $params failed"; status=120; }
+done </etc/diffbot/modules
 if [ "$status" -eq 0 ]; then
   for v in $(cat /etc/diffbot/vcans); do
     { ip link add dev "$v" type vcan && ip link set "$v" up; } || { say "cannot create $v"; status=121; }
