@@ -20,7 +20,7 @@ def read_run(out, name, host_ref, frames, devices):
     lines = [json.loads(l) for l in (out / f"{name}.jsonl").read_text().splitlines() if l.strip()]
     if not lines or "capture" not in lines[-1]:
         check(False, f"{name}: a capture summary as the last line")
-        return
+        return []
     cap, reports = lines[-1]["capture"], lines[:-1]
     check(len(reports) == frames and cap["pairs"] == frames,
           f"{name}: {frames} pairs through the pipeline (reports {len(reports)}, pairs {cap['pairs']})")
@@ -34,6 +34,9 @@ def read_run(out, name, host_ref, frames, devices):
         check(d["timestamps"] == "monotonic", f"{tag}: driver time stamps {d['timestamps']}")
         check(d["not_increasing"] == 0, f"{tag}: time stamps strictly increasing")
         check(d["corrupt"] == 0, f"{tag}: no corrupt frames")
+        # vivid has an autogain control but neither auto exposure nor auto white balance.
+        check("gain_automatic=off" in d["controls"] and "exposure_auto: no control" in d["controls"],
+              f"{tag}: controls {d['controls']}")
         fps = d["fps"]
         period_ms = 1000.0 / fps if fps > 0 else 0
         check(fps > 0, f"{tag}: frame rate {fps:.2f}/s")
@@ -62,6 +65,16 @@ def read_run(out, name, host_ref, frames, devices):
                   f"{ref['pose']['y']:.3f}); first ({ok[0]['pose']['x']:.3f}, {ok[0]['pose']['y']:.3f})")
     times = [r["t"] for r in reports]
     check(all(b > a for a, b in zip(times, times[1:])), f"{name}: report times increase")
+    return reports
+
+
+def check_can(out, reports):
+    """The pairs' references on vcan0, one Reference frame for each report that says it sent one."""
+    frames = [l.split() for l in (out / "candump.log").read_text().splitlines() if l.strip()]
+    sent = sum(1 for r in reports if r["sent"])
+    ids = {f[2].split("#")[0] for f in frames}
+    check(sent > 0 and len(frames) == sent and len(ids) == 1 and all(f[1] == "vcan0" for f in frames),
+          f"pair: {len(frames)} CAN frames on vcan0 (ids {sorted(ids)}) for {sent} references sent")
 
 
 def check_error(out, name, device, words):
@@ -75,7 +88,7 @@ def check_error(out, name, device, words):
 def main():
     out = Path(sys.argv[1])
     cap0, cap1, cap2, out0 = (out / "nodes.txt").read_text().split()
-    read_run(out, "pair", out / "host_pair.json", 30, 2)
+    check_can(out, read_run(out, "pair", out / "host_pair.json", 30, 2))
     read_run(out, "sbs", out / "host_sbs.json", 10, 1)
     check_error(out, "missing", "/dev/video9", ["no such device"])
     check_error(out, "output", out0, ["not a video capture device"])

@@ -1,7 +1,7 @@
 # Guest script for vivid_vm_test.sh (busybox sh in the VM, working directory $OUT). vivid was loaded with
 # three instances of one HDMI capture and one HDMI output each: instances 0 and 1 are the left and right
 # cameras, instance 2 a side-by-side stereo camera. diffbot-v4l2-feed writes a rendered pair into the outputs
-# and switches on vivid's loop-back; diffbot-vision captures it back through V4L2.
+# and switches on vivid's loop-back; diffbot-vision captures it back through V4L2 (references on vcan0).
 node() {  # node INSTANCE cap|out -> /dev/videoN
   for n in /sys/class/video4linux/video*; do
     [ "$(cat "$n/name")" = "vivid-00$1-vid-$2" ] && { echo "/dev/$(basename "$n")"; return; }
@@ -33,10 +33,18 @@ diffbot-v4l2-feed --output "$out2" --vivid-loop "$cap2" --side-by-side --render 
 feed_sbs=$!
 wait_feed feed.log 2 && wait_feed feed_sbs.log 1 || status=1
 
-# Two cameras, paired by driver time stamp.
+# Two cameras, paired by driver time stamp, references on vcan0 (candump -L watches them).
+candump -L vcan0 >candump.log 2>candump.err &
+candump_pid=$!
+i=0
+while ! grep -q "vcan0" /proc/net/can/rcvlist_all 2>/dev/null; do
+  i=$((i + 1)); [ "$i" -gt 100 ] && { echo "candump did not start"; status=1; break; }; sleep 0.05
+done
 start=$(date +%s)
-diffbot-vision $desired --left "$cap0" --right "$cap1" --frames 30 --json >pair.jsonl 2>pair.err
+diffbot-vision $desired --left "$cap0" --right "$cap1" --frames 30 --json --can vcan0 >pair.jsonl 2>pair.err
 echo "$?" >pair.exit
+kill -TERM "$candump_pid"  # flushes its buffered -L output
+wait "$candump_pid"
 echo "two cameras: exit $(cat pair.exit), $(($(date +%s) - start)) s"
 cat pair.err
 tail -1 pair.jsonl

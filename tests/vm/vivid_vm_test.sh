@@ -1,9 +1,9 @@
 #!/usr/bin/env bash
 # Host side of the V4L2 VM test: Debian's kernel with its vivid virtual video driver (three instances of one
 # HDMI capture and one HDMI output, looped back), diffbot-v4l2-feed writing a rendered pair into the outputs
-# and diffbot-vision capturing it through V4L2 (guest_vivid.sh). check_vivid_run.py then checks what came
-# back: pairs, formats, driver time stamps, the pose against the same pair rendered on the host, and the
-# clean errors. Exit 77 (skipped) when the VM cannot be set up here (no kernel package, no QEMU).
+# and diffbot-vision capturing it through V4L2 (guest_vivid.sh), its references on vcan0. check_vivid_run.py
+# then checks what came back: pairs, formats, driver time stamps, the pose against the same pair rendered on
+# the host, the Reference frames, and the clean errors. Exit 77 (skipped) when the VM cannot be set up here (no kernel package, no QEMU).
 # Usage: vivid_vm_test.sh BIN_DIR [run_vm_test.sh options...]   (BIN_DIR holds diffbot-vision, diffbot-v4l2-feed)
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
@@ -28,6 +28,7 @@ if [ "$status" -eq 3 ]; then
   exit 77
 fi
 [ -f "$out/devices.txt" ] && sed 's/^/guest device: /' "$out/devices.txt"
+for f in pair sbs; do [ -f "$out/$f.err" ] && sed "s/^/guest $f: /" "$out/$f.err"; done
 [ "$status" -eq 0 ] || { echo "vivid_vm_test: VM run failed with status $status" >&2; exit 1; }
 echo "vivid_vm_test: VM run took $(($(date +%s) - start)) s"
 

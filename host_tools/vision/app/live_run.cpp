@@ -1,5 +1,6 @@
 #include "live_run.hpp"
 
+#include <chrono>
 #include <iostream>
 #include <string>
 
@@ -21,7 +22,12 @@ int loop(const LiveRun& o, vision::LiveCapture& capture, vision::VisionNode& nod
   std::uint64_t t_us = 0;
   std::optional<std::uint64_t> t0;
   int status = kExitOk;
-  while (!hal::stop_requested() && (o.frames == 0 || capture.pairs() < o.frames)) {
+  const auto start = std::chrono::steady_clock::now();
+  const auto expired = [&] {
+    return o.duration_s > 0.0 &&
+           std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() >= o.duration_s;
+  };
+  while (!hal::stop_requested() && !expired() && (o.frames == 0 || capture.pairs() < o.frames)) {
     if (!capture.next(l, r, t_us, o.timeout_ms)) {
       if (hal::stop_requested()) break;
       log_line(kProgram, "no frame pair within " + std::to_string(o.timeout_ms) + " ms from " + source);

@@ -17,7 +17,8 @@ struct LiveRun {
   vision::LiveCaptureConfig capture;
   std::size_t frames = 0;  ///< stop after this many pairs; 0 runs until SIGINT/SIGTERM
   bool json = false;
-  int timeout_ms = 5000;  ///< no frame this long from any device: a failed run
+  double duration_s = 0.0;  ///< --duration: stop after this long; 0 = no limit
+  int timeout_ms = 5000;    ///< no pair this long: a failed run
 };
 
 /// Opens the devices (a device that cannot serve: one line naming it, exit 2), then every pair through the

@@ -524,6 +524,7 @@ int run(int argc, char** argv) {
     live.capture.settings.format = o.capture_format == "mjpeg" ? diffbot::vision::PixelFormat::kMjpeg
                                                                : diffbot::vision::PixelFormat::kYuyv;
     live.json = o.json;
+    live.duration_s = o.bus.duration_s;
     return diffbot::tools::run_live(live, std::move(pipeline), o.planner, socket ? &*socket : nullptr,
                                     o.bus.ids);
   }

@@ -2,6 +2,7 @@
 
 #include <poll.h>
 
+#include <chrono>
 #include <cstdio>
 #include <nlohmann/json.hpp>
 
@@ -77,8 +78,15 @@ bool LiveCapture::convert(std::size_t device, const CapturedFrame& frame, Image&
 bool LiveCapture::next(Image& left, Image& right, std::uint64_t& t_us, int timeout_ms) {
   std::vector<pollfd> fds;
   for (const V4l2Capture& d : devices_) fds.push_back({d.fd(), POLLIN, 0});
+  // The limit holds for a pair, not for a frame: two cameras whose frames never come within max_skew of each
+  // other time out too.
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::milliseconds(timeout_ms);
   for (;;) {
-    const int r = ::poll(fds.data(), fds.size(), timeout_ms);
+    const auto left_ms =
+        std::chrono::duration_cast<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now())
+            .count();
+    if (left_ms <= 0) return false;
+    const int r = ::poll(fds.data(), fds.size(), static_cast<int>(left_ms));
     if (r <= 0) return false;
     for (std::size_t i = 0; i < devices_.size(); ++i) {
       if ((fds[i].revents & (POLLIN | POLLERR)) == 0) continue;

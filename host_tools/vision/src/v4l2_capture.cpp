@@ -150,7 +150,7 @@ void V4l2Capture::set_frame_rate(double fps) {
 }
 
 void V4l2Capture::fix_controls(int exposure) {
-  // Auto exposure and auto white balance change the target's colour from frame to frame, which the HSV
+  // Auto exposure, auto white balance and auto gain change the target's colour from frame to frame, which the HSV
   // mask learnt once cannot follow: fix both where the device has them.
   const auto set = [&](std::uint32_t id, std::int32_t value, const char* name, const char* shown) {
     v4l2_queryctrl q{};
@@ -170,6 +170,7 @@ void V4l2Capture::fix_controls(int exposure) {
   };
   set(V4L2_CID_EXPOSURE_AUTO, V4L2_EXPOSURE_MANUAL, "exposure_auto", "manual");
   set(V4L2_CID_AUTO_WHITE_BALANCE, 0, "white_balance_automatic", "off");
+  set(V4L2_CID_AUTOGAIN, 0, "gain_automatic", "off");  // a gain that follows the scene moves V as well
   if (exposure >= 0) {
     set(V4L2_CID_EXPOSURE_ABSOLUTE, exposure, "exposure_time_absolute", std::to_string(exposure).c_str());
   }

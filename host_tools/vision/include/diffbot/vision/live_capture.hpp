@@ -39,7 +39,7 @@ class LiveCapture {
   /// Opens and starts the devices. Throws CaptureError (one line naming the device) when one cannot serve.
   explicit LiveCapture(const LiveCaptureConfig& config);
 
-  /// Waits for the next pair (at most timeout_ms without any frame); false on timeout. t_us is the left
+  /// Waits for the next pair, at most timeout_ms; false on timeout or a signal. t_us is the left
   /// frame's driver time stamp. Frames that find no partner within max_skew are recycled and counted.
   [[nodiscard]] bool next(Image& left, Image& right, std::uint64_t& t_us, int timeout_ms);
 
