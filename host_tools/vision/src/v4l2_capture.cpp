@@ -150,8 +150,8 @@ void V4l2Capture::set_frame_rate(double fps) {
 }
 
 void V4l2Capture::fix_controls(int exposure) {
-  // Auto exposure, auto white balance and auto gain change the target's colour from frame to frame, which the HSV
-  // mask learnt once cannot follow: fix both where the device has them.
+  // Auto exposure, auto white balance and auto gain change the target's colour from frame to frame, which the
+  // HSV mask learnt once cannot follow: fix them where the device has them.
   const auto set = [&](std::uint32_t id, std::int32_t value, const char* name, const char* shown) {
     v4l2_queryctrl q{};
     q.id = id;

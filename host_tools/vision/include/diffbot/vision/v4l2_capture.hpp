@@ -1,7 +1,7 @@
 #pragma once
 /// One V4L2 video capture device through the kernel's ioctl interface (<linux/videodev2.h>, no libv4l):
-/// capability and format checks, frame rate, fixed exposure, white balance and gain, mmap streaming, and frames
-/// with the driver's time stamps and sequence numbers.
+/// capability and format checks, frame rate, fixed exposure, white balance and gain, mmap streaming, and
+/// frames with the driver's time stamps and sequence numbers.
 
 #include <cstddef>
 #include <cstdint>
