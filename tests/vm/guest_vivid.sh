@@ -1,3 +1,4 @@
+# shellcheck shell=sh disable=SC2086 # $desired and $sbs are lists of options, split on purpose
 # Guest script for vivid_vm_test.sh (busybox sh in the VM, working directory $OUT). vivid was loaded with
 # three instances of one HDMI capture and one HDMI output each: instances 0 and 1 are the left and right
 # cameras, instance 2 a side-by-side stereo camera. diffbot-v4l2-feed writes a rendered pair into the outputs
