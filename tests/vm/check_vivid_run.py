@@ -40,11 +40,12 @@ def read_run(out, name, host_ref, frames, devices):
         fps = d["fps"]
         period_ms = 1000.0 / fps if fps > 0 else 0
         check(fps > 0, f"{tag}: frame rate {fps:.2f}/s")
-        # No two frames much closer than a period (vivid's thread, late under TCG, catches up: 0.65 periods
-        # seen), and the span matches the sequence numbers: frames seen plus frames the driver dropped, one
-        # period each.
-        check(d["min_interval_ms"] >= 0.4 * period_ms,
-              f"{tag}: smallest interval {d['min_interval_ms']:.2f} ms >= 0.4 x {period_ms:.2f} ms")
+        # The span matches the sequence numbers: frames seen plus frames the driver dropped, one period each.
+        # Single intervals are not checked against the period: vivid stamps a buffer when its thread fills
+        # it, and that thread, late under TCG, catches up with frames 0.3 ms apart. No stall: every gap
+        # under a second.
+        check(d["max_interval_ms"] < 1000.0,
+              f"{tag}: intervals {d['min_interval_ms']:.2f}..{d['max_interval_ms']:.2f} ms, none over 1 s")
         span_ms = (d["last_us"] - d["first_us"]) / 1000.0
         steps = d["frames"] - 1 + d["dropped"]
         check(steps > 0 and abs(span_ms / steps - period_ms) < 0.2 * period_ms,
