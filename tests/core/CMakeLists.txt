@@ -7,6 +7,7 @@ diffbot_add_gtest(core_tests
     inverse_optimal_test.cpp
     reference_test.cpp
     planner_test.cpp
+    pose_planner_test.cpp
     ionc_test.cpp
   LIBS diffbot_core diffbot_sim_headers)
 

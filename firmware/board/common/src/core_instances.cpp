@@ -2,6 +2,7 @@
 // for the Cortex-M4F with -Wconversion -Wdouble-promotion -Werror, whether or not an image calls it.
 #include "diffbot/core/baseline_defaults.hpp"
 #include "diffbot/core/defaults.hpp"
+#include "diffbot/core/pose_planner.hpp"
 #include "diffbot/core/settings_cast.hpp"
 
 namespace diffbot::core {
@@ -12,6 +13,8 @@ template class Rhonn<float>;
 template class Ionc<float>;
 template class ReferenceGenerator<float>;
 template class KinematicPlanner<float>;
+template class PosePlanner<float>;
+template class SelectedPlanner<float>;
 // The baselines of Table 1 (nbc.hpp, hosm.hpp, pi_kanayama.hpp), so they too build for the board.
 template class Nbc<float>;
 template class Hosm<float>;

@@ -29,6 +29,20 @@ template <typename S>
   return {c * dx + s * dy, -s * dx + c * dy, wrap_angle(pose(2) - goal(2))};
 }
 
+/// Which planner turns the relative pose into (v_r, omega_r): the paper's line follower (47)-(52), which
+/// stops at the goal's normal line, or the polar-coordinate pose controller (pose_planner.hpp), which
+/// reaches any pose.
+enum class PlannerType : std::uint8_t { kPaper, kPose };
+
+/// Gains of the pose controller of Aicardi, Casalino, Bicchi and Balestrino (1995), see pose_planner.hpp.
+template <typename S>
+struct PosePlannerGains {
+  S gamma = S(1.0);                 ///< gamma of u = gamma e cos(alpha) [1/s]
+  S k = S(3.0);                     ///< k of the alpha term of omega [1/s]
+  S h = S(1.5);                     ///< h, the weight of theta in V and in omega [-]
+  S heading_tolerance = S(0.0087);  ///< arrival heading error, with goal_tolerance [rad] (0.5 deg)
+};
+
 template <typename S>
 struct PlannerSettings {
   S k_d = S(1.0);               ///< K_d of (49) [rad/(m s)]
@@ -37,6 +51,8 @@ struct PlannerSettings {
   S kappa_v = S(0.5);           ///< kappa_v of (52) [1/s]
   S omega_max = S(0.6);         ///< |omega_r| bound [rad/s]
   S goal_tolerance = S(0.005);  ///< arrival radius [m]
+  PlannerType type = PlannerType::kPaper;
+  PosePlannerGains<S> pose{};  ///< used when type is kPose
 };
 
 enum class PlannerPhase : std::uint8_t { kCruise, kApproach, kArrived };

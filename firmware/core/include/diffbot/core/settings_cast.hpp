@@ -47,7 +47,9 @@ template <typename T, typename S>
 
 template <typename T, typename S>
 [[nodiscard]] PlannerSettings<T> cast_settings(const PlannerSettings<S>& s) {
-  return {T(s.k_d), T(s.k_o), T(s.v_nominal), T(s.kappa_v), T(s.omega_max), T(s.goal_tolerance)};
+  const PosePlannerGains<T> pose{T(s.pose.gamma), T(s.pose.k), T(s.pose.h), T(s.pose.heading_tolerance)};
+  return {T(s.k_d), T(s.k_o), T(s.v_nominal), T(s.kappa_v), T(s.omega_max), T(s.goal_tolerance),
+          s.type,   pose};
 }
 
 }  // namespace diffbot::core
