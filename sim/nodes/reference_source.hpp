@@ -1,5 +1,6 @@
 #pragma once
-/// The companion computer's reference stream as a CAN node: the kinematic planner (47)-(52) fed by a
+/// The companion computer's reference stream as a CAN node: the planner planner.type names (the paper's
+/// (47)-(52) or the pose planner, pose_planner.hpp) fed by a
 /// relative pose (the true pose in the simulator; the vision pipeline later), sent as Reference frames at a
 /// fixed rate. It can be told to stop sending (a dead sender) or to send nothing while it has no estimate.
 /// Host code.
@@ -7,7 +8,7 @@
 #include <cstdint>
 #include <optional>
 
-#include "diffbot/core/planner.hpp"
+#include "diffbot/core/pose_planner.hpp"
 #include "diffbot/core/types.hpp"
 #include "diffbot/hal/can.hpp"
 #include "diffbot/protocol/e2e.hpp"
@@ -49,7 +50,7 @@ class ReferenceSource {
 
  private:
   ReferenceSourceConfig config_;
-  core::KinematicPlanner<double> planner_{};
+  core::SelectedPlanner<double> planner_{};
   core::PlannerOutput<double> last_{};
   protocol::AliveCounter counter_{};
   std::uint64_t next_us_ = 0;

@@ -7,8 +7,8 @@
 ///   a virtual bus     the drive emulator on the virtual CAN bus with faults, reached through the native
 ///                     protocol (runner/virtual_bus_world.hpp, host only).
 /// Around the task, at the world's step: the bench node (enable, clear, e-stop), the reference node (the
-/// planner fed by the truth, or the vision pipeline on rendered images), the drives sampling on the period
-/// boundary, the task ticking phase_us after it, the disturbance torque, the plant.
+/// planner of planner.type fed by the truth, or the vision pipeline on rendered images), the drives sampling
+/// on the period boundary, the task ticking phase_us after it, the disturbance torque, the plant.
 ///
 /// Header-only, no allocation, no exceptions: the emulated MCU runs the same loop.
 
@@ -17,7 +17,7 @@
 
 #include "bus/ideal_bus.hpp"
 #include "diffbot/app/control_task.hpp"
-#include "diffbot/core/planner.hpp"
+#include "diffbot/core/pose_planner.hpp"
 #include "nodes/bench_node.hpp"
 #include "nodes/reference_source.hpp"
 #include "plant/plant_drive.hpp"

@@ -117,6 +117,16 @@ enum class ReferenceMode {
 };
 
 /// The rendered stereo camera and the vision pipeline in the loop (references = vision).
+/// Where the target board stands (vision.target.*). By default it is `distance` beyond the goal along the
+/// goal's heading, facing back at it, so that the desired pair at any goal sees it; the paper's goal
+/// [3.8 -0.8 0] then gives the paper's board at (5.0, -0.8) facing pi. x, y and facing, once set, override
+/// that placement one component at a time (target_placement.hpp).
+struct TargetSettings {
+  double distance = 1.2;  ///< board centre beyond the goal [m]
+  double x = 0.0, y = 0.0, facing = 0.0;
+  bool x_set = false, y_set = false, facing_set = false;
+};
+
 struct VisionSettings {
   double rate = 30.0;          ///< camera frames per second (zero-order hold between frames)
   double noise = 2.0;          ///< image noise, std in grey levels (0: clean)
@@ -128,6 +138,11 @@ struct VisionSettings {
   double reference_timeout =
       0.25;           ///< the firmware's reference watchdog: no usable reference this long brakes
   bool rearm = true;  ///< on the bus: after a gap longer than the timeout the node sends clear-faults
+  /// Until the target is first seen the node turns in place at this rate to find it (vision::TargetSearch),
+  /// for at most search_turn of commanded turn; 0: it waits.
+  double search_rate = 0.3;                      ///< [rad/s], positive: to the left
+  double search_turn = 2.0 * 3.141592653589793;  ///< [rad]
+  TargetSettings target{};
 };
 
 struct Scenario {

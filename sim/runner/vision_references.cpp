@@ -5,6 +5,7 @@
 
 #include "camera/camera_bridge.hpp"
 #include "diffbot/vision/reference_sink.hpp"
+#include "scenario/target_placement.hpp"
 
 namespace diffbot::sim {
 
@@ -19,6 +20,9 @@ StereoCameraConfig camera_config_for(const Scenario& s) {
   c.noise_std = s.vision.noise;
   c.gain = s.vision.gain;
   c.seed = s.seed ^ 0xc2b2ae3d27d4eb4fULL;
+  const Eigen::Vector3d board = target_placement(s);
+  c.target.position = board.head<2>();
+  c.target.facing = board(2);
   return c;
 }
 
@@ -44,7 +48,9 @@ VisionReferences::VisionReferences(const Scenario& s) : settings_(s.vision) {
     hidden_camera_ = std::make_unique<StereoCamera>(hidden);
   }
   sink_ = std::make_unique<Sink>();
-  node_ = std::make_unique<vision::VisionNode>(vision::StereoPipeline(pipeline, dl, dr), s.planner, *sink_);
+  node_ =
+      std::make_unique<vision::VisionNode>(vision::StereoPipeline(pipeline, dl, dr), s.planner, *sink_,
+                                           vision::TargetSearch{s.vision.search_rate, s.vision.search_turn});
 }
 
 VisionReferences::~VisionReferences() = default;

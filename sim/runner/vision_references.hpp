@@ -1,8 +1,9 @@
 #pragma once
 /// The companion computer in the simulator: a rendered stereo camera on the robot's true pose, the stereo
-/// pipeline of paper section 6 and the kinematic planner, at the camera rate. It produces a reference twist
-/// only for frames with a pose estimate; a frame without one (target hidden, too few circles...) produces
-/// nothing, never a made-up value.
+/// pipeline of paper section 6 and the planner of planner.type, at the camera rate. It produces a reference
+/// twist only for frames with a pose estimate; a frame without one (target hidden, too few circles...)
+/// produces nothing, never a made-up value -- apart from the search turn before the target is first seen
+/// (vision.search_rate, vision::TargetSearch).
 
 #include <memory>
 #include <optional>
@@ -16,7 +17,8 @@
 
 namespace diffbot::sim {
 
-/// The camera the scenario's vision settings describe (target and mount at the renderer's defaults).
+/// The camera the scenario's vision settings describe: the board where vision.target.* puts it, the mount at
+/// the renderer's defaults.
 [[nodiscard]] StereoCameraConfig camera_config_for(const Scenario& s);
 
 class VisionReferences {

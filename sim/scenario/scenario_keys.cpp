@@ -16,6 +16,7 @@
 
 #include "runner/controller_dispatch.hpp"
 #include "scenario/odometry_settings.hpp"
+#include "scenario/target_placement.hpp"
 
 namespace diffbot::sim {
 namespace {
@@ -257,6 +258,19 @@ void add_enum(Registry& r, const std::string& name, std::function<E&(Scenario&)>
                            return std::string("?");
                          },
                          text}});
+}
+
+/// A component of the target board's placement: setting it overrides the placement in front of the goal;
+/// reading it gives the placement in effect (target_placement()).
+void add_target_component(Registry& r, const std::string& name, const Range& range, int component,
+                          double TargetSettings::*value, bool TargetSettings::*set) {
+  r.push_back(
+      {name, Key{[range, value, set](Scenario& s, const std::string& k, const std::string& v) {
+                   s.vision.target.*value = parse_number(k, v, range);
+                   s.vision.target.*set = true;
+                 },
+                 [component](const Scenario& s) { return fmt_number(target_placement(s)(component)); },
+                 range.text()}});
 }
 
 void add_bool(Registry& r, const std::string& name, std::function<bool&(Scenario&)> ref) {
@@ -523,6 +537,18 @@ Registry build_registry() {
              [](Scenario& s) -> double& { return s.planner.omega_max; });
   add_number(r, "planner.goal_tolerance", non_negative(1e3, "an arrival radius", "m"),
              [](Scenario& s) -> double& { return s.planner.goal_tolerance; });
+  add_enum<core::PlannerType>(r, "planner.type",
+                              [](Scenario& s) -> core::PlannerType& { return s.planner.type; },
+                              {{"paper", core::PlannerType::kPaper}, {"pose", core::PlannerType::kPose}});
+  // The pose planner's gains (planner.type = pose); zero gamma or k never converges.
+  add_number(r, "planner.pose.gamma", positive(1e3, "a speed gain", "1/s"),
+             [](Scenario& s) -> double& { return s.planner.pose.gamma; });
+  add_number(r, "planner.pose.k", positive(1e3, "a bearing gain", "1/s"),
+             [](Scenario& s) -> double& { return s.planner.pose.k; });
+  add_number(r, "planner.pose.h", positive(1e3, "a goal-bearing weight"),
+             [](Scenario& s) -> double& { return s.planner.pose.h; });
+  add_number(r, "planner.pose.heading_tolerance", non_negative(3.2, "an arrival heading error", "rad"),
+             [](Scenario& s) -> double& { return s.planner.pose.heading_tolerance; });
 
   add_number(r, "reference.v_max", positive(100.0, "a speed limit", "m/s"),
              [](Scenario& s) -> double& { return s.limits.v_max; });
@@ -570,6 +596,20 @@ Registry build_registry() {
   add_number(r, "vision.reference_timeout", positive(kMaxTime, "a timeout", "s"),
              [](Scenario& s) -> double& { return s.vision.reference_timeout; });
   add_bool(r, "vision.rearm", [](Scenario& s) -> bool& { return s.vision.rearm; });
+  add_number(r, "vision.search_rate",
+             with_note(closed(-10.0, 10.0, "a search turn rate", "rad/s"), "0: no search"),
+             [](Scenario& s) -> double& { return s.vision.search_rate; });
+  add_number(r, "vision.search_turn", non_negative(100.0, "a search angle", "rad"),
+             [](Scenario& s) -> double& { return s.vision.search_turn; });
+  // The board stands in front of the goal unless x, y or facing place it.
+  add_number(r, "vision.target.distance", positive(1e3, "a distance beyond the goal", "m"),
+             [](Scenario& s) -> double& { return s.vision.target.distance; });
+  add_target_component(r, "vision.target.x", closed(-1e6, 1e6, "a position", "m"), 0, &TargetSettings::x,
+                       &TargetSettings::x_set);
+  add_target_component(r, "vision.target.y", closed(-1e6, 1e6, "a position", "m"), 1, &TargetSettings::y,
+                       &TargetSettings::y_set);
+  add_target_component(r, "vision.target.facing", closed(-7.0, 7.0, "a heading", "rad"), 2,
+                       &TargetSettings::facing, &TargetSettings::facing_set);
 
   add_number(r, "bus.loss", probability(), [](Scenario& s) -> double& { return s.bus.loss; });
   add_number(r, "bus.corruption", probability(), [](Scenario& s) -> double& { return s.bus.corruption; });

@@ -38,5 +38,7 @@ vision:
   rate: 30
   noise: 2
 
+# The paper's planner (47)-(52); "pose" is the pose controller of docs/planner.md.
 planner:
+  type: paper
   v_nominal: 0.2

@@ -6,8 +6,10 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <sstream>
 
+#include "diffbot/core/math.hpp"
 #include "runner/metrics.hpp"
 #include "runner/report.hpp"
 #include "scenario/scenario_keys.hpp"
@@ -33,6 +35,17 @@ TEST(ClosedLoop, PaperScenarioMeetsTheTrackingAndSmoothnessBars) {
   expect_bars_without_resets(m, "nominal");
   EXPECT_LE(m.goal_error, 0.02);
   EXPECT_EQ(m.ticks, 3000u);
+}
+
+// A goal that needs a large turn: the paper's planner stops at the goal's normal line, the pose planner
+// reaches the pose (docs/planner.md).
+TEST(ClosedLoop, PosePlannerReachesAGoalThatNeedsALargeTurn) {
+  const RunSummary m = run({"goal=1.5,0,1.2", "planner.type=pose"});
+  EXPECT_LE(m.goal_error, 0.02);
+  EXPECT_LE(std::fabs(core::wrap_angle(m.final_pose(2) - 1.2)), 2.0 * 3.141592653589793 / 180.0);
+  EXPECT_LT(m.saturation_fraction, 0.01);
+  const RunSummary paper = run({"goal=1.5,0,1.2"});
+  EXPECT_GT(paper.goal_error, 0.1);
 }
 
 TEST(ClosedLoop, UnknownPayloadKeepsSigmaWithinTwiceNominal) {

@@ -13,7 +13,10 @@
 #include <string>
 #include <vector>
 
+#include "camera/stereo_camera.hpp"
 #include "runner/campaign.hpp"
+#include "runner/vision_references.hpp"
+#include "scenario/target_placement.hpp"
 
 namespace diffbot::sim {
 namespace {
@@ -264,6 +267,52 @@ TEST(ScenarioRanges, NamesEnumsAndBooleansNameTheirChoices) {
   EXPECT_TRUE(
       contains(set_error("vision.rearm", "maybe"), "vision.rearm = maybe is not a boolean: true or false"));
   EXPECT_TRUE(contains(set_error("name", ""), "name = '' is not valid"));
+}
+
+/// The value --list-keys prints for `key`.
+std::string get_scenario_key(const Scenario& s, const std::string& key) {
+  for (const auto& [k, v] : scenario_keys(s))
+    if (k == key) return v;
+  ADD_FAILURE() << "no key " << key;
+  return "";
+}
+
+TEST(ScenarioKeys, PlannerTypeIsPaperByDefaultOrPose) {
+  Scenario s;
+  EXPECT_EQ(s.planner.type, core::PlannerType::kPaper);
+  EXPECT_EQ(get_scenario_key(s, "planner.type"), "paper");
+  set_scenario_key(s, "planner.type", "pose");
+  EXPECT_EQ(s.planner.type, core::PlannerType::kPose);
+  EXPECT_EQ(set_error("planner.type", "line"), "planner.type = line is not one of paper|pose");
+  EXPECT_TRUE(contains(set_error("planner.pose.gamma", "0"), "planner.pose.gamma"));
+}
+
+TEST(ScenarioKeys, TheDefaultBoardAtThePaperGoalIsTheRenderersBoard) {
+  const Scenario paper;
+  const PlanarTarget renderer{};
+  const StereoCameraConfig c = camera_config_for(paper);
+  EXPECT_EQ(c.target.position.x(), renderer.position.x());  // exactly: the paper's figures must not move
+  EXPECT_EQ(c.target.position.y(), renderer.position.y());
+  EXPECT_EQ(c.target.facing, renderer.facing);
+}
+
+TEST(ScenarioKeys, TheBoardStandsInFrontOfAnyGoalUnlessPlaced) {
+  Scenario s;
+  set_scenario_key(s, "goal", "1,2,1.5707963267948966");
+  set_scenario_key(s, "vision.target.distance", "2");
+  Eigen::Vector3d b = target_placement(s);
+  EXPECT_NEAR(b(0), 1.0, 1e-12);
+  EXPECT_NEAR(b(1), 4.0, 1e-12);
+  EXPECT_NEAR(b(2), -1.5707963267948966, 1e-12);
+  EXPECT_EQ(get_scenario_key(s, "vision.target.y"), "4");  // the placement in effect
+  set_scenario_key(s, "vision.target.x", "-3");            // overrides x only
+  b = target_placement(s);
+  EXPECT_EQ(b(0), -3.0);
+  EXPECT_NEAR(b(1), 4.0, 1e-12);
+  set_scenario_key(s, "vision.target.facing", "0.5");
+  EXPECT_EQ(target_placement(s)(2), 0.5);
+  EXPECT_TRUE(contains(set_error("vision.target.facing", "9"), "vision.target.facing"));
+  EXPECT_TRUE(contains(set_error("vision.target.distance", "-1"), "vision.target.distance"));
 }
 
 // Every key: its default is accepted, and a value far out of range (and NaN for numbers) is refused with a

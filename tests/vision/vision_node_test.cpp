@@ -68,6 +68,50 @@ TEST(VisionNode, BadFrameSendsNothingAndLeavesThePlannerAlone) {
   EXPECT_EQ(f.sent[0].frame, 1u);
 }
 
+TEST(VisionNode, SearchTurnsInPlaceUntilTheTargetIsFirstSeen) {
+  Fixture f;
+  core::PlannerSettings<double> planner;
+  VisionNode node(f.pipeline(), planner, f.sink, TargetSearch{5.0, 1.0});  // rate above omega_max: bounded
+  Image away_l, away_r, seen_l, seen_r;
+  f.cam.render(Eigen::Vector3d(0, 0, std::numbers::pi / 2), away_l, away_r);  // target out of view
+  f.cam.render(Eigen::Vector3d(1.0, -0.8, 0.0), seen_l, seen_r);
+  const FrameReport first = node.process(away_l, away_r, 10.0);
+  ASSERT_TRUE(first.sent);
+  EXPECT_TRUE(first.searching);
+  EXPECT_DOUBLE_EQ(first.plan.twist.v, 0.0);
+  EXPECT_DOUBLE_EQ(first.plan.twist.omega, planner.omega_max);
+  // At most max_angle of commanded turn: 1 rad at 0.6 rad/s is 1.67 s after the first frame.
+  EXPECT_TRUE(node.process(away_l, away_r, 11.6).searching);
+  const FrameReport late = node.process(away_l, away_r, 11.7);
+  EXPECT_FALSE(late.sent);
+  EXPECT_FALSE(late.searching);
+  // Once the target has been seen, losing it again is not searched for.
+  node.reset();
+  EXPECT_TRUE(node.process(away_l, away_r, 20.0).searching);
+  const FrameReport seen = node.process(seen_l, seen_r, 20.1);
+  EXPECT_TRUE(seen.sent);
+  EXPECT_FALSE(seen.searching);
+  EXPECT_FALSE(node.process(away_l, away_r, 20.2).sent);
+  // No search unless asked for.
+  VisionNode plain(f.pipeline(), planner, f.sink);
+  EXPECT_FALSE(plain.process(away_l, away_r, 0.0).sent);
+}
+
+TEST(VisionNode, RunsThePosePlannerWhenAskedTo) {
+  Fixture f;
+  core::PlannerSettings<double> pose;
+  pose.type = core::PlannerType::kPose;
+  VisionNode node(f.pipeline(), pose, f.sink);
+  Image l, r;
+  f.cam.render(Eigen::Vector3d(1.0, -0.4, -0.2), l, r);
+  const FrameReport rep = node.process(l, r, 0.0);
+  ASSERT_TRUE(rep.sent);
+  core::PosePlanner<double> planner;
+  const auto expected = planner.update(rep.estimate.pose, pose);
+  EXPECT_DOUBLE_EQ(rep.plan.twist.v, expected.twist.v);
+  EXPECT_DOUBLE_EQ(rep.plan.twist.omega, expected.twist.omega);
+}
+
 TEST(VisionNode, ArrivalIsLatchedUntilReset) {
   Fixture f;
   VisionNode node(f.pipeline(), core::PlannerSettings<double>{}, f.sink);

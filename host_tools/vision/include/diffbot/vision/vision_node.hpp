@@ -1,44 +1,60 @@
 #pragma once
-/// The companion vision node: stereo pair -> StereoPipeline -> core::KinematicPlanner (47)-(52) -> sink.
+/// The companion vision node: stereo pair -> StereoPipeline -> the planner PlannerSettings::type names (the
+/// paper's (47)-(52) or the pose planner) -> sink.
 /// One call per image pair; a good frame updates the planner and sends (v_r, omega_r); a bad frame leaves the
-/// planner untouched and sends nothing (see reference_sink.hpp).
+/// planner untouched and sends nothing (see reference_sink.hpp) -- except while searching (TargetSearch).
 
 #include <cstdint>
 
-#include "diffbot/core/planner.hpp"
+#include "diffbot/core/pose_planner.hpp"
 #include "diffbot/vision/reference_sink.hpp"
 #include "diffbot/vision/stereo_pipeline.hpp"
 
 namespace diffbot::vision {
+
+/// Until the target is first seen, the node may turn the robot in place to bring it into view: a goal whose
+/// board is outside the field of view at the start is otherwise never reached. The robot only rotates (no
+/// translation, nothing to run into), at a bounded rate, for at most max_angle of commanded turn; then the
+/// node falls silent and the firmware's reference watchdog brakes. After the first good frame a lost target
+/// is never searched for again (until reset()): the estimate stopped for a reason, e.g. an obstacle.
+struct TargetSearch {
+  double rate = 0.0;                           ///< omega_r while searching [rad/s], sign = direction; 0: off
+  double max_angle = 2.0 * 3.141592653589793;  ///< give up after this much commanded turn [rad]
+};
 
 struct FrameReport {
   std::uint64_t frame = 0;
   double t = 0.0;  ///< [s]
   PoseEstimate estimate{};
   bool sent = false;                   ///< a reference went to the sink
+  bool searching = false;              ///< ... and it was a search turn (TargetSearch), not the planner's
   core::PlannerOutput<double> plan{};  ///< valid when sent
 };
 
 class VisionNode {
  public:
-  /// `sink` must outlive the node.
-  VisionNode(StereoPipeline pipeline, const core::PlannerSettings<double>& planner, ReferenceSink& sink);
+  /// `sink` must outlive the node. |search.rate| is bounded by planner.omega_max.
+  VisionNode(StereoPipeline pipeline, const core::PlannerSettings<double>& planner, ReferenceSink& sink,
+             const TargetSearch& search = {});
 
   /// Processes the pair taken at time t. O(pixels).
   FrameReport process(const Image& left, const Image& right, double t);
 
-  /// Forgets the planner's arrival latch and restarts the frame count.
+  /// Forgets the planner's arrival latch and the first sighting, and restarts the frame count.
   void reset();
 
   [[nodiscard]] StereoPipeline& pipeline() { return pipeline_; }
-  [[nodiscard]] const core::KinematicPlanner<double>& planner() const { return planner_; }
+  [[nodiscard]] const core::SelectedPlanner<double>& planner() const { return planner_; }
 
  private:
   StereoPipeline pipeline_;
   core::PlannerSettings<double> settings_;
-  core::KinematicPlanner<double> planner_;
+  core::SelectedPlanner<double> planner_;
+  TargetSearch search_;
   ReferenceSink& sink_;
   std::uint64_t frame_ = 0;
+  bool acquired_ = false;  ///< a good frame since reset(): no more searching
+  double search_start_ = 0.0;
 };
 
 }  // namespace diffbot::vision
