@@ -143,6 +143,9 @@ struct VisionSettings {
   double search_rate = 0.3;                      ///< [rad/s], positive: to the left
   double search_turn = 2.0 * 3.141592653589793;  ///< [rad]
   TargetSettings target{};
+  /// A circle seen by one camera only (at the image border) makes the frame bad; false: it is left out and
+  /// the frame still gives a pose from the circles both cameras see (vision::MatchConfig).
+  bool require_equal_counts = true;
 };
 
 struct Scenario {

@@ -37,6 +37,7 @@ VisionReferences::VisionReferences(const Scenario& s) : settings_(s.vision) {
   vision::Image dl, dr;
   desired_camera.render(s.goal, dl, dr);
   vision::PipelineConfig pipeline = vision::pipeline_config_for(desired_config);
+  pipeline.match.require_equal_counts = s.vision.require_equal_counts;
   if (settings_.lost_duration > 0.0) {
     StereoCameraConfig hidden = config;
     Occluder wall;  // a screen just in front of the board, wider than the target

@@ -596,6 +596,8 @@ Registry build_registry() {
   add_number(r, "vision.reference_timeout", positive(kMaxTime, "a timeout", "s"),
              [](Scenario& s) -> double& { return s.vision.reference_timeout; });
   add_bool(r, "vision.rearm", [](Scenario& s) -> bool& { return s.vision.rearm; });
+  add_bool(r, "vision.require_equal_counts",
+           [](Scenario& s) -> bool& { return s.vision.require_equal_counts; });
   add_number(r, "vision.search_rate",
              with_note(closed(-10.0, 10.0, "a search turn rate", "rad/s"), "0: no search"),
              [](Scenario& s) -> double& { return s.vision.search_rate; });
