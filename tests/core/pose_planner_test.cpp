@@ -30,7 +30,7 @@ RelativePose<S> drive(RelativePose<S> rel, const PlannerSettings<S>& s, S dt, S 
   return rel;
 }
 
-TEST(PosePlanner, PolarErrorFollowsTheStateChangeOfAicardi) {
+TEST(PosePlanner, PolarErrorIsDistanceAndBearingsToTheGoal) {
   // Behind the goal on its axis, facing it: the goal is straight ahead.
   const PolarError<double> ahead = polar_error<double>({-2.0, 0.0, 0.0});
   EXPECT_DOUBLE_EQ(ahead.e, 2.0);
@@ -49,7 +49,7 @@ TEST(PosePlanner, SincIsContinuousAtZero) {
 }
 
 TEST(PosePlanner, LyapunovFunctionDecreasesUnderTheUnboundedLaw) {
-  // dV/dt = -gamma e^2 cos^2(alpha) - k alpha^2 along (6)-(7), checked by finite differences.
+  // dV/dt = -gamma e^2 cos^2(alpha) - k alpha^2 along the two laws, checked by finite differences.
   const PosePlannerGains<double> g;
   for (const RelativePose<double> rel0 :
        {RelativePose<double>{-2.0, 1.0, 0.3}, RelativePose<double>{1.0, -0.5, 2.0},

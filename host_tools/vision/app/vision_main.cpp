@@ -328,11 +328,15 @@ void define_cli(CLI::App& app, Options& o) {
   app.add_option("--kappa-v", planner.kappa_v, "planner kappa_v (52)");
   app.add_option("--omega-max", planner.omega_max, "|omega_r| bound [rad/s]");
   app.add_option("--goal-tolerance", planner.goal_tolerance, "arrival radius [m]");
-  app.add_option("--planner", planner.type,
-                 "paper: the line follower (47)-(52), which stops at the goal's normal line; pose: the polar "
-                 "pose controller of Aicardi et al. 1995 (docs/planner.md), which reaches any pose")
-      ->transform(CLI::CheckedTransformer(std::map<std::string, diffbot::core::PlannerType>{
-          {"paper", diffbot::core::PlannerType::kPaper}, {"pose", diffbot::core::PlannerType::kPose}}));
+  app.add_option_function<std::string>(
+         "--planner",
+         [&planner](const std::string& v) {
+           planner.type =
+               v == "pose" ? diffbot::core::PlannerType::kPose : diffbot::core::PlannerType::kPaper;
+         },
+         "paper (default): the line follower (47)-(52), which stops at the goal's normal line; pose: the "
+         "polar pose controller of Aicardi et al. 1995 (docs/planner.md), which reaches any pose")
+      ->check(CLI::IsMember({"paper", "pose"}));
   diffbot::tools::add_bus_options(app, o.bus, diffbot::protocol::NodeRole::kVision, false);
   auto* o_from_can = app.add_flag("--render-from-can", o.render_from_can,
                                   "with --can: render each pair at the true pose the driver emulator sends "

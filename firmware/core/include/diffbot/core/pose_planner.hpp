@@ -21,8 +21,7 @@ struct PolarError {
   S alpha = S(0);
 };
 
-/// e = |t|, theta = atan2(-t_y, -t_x), alpha = theta - phi: the state change of Aicardi et al. (1995), eq.
-/// (3).
+/// e = |t|, theta = atan2(-t_y, -t_x), alpha = theta - phi: the polar error of Aicardi et al. (1995).
 template <typename S>
 [[nodiscard]] PolarError<S> polar_error(const RelativePose<S>& rel) {
   PolarError<S> p;
@@ -38,22 +37,23 @@ template <typename S>
   return std::fabs(a) < S(1e-4) ? S(1) - a * a / S(6) : std::sin(a) / a;
 }
 
-/// u = gamma e cos(alpha): Aicardi et al. (1995), eq. (6).
+/// u = gamma e cos(alpha): the speed law of Aicardi et al. (1995).
 template <typename S>
 [[nodiscard]] S polar_speed(const PolarError<S>& p, S gamma) {
   return gamma * p.e * std::cos(p.alpha);
 }
 
-/// omega = k alpha + gamma cos(alpha) sin(alpha)/alpha (alpha + h theta): Aicardi et al. (1995), eq. (7);
-/// with (6) it makes V = (e^2 + alpha^2 + h theta^2)/2 decrease as -gamma e^2 cos^2(alpha) - k alpha^2.
+/// omega = k alpha + gamma cos(alpha) sin(alpha)/alpha (alpha + h theta): the turn-rate law of Aicardi et al.
+/// (1995); with polar_speed() it makes V = (e^2 + alpha^2 + h theta^2)/2 decrease as
+/// -gamma e^2 cos^2(alpha) - k alpha^2.
 template <typename S>
 [[nodiscard]] S polar_turn_rate(const PolarError<S>& p, S gamma, S k, S h) {
   return k * p.alpha + gamma * std::cos(p.alpha) * sinc(p.alpha) * (p.alpha + h * p.theta);
 }
 
-/// (v_r, omega_r) from (6)-(7) within |v| <= v_nominal and |omega| <= omega_max. The bounds keep dV/dt <= 0:
-/// the speed bound lowers gamma in both (6) and (7) (the Lyapunov argument holds for any gamma > 0), and the
-/// turn-rate bound scales the whole twist (the kinematics are linear in it, so dV/dt scales with it).
+/// (v_r, omega_r) from the two laws within |v| <= v_nominal and |omega| <= omega_max. The bounds keep
+/// dV/dt <= 0: the speed bound lowers gamma in both laws (the Lyapunov argument holds for any gamma > 0), and
+/// the turn-rate bound scales the whole twist (the kinematics are linear in it, so dV/dt scales with it).
 /// Within goal_tolerance the polar angles lose their meaning (theta and alpha are undefined at e = 0), so
 /// there it turns in place on the heading error with gain k. Stops once within goal_tolerance and
 /// pose.heading_tolerance, and stays stopped until reset().
