@@ -603,12 +603,13 @@ Registry build_registry() {
              [](Scenario& s) -> double& { return s.vision.search_rate; });
   add_number(r, "vision.search_turn", non_negative(100.0, "a search angle", "rad"),
              [](Scenario& s) -> double& { return s.vision.search_turn; });
-  // The board stands in front of the goal unless x, y or facing place it.
+  // The board stands in front of the goal unless x, y or facing place it. x and y cover any goal (|x|, |y| <=
+  // 1e6) plus the distance, since validate_scenario() checks the placement in effect.
   add_number(r, "vision.target.distance", positive(1e3, "a distance beyond the goal", "m"),
              [](Scenario& s) -> double& { return s.vision.target.distance; });
-  add_target_component(r, "vision.target.x", closed(-1e6, 1e6, "a position", "m"), 0, &TargetSettings::x,
+  add_target_component(r, "vision.target.x", closed(-2e6, 2e6, "a position", "m"), 0, &TargetSettings::x,
                        &TargetSettings::x_set);
-  add_target_component(r, "vision.target.y", closed(-1e6, 1e6, "a position", "m"), 1, &TargetSettings::y,
+  add_target_component(r, "vision.target.y", closed(-2e6, 2e6, "a position", "m"), 1, &TargetSettings::y,
                        &TargetSettings::y_set);
   add_target_component(r, "vision.target.facing", closed(-7.0, 7.0, "a heading", "rad"), 2,
                        &TargetSettings::facing, &TargetSettings::facing_set);

@@ -313,6 +313,10 @@ TEST(ScenarioKeys, TheBoardStandsInFrontOfAnyGoalUnlessPlaced) {
   EXPECT_EQ(target_placement(s)(2), 0.5);
   EXPECT_TRUE(contains(set_error("vision.target.facing", "9"), "vision.target.facing"));
   EXPECT_TRUE(contains(set_error("vision.target.distance", "-1"), "vision.target.distance"));
+  Scenario far;  // the placement in effect is range-checked too: it must cover every goal
+  set_scenario_key(far, "goal", "1e6,-1e6,0.785");
+  set_scenario_key(far, "vision.target.distance", "1000");
+  EXPECT_NO_THROW(validate_scenario(far));
 }
 
 // Every key: its default is accepted, and a value far out of range (and NaN for numbers) is refused with a
