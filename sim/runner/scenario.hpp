@@ -116,7 +116,6 @@ enum class ReferenceMode {
   kTruth,   ///< the planner fed by the true pose every tick
 };
 
-/// The rendered stereo camera and the vision pipeline in the loop (references = vision).
 /// Where the target board stands (vision.target.*). By default it is `distance` beyond the goal along the
 /// goal's heading, facing back at it, so that the desired pair at any goal sees it; the paper's goal
 /// [3.8 -0.8 0] then gives the paper's board at (5.0, -0.8) facing pi. x, y and facing, once set, override
@@ -127,6 +126,7 @@ struct TargetSettings {
   bool x_set = false, y_set = false, facing_set = false;
 };
 
+/// The rendered stereo camera and the vision pipeline in the loop (references = vision).
 struct VisionSettings {
   double rate = 30.0;          ///< camera frames per second (zero-order hold between frames)
   double noise = 2.0;          ///< image noise, std in grey levels (0: clean)

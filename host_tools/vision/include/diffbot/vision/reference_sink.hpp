@@ -1,9 +1,10 @@
 #pragma once
 /// Where the vision node's references go. The CAN sender (CanReferenceSink: one Reference frame per
 /// reference, docs/protocol.md) implements ReferenceSink; the node calls send() once per frame that produced
-/// a pose estimate, and never for a bad frame: a missing reference is how the firmware learns that vision has
-/// no estimate (it brakes once no usable reference has arrived for its reference timeout, 250 ms by default),
-/// so the node must not fill the gap with an old or a made-up value.
+/// a pose estimate, and never for a bad frame (apart from the bounded search turn before the target is first
+/// seen, vision_node.hpp): a missing reference is how the firmware learns that vision has no estimate (it
+/// brakes once no usable reference has arrived for its reference timeout, 250 ms by default), so the node
+/// must not fill the gap with an old or a made-up value.
 
 #include <cstdint>
 #include <functional>

@@ -13,8 +13,8 @@
 namespace diffbot::vision {
 
 /// Until the target is first seen, the node may turn the robot in place to bring it into view: a goal whose
-/// board is outside the field of view at the start is otherwise never reached. The robot only rotates (no
-/// translation, nothing to run into), at a bounded rate, for at most max_angle of commanded turn; then the
+/// board is outside the field of view at the start is otherwise never reached. The robot only rotates (it
+/// never translates on a guess), at a bounded rate, for at most max_angle of commanded turn; then the
 /// node falls silent and the firmware's reference watchdog brakes. After the first good frame a lost target
 /// is never searched for again (until reset()): the estimate stopped for a reason, e.g. an obstacle.
 struct TargetSearch {
