@@ -5,7 +5,7 @@ find_package(PNG REQUIRED)
 find_package(CLI11 CONFIG REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 
-add_library(diffbot_image STATIC src/png_io.cpp)
+add_library(diffbot_image STATIC src/png_io.cpp src/frame_pair_source.cpp)
 target_include_directories(diffbot_image PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(diffbot_image PUBLIC PNG::PNG)
 target_compile_features(diffbot_image PUBLIC cxx_std_20)
@@ -36,3 +36,27 @@ add_executable(diffbot-vision app/vision_main.cpp)
 # Linux processes (host_tools/bench_nodes).
 target_link_libraries(diffbot-vision PRIVATE diffbot_vision diffbot_camera diffbot_bench_nodes CLI11::CLI11)
 diffbot_host_warnings(diffbot-vision)
+
+# Stereo calibration and rectification: the only part of the vision node that needs OpenCV (calib3d), kept in
+# its own library so that the pipeline, the renderer and their tests do not link it.
+# Debian's per-module packages (libopencv-calib3d-dev, libopencv-imgproc-dev) ship no OpenCVConfig.cmake (the
+# libopencv-dev metapackage does): then the headers and libraries are found directly.
+find_package(OpenCV QUIET COMPONENTS core imgproc calib3d)
+if(NOT OpenCV_FOUND)
+  find_path(OpenCV_INCLUDE_DIRS opencv2/calib3d.hpp PATH_SUFFIXES opencv4 REQUIRED)
+  set(OpenCV_LIBS)
+  foreach(m core imgproc calib3d)
+    find_library(OpenCV_${m}_LIBRARY opencv_${m} REQUIRED)
+    list(APPEND OpenCV_LIBS ${OpenCV_${m}_LIBRARY})
+  endforeach()
+endif()
+add_library(diffbot_stereo_calibration STATIC src/stereo_calibration.cpp src/stereo_rectifier.cpp)
+target_link_libraries(diffbot_stereo_calibration PUBLIC diffbot_vision ${OpenCV_LIBS})
+target_include_directories(diffbot_stereo_calibration SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
+diffbot_host_warnings(diffbot_stereo_calibration)
+
+# --render-dir: rendered chessboards (a program may use the simulator).
+add_executable(diffbot-calibrate app/calibrate_main.cpp)
+target_link_libraries(diffbot-calibrate PRIVATE diffbot_stereo_calibration diffbot_camera CLI11::CLI11
+                                                nlohmann_json::nlohmann_json)
+diffbot_host_warnings(diffbot-calibrate)

@@ -1,5 +1,7 @@
 #include "camera/stereo_camera.hpp"
 
+#include "camera/lens_stage.hpp"
+
 #include <algorithm>
 #include <bit>
 #include <cmath>
@@ -186,7 +188,12 @@ StereoCamera::StereoCamera(StereoCameraConfig config) : config_(std::move(config
     c.outside.resize(n);
   }
   simd_level_ = detail::best_simd_level();
+  if (config_.lens.active()) lens_ = std::make_unique<LensStage>(config_);
 }
+
+StereoCamera::~StereoCamera() = default;
+StereoCamera::StereoCamera(StereoCamera&&) noexcept = default;
+StereoCamera& StereoCamera::operator=(StereoCamera&&) noexcept = default;
 
 StereoCamera::View StereoCamera::make_view(const Eigen::Vector3d& pose, Eye eye) const {
   const double c = std::cos(pose(2)), s = std::sin(pose(2));
@@ -1134,6 +1141,10 @@ void StereoCamera::colour_row(const View& view, int y, const std::uint8_t* level
 }
 
 void StereoCamera::render_eye(const Eigen::Vector3d& pose, Eye eye, vision::Image& out) {
+  if (lens_) {
+    lens_->render_eye(pose, eye, out);
+    return;
+  }
   const int W = config_.width, H = config_.height;
   out.resize(W, H);
   const View view = make_view(pose, eye);
@@ -1176,6 +1187,7 @@ void StereoCamera::render_eye(const Eigen::Vector3d& pose, Eye eye, vision::Imag
 
 std::optional<Eigen::Vector2d> StereoCamera::project(const Eigen::Vector3d& pose, Eye eye,
                                                      const Eigen::Vector3d& world_point) const {
+  if (lens_) return lens_->project(pose, eye, world_point);
   const View view = make_view(pose, eye);
   const Eigen::Vector3d d = world_point - view.centre;
   const double Z = d.dot(view.z_axis);

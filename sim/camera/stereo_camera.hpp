@@ -39,11 +39,13 @@
 #include <Eigen/Core>
 #include <cstdint>
 #include <limits>
+#include <memory>
 #include <optional>
 #include <string>
 #include <utility>
 #include <vector>
 
+#include "camera/lens.hpp"
 #include "camera/row_output.hpp"
 #include "diffbot/vision/image.hpp"
 
@@ -106,6 +108,9 @@ struct StereoCameraConfig {
   double noise_std = 2.0;      ///< [grey levels] white Gaussian noise per channel; 0 renders clean images
   std::uint64_t seed = 1;
   int supersampling = 16;  ///< samples per axis on pixels at circle edges
+  /// Lens distortion and the right camera's misalignment (camera/lens.hpp); off by default, and then the
+  /// images are exactly the pinhole renderer's. When active, `baseline` is the true one.
+  LensModel lens{};
 
   /// Empty when valid, else what is wrong.
   [[nodiscard]] std::string validate() const;
@@ -113,10 +118,15 @@ struct StereoCameraConfig {
 
 enum class Eye : std::uint8_t { kLeft, kRight };
 
+class LensStage;
+
 class StereoCamera {
  public:
   /// Throws std::invalid_argument with validate()'s message.
   explicit StereoCamera(StereoCameraConfig config);
+  ~StereoCamera();
+  StereoCamera(StereoCamera&&) noexcept;
+  StereoCamera& operator=(StereoCamera&&) noexcept;
 
   /// Renders both images from the robot's world pose [x, y, theta]. Resizes the images. Deterministic: the
   /// same seed and the same sequence of calls give the same bytes, on every CPU. About 1.1-1.5 ms for a
@@ -124,7 +134,8 @@ class StereoCamera {
   void render(const Eigen::Vector3d& robot_world_pose, vision::Image& left, vision::Image& right);
   void render_eye(const Eigen::Vector3d& robot_world_pose, Eye eye, vision::Image& out);
 
-  /// Pixel coordinates (u, v) of a world point in one camera; nullopt behind the camera.
+  /// Pixel coordinates (u, v) of a world point in one camera (through the lens when there is one); nullopt
+  /// behind the camera.
   [[nodiscard]] std::optional<Eigen::Vector2d> project(const Eigen::Vector3d& robot_world_pose, Eye eye,
                                                        const Eigen::Vector3d& world_point) const;
   /// World position of circle i's centre.
@@ -313,6 +324,7 @@ class StereoCamera {
   detail::RowScratch row_scratch_;
   detail::SimdLevel simd_level_ = detail::SimdLevel::kPortable;
   std::uint64_t rng_state_ = 0;
+  std::unique_ptr<LensStage> lens_;  ///< null unless config_.lens is active
 };
 
 }  // namespace diffbot::sim

@@ -95,16 +95,32 @@ EstimateReason StereoPipeline::measure(const Image& left, const Image& right) {
       left.data.size() != left.pixel_count() * 3U || right.data.size() != right.pixel_count() * 3U) {
     return EstimateReason::kBadImage;
   }
-  detector_.detect(left, config_.detector, frame_.left);
-  detector_.detect(right, config_.detector, frame_.right);
+  const Image* l = &left;
+  const Image* r = &right;
+  if (config_.pair_transform) {
+    if (!config_.pair_transform->apply(left, right, transformed_left_, transformed_right_)) {
+      return EstimateReason::kBadImage;
+    }
+    l = &transformed_left_;
+    r = &transformed_right_;
+  }
+  detector_.detect(*l, config_.detector, frame_.left);
+  detector_.detect(*r, config_.detector, frame_.right);
   if (frame_.left.empty() && frame_.right.empty()) return EstimateReason::kNoTarget;
   const int n_min = static_cast<int>(std::min(frame_.left.size(), frame_.right.size()));
   if (n_min < config_.min_features) return EstimateReason::kTooFewCircles;
 
   const MatchStatus ms = match_stereo(frame_.left, frame_.right, config_.match, frame_.matches, match_ws_);
   if (ms != MatchStatus::kOk) return from_match(ms);
+  const bool identity = config_.rig_frame.identity();
   for (const StereoMatch& m : frame_.matches) {
-    frame_.points.push_back(triangulate(config_.rig, m.u_l, m.v_l, m.u_r, m.v_r));
+    Point3 p = triangulate(config_.rig, m.u_l, m.v_l, m.u_r, m.v_r);
+    if (!identity) {
+      const Eigen::Vector3d q =
+          config_.rig_frame.rotation * Eigen::Vector3d(p.X, p.Y, p.Z) + config_.rig_frame.offset;
+      p = {q.x(), q.y(), q.z()};
+    }
+    frame_.points.push_back(p);
   }
   return EstimateReason::kOk;
 }

@@ -8,7 +8,9 @@
 /// features that are not part of the desired set, too few identified features, or a fit whose residual shows
 /// a wrong correspondence.
 
+#include <Eigen/Core>
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 #include "diffbot/core/planner.hpp"
@@ -22,8 +24,38 @@
 
 namespace diffbot::vision {
 
+/// Where the triangulated points go: p_rig = rotation p + offset. Triangulation (42)-(44) works in the frame
+/// of the (rectified) images; a calibrated rig maps that back to the rig frame (the left camera's axes, the
+/// origin midway between the optical centres), so that the pose stays aligned with the robot. Identity for a
+/// rig that is rectified already.
+struct RigFrame {
+  Eigen::Matrix3d rotation = Eigen::Matrix3d::Identity();
+  Eigen::Vector3d offset = Eigen::Vector3d::Zero();
+  [[nodiscard]] bool identity() const {
+    return rotation == Eigen::Matrix3d::Identity() && offset.isZero(0.0);
+  }
+};
+
+/// A step applied to every pair before detection, e.g. rectification (diffbot/vision/stereo_rectifier.hpp).
+/// Implementations are immutable after construction (shared by copies of a config) and must not allocate
+/// once the outputs have their size.
+class PairTransform {
+ public:
+  virtual ~PairTransform() = default;
+  /// Writes the transformed pair into out_left / out_right (resized); false when the pair does not fit the
+  /// transform (e.g. another image size).
+  virtual bool apply(const Image& left, const Image& right, Image& out_left, Image& out_right) const = 0;
+
+ protected:
+  PairTransform() = default;
+  PairTransform(const PairTransform&) = default;
+  PairTransform& operator=(const PairTransform&) = default;
+};
+
 struct PipelineConfig {
-  StereoRig rig{};
+  StereoRig rig{};  ///< of the images detection sees (after pair_transform)
+  RigFrame rig_frame{};
+  std::shared_ptr<const PairTransform> pair_transform;  ///< null: the pairs are used as they are
   CameraMount mount{};
   DetectorConfig detector{};
   MatchConfig match{};
@@ -34,7 +66,7 @@ struct PipelineConfig {
 
 enum class EstimateReason : std::uint8_t {
   kOk,
-  kBadImage,               ///< empty images, or left and right differ in size
+  kBadImage,               ///< empty images, left and right differ in size, or the pair_transform refuses it
   kNoTarget,               ///< no circle in either image
   kTooFewCircles,          ///< fewer than min_features circles in one image
   kMismatchedCounts,       ///< left and right see different numbers of circles
@@ -96,6 +128,7 @@ class StereoPipeline {
   std::vector<FeaturePair> pairs_;
   std::vector<int> band_of_;
   std::vector<Eigen::Vector2d> q_current_, q_desired_;
+  Image transformed_left_, transformed_right_;
 };
 
 }  // namespace diffbot::vision

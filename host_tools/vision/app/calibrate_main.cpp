@@ -1,0 +1,253 @@
+// diffbot-calibrate: stereo calibration from chessboard pairs, written as OpenCV YAML for
+// diffbot-vision --calibration.
+//
+//   diffbot-calibrate --dir pairs/ --board 9x6 --square 0.03 --out stereo.yaml
+//   diffbot-calibrate --left 'cap/left_*.png' --right 'cap/right_*.png' --out stereo.yaml --json
+//   diffbot-calibrate --render-dir pairs/ --render-count 20     # rendered pairs of a distorted rig
+//
+// Exit status 0, 2 for bad usage or input (one line naming it), 1 otherwise.
+#include <CLI/CLI.hpp>
+#include <Eigen/Geometry>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <numbers>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "camera/chessboard.hpp"
+#include "diffbot/vision/frame_pair_source.hpp"
+#include "diffbot/vision/png_io.hpp"
+#include "diffbot/vision/stereo_calibration.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+using diffbot::vision::Image;
+
+struct UsageError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+struct Options {
+  std::string left, right, dir, out, board = "9x6", render_dir;
+  double square = 0.03;
+  double alpha = 0.0;
+  bool json = false;
+  int render_count = 20;
+  std::uint64_t render_seed = 1;
+  double render_noise = 1.0;
+};
+
+diffbot::vision::ChessboardSpec parse_board(const std::string& text, double square) {
+  diffbot::vision::ChessboardSpec s;
+  s.square = square;
+  int cols = 0, rows = 0;
+  char x = 0, extra = 0;
+  if (std::sscanf(text.c_str(), "%d%c%d%c", &cols, &x, &rows, &extra) != 3 || (x != 'x' && x != 'X') ||
+      cols < 2 || rows < 2 || cols > 64 || rows > 64) {
+    throw UsageError("--board: expected COLSxROWS inner corners (e.g. 9x6), got '" + text + "'");
+  }
+  s.cols = cols;
+  s.rows = rows;
+  return s;
+}
+
+/// Rendered chessboard pairs of the example distorted rig, and its truth (OpenCV's conventions) as JSON.
+int render_pairs(const Options& o, const diffbot::vision::ChessboardSpec& spec) {
+  diffbot::sim::StereoCameraConfig rig = diffbot::sim::example_lens_rig();
+  rig.noise_std = o.render_noise;
+  rig.seed = o.render_seed;
+  diffbot::sim::Chessboard board;
+  board.cols = spec.cols;
+  board.rows = spec.rows;
+  board.square = spec.square;
+  board.border = spec.square;
+  diffbot::sim::ChessboardRenderer renderer(rig, board);
+  const auto poses = renderer.spread_poses(o.render_count, o.render_seed);
+  if (static_cast<int>(poses.size()) < o.render_count)
+    throw UsageError("--render-count: only " + std::to_string(poses.size()) + " board poses fit the images");
+  fs::create_directories(o.render_dir);
+  Image l, r;
+  for (std::size_t k = 0; k < poses.size(); ++k) {
+    renderer.render(poses[k], diffbot::sim::Eye::kLeft, l);
+    renderer.render(poses[k], diffbot::sim::Eye::kRight, r);
+    char name[32];
+    std::snprintf(name, sizeof name, "_%03zu.png", k);
+    diffbot::vision::write_png((fs::path(o.render_dir) / ("left" + std::string(name))).string(), l);
+    diffbot::vision::write_png((fs::path(o.render_dir) / ("right" + std::string(name))).string(), r);
+  }
+  const Eigen::Matrix3d rot = diffbot::sim::rotation_from_vector(rig.lens.right_rotation);
+  const Eigen::Matrix3d R = rot.transpose();
+  const Eigen::Vector3d T = -R * Eigen::Vector3d(rig.baseline, 0.0, 0.0);
+  const auto dist = [](const diffbot::sim::LensDistortion& d) {
+    return nlohmann::json::array({d.k1, d.k2, d.p1, d.p2, d.k3});
+  };
+  nlohmann::json truth = {
+      {"image_width", rig.width},
+      {"image_height", rig.height},
+      {"focal_px", rig.focal_px},
+      {"cx_opencv", rig.cx - 0.5},
+      {"cy_opencv", rig.cy - 0.5},
+      {"D1", dist(rig.lens.left)},
+      {"D2", dist(rig.lens.right)},
+      {"R", {{R(0, 0), R(0, 1), R(0, 2)}, {R(1, 0), R(1, 1), R(1, 2)}, {R(2, 0), R(2, 1), R(2, 2)}}},
+      {"T", {T.x(), T.y(), T.z()}},
+      {"baseline", rig.baseline},
+      {"board", std::to_string(spec.cols) + "x" + std::to_string(spec.rows)},
+      {"square", spec.square},
+  };
+  const fs::path truth_path = fs::path(o.render_dir) / "truth.json";
+  std::FILE* f = std::fopen(truth_path.string().c_str(), "w");
+  if (!f) throw std::runtime_error("cannot write " + truth_path.string());
+  const std::string text = truth.dump(2) + "\n";
+  std::fputs(text.c_str(), f);
+  std::fclose(f);
+  std::cout << "wrote " << poses.size() << " pairs and truth.json to " << o.render_dir << '\n';
+  return 0;
+}
+
+double angle_deg(const Eigen::Matrix3d& R) { return Eigen::AngleAxisd(R).angle() * 180.0 / std::numbers::pi; }
+
+int calibrate(const Options& o, const diffbot::vision::ChessboardSpec& spec,
+              diffbot::vision::FramePairSource& source) {
+  std::vector<std::vector<Eigen::Vector2d>> left, right;
+  std::vector<std::string> names;
+  int width = 0, height = 0;
+  while (true) {
+    std::optional<diffbot::vision::FramePair> p;
+    try {
+      p = source.next();
+    } catch (const std::exception& e) {
+      throw UsageError(e.what());
+    }
+    if (!p) break;
+    if (p->left.width != p->right.width || p->left.height != p->right.height)
+      throw UsageError("size mismatch: left and right differ in " + p->name);
+    if (names.empty()) {
+      width = p->left.width;
+      height = p->left.height;
+    } else if (p->left.width != width || p->left.height != height) {
+      throw UsageError("size mismatch: " + p->name + " is " + std::to_string(p->left.width) + "x" +
+                       std::to_string(p->left.height) + ", the first pair " + std::to_string(width) + "x" +
+                       std::to_string(height));
+    }
+    const auto cl = diffbot::vision::find_chessboard(p->left, spec);
+    const auto cr = cl ? diffbot::vision::find_chessboard(p->right, spec) : std::nullopt;
+    if (!cl || !cr) {
+      throw UsageError("no " + std::to_string(spec.cols) + "x" + std::to_string(spec.rows) +
+                       " chessboard in the " + (cl ? "right" : "left") + " image of " + p->name);
+    }
+    left.push_back(*cl);
+    right.push_back(*cr);
+    names.push_back(p->name);
+  }
+  if (names.size() < 3) throw UsageError("need at least 3 pairs, got " + std::to_string(names.size()));
+
+  const auto result = diffbot::vision::calibrate_stereo(left, right, spec, width, height, o.alpha);
+  const auto& c = result.calibration;
+  diffbot::vision::write_calibration(o.out, c);
+  const auto rig = c.rectified_rig();
+  if (o.json) {
+    nlohmann::json pairs = nlohmann::json::array();
+    for (std::size_t k = 0; k < names.size(); ++k)
+      pairs.push_back({{"pair", names[k]}, {"rms_px", result.pair_rms[k]}});
+    const nlohmann::json j = {
+        {"pairs", pairs},
+        {"rms_px", c.rms},
+        {"left_rms_px", result.left_rms},
+        {"right_rms_px", result.right_rms},
+        {"left",
+         {{"fx", c.K1(0, 0)}, {"fy", c.K1(1, 1)}, {"cx", c.K1(0, 2)}, {"cy", c.K1(1, 2)}, {"D", c.D1}}},
+        {"right",
+         {{"fx", c.K2(0, 0)}, {"fy", c.K2(1, 1)}, {"cx", c.K2(0, 2)}, {"cy", c.K2(1, 2)}, {"D", c.D2}}},
+        {"baseline_m", c.T.norm()},
+        {"rotation_deg", angle_deg(c.R)},
+        {"rectified",
+         {{"focal_px", rig.focal_px},
+          {"cx", rig.cx - 0.5},
+          {"cy", rig.cy - 0.5},
+          {"baseline_m", rig.baseline}}},
+        {"output", o.out},
+    };
+    std::cout << j.dump() << '\n';
+    return 0;
+  }
+  for (std::size_t k = 0; k < names.size(); ++k) {
+    std::printf("pair %zu %s: rms %.4f px\n", k, names[k].c_str(), result.pair_rms[k]);
+  }
+  std::printf("pairs %zu, RMS reprojection error %.4f px (single-camera: left %.4f, right %.4f)\n",
+              names.size(), c.rms, result.left_rms, result.right_rms);
+  std::printf("left  f = %.3f %.3f px, c = %.3f %.3f px\n", c.K1(0, 0), c.K1(1, 1), c.K1(0, 2), c.K1(1, 2));
+  std::printf("right f = %.3f %.3f px, c = %.3f %.3f px\n", c.K2(0, 0), c.K2(1, 1), c.K2(0, 2), c.K2(1, 2));
+  std::printf("baseline |T| = %.5f m, right camera turned by %.4f deg\n", c.T.norm(), angle_deg(c.R));
+  std::printf("rectified f = %.3f px, c = %.3f %.3f px, baseline %.5f m\n", rig.focal_px, rig.cx - 0.5,
+              rig.cy - 0.5, rig.baseline);
+  std::printf("written %s\n", o.out.c_str());
+  return 0;
+}
+
+int run(int argc, char** argv) {
+  CLI::App app{
+      "diffbot stereo calibration: chessboard pairs -> OpenCV YAML (intrinsics, distortion, R, T, "
+      "rectification)"};
+  Options o;
+  auto* o_left = app.add_option("--left", o.left, "left images, a glob pattern (quote it), sorted by name");
+  auto* o_right = app.add_option("--right", o.right, "right images, a glob pattern, paired in order");
+  auto* o_dir = app.add_option("--dir", o.dir, "directory of pairs left_<n>.png, right_<n>.png");
+  app.add_option("--board", o.board, "inner corners COLSxROWS")->capture_default_str();
+  app.add_option("--square", o.square, "square size [m]")->check(CLI::PositiveNumber)->capture_default_str();
+  auto* o_out = app.add_option("--out", o.out, "calibration file to write (OpenCV YAML)");
+  app.add_option("--alpha", o.alpha, "stereoRectify free scaling: 0 valid pixels only, 1 all pixels")
+      ->check(CLI::Range(0.0, 1.0))
+      ->capture_default_str();
+  app.add_flag("--json", o.json, "one JSON object instead of text");
+  auto* o_render =
+      app.add_option("--render-dir", o.render_dir,
+                     "write rendered chessboard pairs of a distorted rig there (and truth.json)");
+  app.add_option("--render-count", o.render_count, "pairs to render")->check(CLI::Range(1, 500));
+  app.add_option("--render-seed", o.render_seed, "seed of the rendered board poses and noise");
+  app.add_option("--render-noise", o.render_noise, "rendered noise, std [grey levels]")
+      ->check(CLI::NonNegativeNumber);
+  o_left->needs(o_right);
+  o_right->needs(o_left);
+  o_dir->excludes(o_left);
+  o_render->excludes(o_left)->excludes(o_dir)->excludes(o_out);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e);
+    return code == 0 ? 0 : 2;
+  }
+  const auto spec = parse_board(o.board, o.square);
+  if (!o.render_dir.empty()) return render_pairs(o, spec);
+  if (o.left.empty() && o.dir.empty()) throw UsageError("give --left/--right or --dir (or --render-dir)");
+  if (o.out.empty()) throw UsageError("give --out FILE");
+  std::unique_ptr<diffbot::vision::FramePairSource> source;
+  try {
+    source = std::make_unique<diffbot::vision::FilePairSource>(
+        o.dir.empty() ? diffbot::vision::FilePairSource::from_globs(o.left, o.right)
+                      : diffbot::vision::FilePairSource::from_dir(o.dir));
+  } catch (const std::invalid_argument& e) {
+    throw UsageError(e.what());
+  }
+  return calibrate(o, spec, *source);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    return run(argc, argv);
+  } catch (const UsageError& e) {
+    std::cerr << "diffbot-calibrate: " << e.what() << '\n';
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "diffbot-calibrate: " << e.what() << '\n';
+    return 1;
+  }
+}
