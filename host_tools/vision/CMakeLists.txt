@@ -33,9 +33,7 @@ diffbot_host_warnings(diffbot_vision)
 
 add_executable(diffbot-vision app/vision_main.cpp)
 # --render: the rendered camera (a program may use the simulator); --can: the bus options of the robot's
-# Linux processes (host_tools/bench_nodes).
-target_link_libraries(diffbot-vision PRIVATE diffbot_vision diffbot_camera diffbot_bench_nodes CLI11::CLI11)
-diffbot_host_warnings(diffbot-vision)
+# Linux processes (host_tools/bench_nodes); linked below the calibration library.
 
 # Stereo calibration and rectification: the only part of the vision node that needs OpenCV (calib3d), kept in
 # its own library so that the pipeline, the renderer and their tests do not link it.
@@ -54,6 +52,11 @@ add_library(diffbot_stereo_calibration STATIC src/stereo_calibration.cpp src/ste
 target_link_libraries(diffbot_stereo_calibration PUBLIC diffbot_vision ${OpenCV_LIBS})
 target_include_directories(diffbot_stereo_calibration SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
 diffbot_host_warnings(diffbot_stereo_calibration)
+
+# --calibration: the rectifier (OpenCV).
+target_link_libraries(diffbot-vision PRIVATE diffbot_vision diffbot_stereo_calibration diffbot_camera
+                                             diffbot_bench_nodes CLI11::CLI11)
+diffbot_host_warnings(diffbot-vision)
 
 # --render-dir: rendered chessboards (a program may use the simulator).
 add_executable(diffbot-calibrate app/calibrate_main.cpp)

@@ -8,8 +8,13 @@
 namespace diffbot::sim {
 namespace {
 
-constexpr int kSamples = 4;  // 2 x 2 per output pixel
-constexpr double kOffset[2] = {0.25, 0.75};
+// s x s samples per output pixel at the oversampling s: about one ideal pixel apart, so that their bilinear
+// reads together cover the pixel's area.
+std::vector<double> sample_offsets(int s) {
+  std::vector<double> o;
+  for (int i = 0; i < s; ++i) o.push_back((i + 0.5) / s);
+  return o;
+}
 
 // The pinhole configuration the ideal image is rendered with: rig-aligned axes, oversampled, no lens, no
 // gain or noise (the stage applies them), sized to hold every sample with a margin for the bilinear taps.
@@ -17,13 +22,14 @@ StereoCameraConfig ideal_config_for(const StereoCameraConfig& c, const CornerRay
   const int s = c.lens.oversampling;
   if (s < 1 || s > 4) throw std::invalid_argument("stereo camera: lens.oversampling must be 1..4");
   double x_min = std::numeric_limits<double>::infinity(), x_max = -x_min, y_min = x_min, y_max = -x_min;
+  const std::vector<double> offsets = sample_offsets(s);
   for (int e = 0; e < 2; ++e) {
     for (int y = 0; y < c.height; ++y) {
       for (int x = 0; x < c.width; ++x) {
         // The map is smooth and monotone: its extremes are on the border.
         if (y != 0 && y != c.height - 1 && x != 0) x = c.width - 1;
-        for (double oy : kOffset) {
-          for (double ox : kOffset) {
+        for (double oy : offsets) {
+          for (double ox : offsets) {
             const Eigen::Vector3d d = rays[e]->at(x + ox, y + oy);
             if (!(d.z() > 1e-6)) throw std::invalid_argument("stereo camera: lens field beyond 90 degrees");
             x_min = std::min(x_min, d.x() / d.z());
@@ -77,15 +83,18 @@ LensStage::LensStage(const StereoCameraConfig& config)
       rng_(config.seed ^ 0x9e3779b97f4a7c15ULL) {
   const StereoCameraConfig& ic = ideal_.config();
   const int W = config_.width, H = config_.height;
+  const std::vector<double> offsets = sample_offsets(config_.lens.oversampling);
+  samples_per_pixel_ = static_cast<int>(offsets.size() * offsets.size());
   for (int e = 0; e < 2; ++e) {
     const CornerRays rays(eyes_[e], W, H);
     std::vector<float>& s = samples_[e];
-    s.resize(static_cast<std::size_t>(W) * static_cast<std::size_t>(H) * 2 * kSamples);
+    s.resize(static_cast<std::size_t>(W) * static_cast<std::size_t>(H) * 2U *
+             static_cast<std::size_t>(samples_per_pixel_));
     std::size_t k = 0;
     for (int y = 0; y < H; ++y) {
       for (int x = 0; x < W; ++x) {
-        for (double oy : kOffset) {
-          for (double ox : kOffset) {
+        for (double oy : offsets) {
+          for (double ox : offsets) {
             const Eigen::Vector3d d = rays.at(x + ox, y + oy);
             s[k++] = static_cast<float>(ic.cx + ic.focal_px * d.x() / d.z());
             s[k++] = static_cast<float>(ic.cy + ic.focal_px * d.y() / d.z());
@@ -109,6 +118,7 @@ void LensStage::render_eye(const Eigen::Vector3d& pose, Eye eye, vision::Image& 
   const std::uint8_t* img = ideal_image_.data.data();
   const float* s = samples_[eye == Eye::kLeft ? 0 : 1].data();
   const bool noisy = config_.noise_std > 0.0;
+  const int kSamples = samples_per_pixel_;
   std::uint8_t* o = out.data.data();
   for (int y = 0; y < H; ++y) {
     for (int x = 0; x < W; ++x, s += 2 * kSamples, o += 3) {

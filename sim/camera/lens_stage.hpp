@@ -1,10 +1,10 @@
 #pragma once
 /// The lens stage of StereoCamera (used only when StereoCameraConfig::lens is active): the exact pinhole
 /// renderer draws an oversampled ideal image with rig-aligned axes, covering the whole distorted field with a
-/// margin; every output pixel then takes the mean of 2 x 2 sub-pixel samples, each mapped
-/// distorted pixel -> undistorted ray -> the eye's rotation -> ideal projection and read bilinearly (at the
-/// default oversampling of 2 the samples are one ideal pixel apart: about the output pixel's area). Gain and
-/// noise are applied to the output pixels, as a sensor would.
+/// margin; every output pixel then takes the mean of s x s sub-pixel samples (s the oversampling), each
+/// mapped distorted pixel -> undistorted ray -> the eye's rotation -> ideal projection and read bilinearly
+/// (the samples are about one ideal pixel apart: together about the output pixel's area). Gain and noise are
+/// applied to the output pixels, as a sensor would.
 
 #include <Eigen/Core>
 #include <cstdint>
@@ -34,7 +34,8 @@ class LensStage {
   StereoCameraConfig config_;
   EyeLens eyes_[2];
   StereoCamera ideal_;
-  std::vector<float> samples_[2];  ///< per eye, per output pixel: 4 (u, v) positions in the ideal image
+  int samples_per_pixel_ = 4;
+  std::vector<float> samples_[2];  ///< per eye, per output pixel: (u, v) positions in the ideal image
   std::vector<float> gain_;        ///< per output column
   vision::Image ideal_image_;
   std::mt19937_64 rng_;

@@ -38,3 +38,10 @@ if(DIFFBOT_BUILD_BENCHMARKS)
     diffbot_host_warnings(${b})
   endforeach()
 endif()
+
+# Calibration and rectification (OpenCV): the lens model against OpenCV, the calibration file, the
+# rectifier; and the chain rendered chessboards -> calibration -> rectified pose grid (slow).
+diffbot_add_gtest(vision_calibration_tests SOURCES calibration_test.cpp
+                  LIBS diffbot_stereo_calibration diffbot_camera)
+diffbot_add_gtest(vision_calibrated_pipeline_test SOURCES calibrated_pipeline_test.cpp
+                  LIBS diffbot_stereo_calibration diffbot_camera LABELS slow)

@@ -25,6 +25,7 @@
 #include <vector>
 
 #include "camera/camera_bridge.hpp"
+#include "camera/chessboard.hpp"
 #include "diffbot/bench/lockstep.hpp"
 #include "diffbot/bench/node_cli.hpp"
 #include "diffbot/bench/sim_time.hpp"
@@ -33,6 +34,7 @@
 #include "diffbot/vision/can_reference_sink.hpp"
 #include "diffbot/vision/png_io.hpp"
 #include "diffbot/vision/report_format.hpp"
+#include "diffbot/vision/stereo_rectifier.hpp"
 #include "diffbot/vision/vision_node.hpp"
 
 namespace {
@@ -288,6 +290,9 @@ struct Options {
   bool render_from_can = false;
   double truth_max_age_ms = 100.0, time_scale = 1.0;
   std::string lockstep_fifo;
+  std::string calibration;  ///< stereo calibration (diffbot-calibrate): rectify every pair
+  std::string rectify = "points";
+  bool lens_example = false;
 };
 
 /// The flags, in the order --help lists them, and the combinations CLI11 rejects by itself.
@@ -306,6 +311,13 @@ void define_cli(CLI::App& app, Options& o) {
   app.add_option("--colour-patch", o.colour_patch,
                  "PNG patch of the target colour to learn the HSV mask from");
   app.add_option("--save-dir", o.save_dir, "write rendered pairs there as left_<n>.png / right_<n>.png");
+  app.add_option("--calibration", o.calibration,
+                 "stereo calibration (OpenCV YAML from diffbot-calibrate): rectify every pair, use its rig");
+  app.add_option("--rectify", o.rectify,
+                 "with --calibration: rectify the detected centres (points, exact) or the images (images)")
+      ->check(CLI::IsMember({"points", "images"}));
+  app.add_flag("--render-lens-example", o.lens_example,
+               "render through the distorted, misaligned example rig of diffbot-calibrate --render-dir");
   diffbot::sim::StereoCameraConfig& camera = o.camera;
   app.add_option("--width", camera.width, "rendered image width [px]")->check(CLI::PositiveNumber);
   app.add_option("--height", camera.height, "rendered image height [px]")->check(CLI::PositiveNumber);
@@ -370,6 +382,17 @@ void validate(const Options& o) {
 /// rendered or read. A desired pair the pipeline cannot use is bad input.
 diffbot::vision::StereoPipeline build_pipeline(const Options& o, diffbot::sim::StereoCamera& cam) {
   diffbot::vision::PipelineConfig config = diffbot::vision::pipeline_config_for(o.camera);
+  if (!o.calibration.empty()) {
+    try {
+      diffbot::vision::use_rectifier(
+          config,
+          std::make_shared<const diffbot::vision::StereoRectifier>(
+              diffbot::vision::read_calibration(o.calibration)),
+          o.rectify == "images" ? diffbot::vision::Rectify::kImages : diffbot::vision::Rectify::kPoints);
+    } catch (const std::exception& e) {
+      throw UsageError(std::string("--calibration: ") + e.what());
+    }
+  }
   if (!o.colour_patch.empty()) {
     const auto range = diffbot::vision::learn_colour_range(load(o.colour_patch));
     if (!range) throw UsageError("--colour-patch: no chromatic pixels in " + o.colour_patch);
@@ -464,6 +487,11 @@ int run(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     const int code = app.exit(e);
     return code == 0 ? 0 : 2;
+  }
+  if (o.lens_example) {
+    const diffbot::sim::StereoCameraConfig example = diffbot::sim::example_lens_rig();
+    o.camera.lens = example.lens;
+    o.camera.baseline = example.baseline;
   }
   validate(o);
 

@@ -84,6 +84,24 @@ std::string StereoCalibration::validate() const {
   return {};
 }
 
+StereoCalibration with_rectification(StereoCalibration c, double alpha) {
+  cv::Mat R1, R2, P1, P2, Q;
+  const cv::Mat K1 = to_cv(c.K1), K2 = to_cv(c.K2), R = to_cv(c.R), T = to_cv(c.T);
+  cv::stereoRectify(K1, cv::Mat(c.D1, true), K2, cv::Mat(c.D2, true), cv::Size(c.width, c.height), R, T, R1,
+                    R2, P1, P2, Q, cv::CALIB_ZERO_DISPARITY, alpha);
+  c.R1 = from_cv<3, 3>(R1, "R1", "rectification");
+  c.R2 = from_cv<3, 3>(R2, "R2", "rectification");
+  c.P1 = from_cv<3, 4>(P1, "P1", "rectification");
+  c.P2 = from_cv<3, 4>(P2, "P2", "rectification");
+  c.Q = from_cv<4, 4>(Q, "Q", "rectification");
+  // E = [T]x R, F = K2^-T E K1^-1.
+  Eigen::Matrix3d tx;
+  tx << 0.0, -c.T.z(), c.T.y(), c.T.z(), 0.0, -c.T.x(), -c.T.y(), c.T.x(), 0.0;
+  c.E = tx * c.R;
+  c.F = c.K2.inverse().transpose() * c.E * c.K1.inverse();
+  return c;
+}
+
 void write_calibration(const std::string& path, const StereoCalibration& c) {
   cv::FileStorage fs;
   if (!fs.open(path, cv::FileStorage::WRITE)) throw std::runtime_error("cannot write calibration " + path);

@@ -106,6 +106,10 @@ EstimateReason StereoPipeline::measure(const Image& left, const Image& right) {
   }
   detector_.detect(*l, config_.detector, frame_.left);
   detector_.detect(*r, config_.detector, frame_.right);
+  if (config_.point_transform) {
+    for (CircleFeature& f : frame_.left) config_.point_transform->apply(false, f.x, f.y, f.area);
+    for (CircleFeature& f : frame_.right) config_.point_transform->apply(true, f.x, f.y, f.area);
+  }
   if (frame_.left.empty() && frame_.right.empty()) return EstimateReason::kNoTarget;
   const int n_min = static_cast<int>(std::min(frame_.left.size(), frame_.right.size()));
   if (n_min < config_.min_features) return EstimateReason::kTooFewCircles;

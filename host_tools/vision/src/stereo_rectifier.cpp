@@ -1,5 +1,7 @@
 #include "diffbot/vision/stereo_rectifier.hpp"
 
+#include <algorithm>
+#include <cmath>
 #include <opencv2/calib3d.hpp>
 #include <opencv2/core.hpp>
 #include <opencv2/core/eigen.hpp>
@@ -8,8 +10,8 @@
 
 namespace diffbot::vision {
 
-struct StereoRectifier::Maps {
-  cv::Mat xy[2], interp[2];
+struct StereoRectifier::Tables {
+  cv::Mat xy[2], interp[2];  // kFixedPoint: CV_16SC2 and CV_16UC1; kFloat: x and y, CV_32FC1
 };
 
 namespace {
@@ -27,18 +29,69 @@ void remap(const Image& in, Image& out, const cv::Mat& xy, const cv::Mat& interp
   cv::remap(src, dst, xy, interp, cv::INTER_LINEAR, cv::BORDER_CONSTANT, cv::Scalar::all(0));
 }
 
+// Bilinear at the exact map coordinates (OpenCV's convention: pixel centres at integers), black outside.
+void remap_float(const Image& in, Image& out, const cv::Mat& mx, const cv::Mat& my) {
+  out.resize(in.width, in.height);
+  const int W = in.width, H = in.height;
+  std::uint8_t* o = out.data.data();
+  for (int y = 0; y < H; ++y) {
+    const float* px = mx.ptr<float>(y);
+    const float* py = my.ptr<float>(y);
+    for (int x = 0; x < W; ++x, o += 3) {
+      const float fx = px[x], fy = py[x];
+      const int x0 = static_cast<int>(std::floor(fx)), y0 = static_cast<int>(std::floor(fy));
+      if (x0 < 0 || y0 < 0 || x0 + 1 >= W || y0 + 1 >= H) {
+        o[0] = o[1] = o[2] = 0;
+        continue;
+      }
+      const float a = fx - static_cast<float>(x0), b = fy - static_cast<float>(y0);
+      const std::uint8_t* p00 = in.pixel(x0, y0);
+      const std::uint8_t* p01 = p00 + 3U * static_cast<std::size_t>(W);
+      for (int c = 0; c < 3; ++c) {
+        const float v =
+            (1.0f - b) * ((1.0f - a) * p00[c] + a * p00[c + 3]) + b * ((1.0f - a) * p01[c] + a * p01[c + 3]);
+        o[c] = static_cast<std::uint8_t>(v + 0.5f);
+      }
+    }
+  }
+}
+
 }  // namespace
 
-StereoRectifier::StereoRectifier(const StereoCalibration& calibration)
-    : calibration_(calibration), maps_(std::make_unique<Maps>()) {
+StereoRectifier::StereoRectifier(const StereoCalibration& calibration, Maps kind)
+    : calibration_(calibration), kind_(kind), maps_(std::make_unique<Tables>()) {
   if (const std::string err = calibration_.validate(); !err.empty())
     throw std::invalid_argument("rectifier: " + err);
   const cv::Size size(calibration_.width, calibration_.height);
   const StereoCalibration& c = calibration_;
-  cv::initUndistortRectifyMap(mat(c.K1), cv::Mat(c.D1, true), mat(c.R1), mat(c.P1), size, CV_16SC2,
-                              maps_->xy[0], maps_->interp[0]);
-  cv::initUndistortRectifyMap(mat(c.K2), cv::Mat(c.D2, true), mat(c.R2), mat(c.P2), size, CV_16SC2,
-                              maps_->xy[1], maps_->interp[1]);
+  for (int e = 0; e < 2; ++e) {
+    const Eigen::Matrix3d& K = e == 0 ? c.K1 : c.K2;
+    const std::vector<double>& D = e == 0 ? c.D1 : c.D2;
+    if (D.size() > 5 && std::any_of(D.begin() + 5, D.end(), [](double d) { return d != 0.0; })) {
+      throw std::invalid_argument("rectifier: only the distortion terms k1 k2 p1 p2 k3 are supported");
+    }
+    PointMap& m = points_[e];
+    m.fx = K(0, 0);
+    m.fy = K(1, 1);
+    m.cx = K(0, 2);
+    m.cy = K(1, 2);
+    const auto d = [&](std::size_t i) { return i < D.size() ? D[i] : 0.0; };
+    m.k1 = d(0);
+    m.k2 = d(1);
+    m.p1 = d(2);
+    m.p2 = d(3);
+    m.k3 = d(4);
+    const Eigen::Matrix3d H = (e == 0 ? c.P1 : c.P2).leftCols<3>() * (e == 0 ? c.R1 : c.R2);
+    const Eigen::Matrix3d Hi = H.inverse();
+    for (int i = 0; i < 9; ++i) {
+      m.H[i] = H(i / 3, i % 3);
+      m.Hinv[i] = Hi(i / 3, i % 3);
+    }
+  }
+  cv::initUndistortRectifyMap(mat(c.K1), cv::Mat(c.D1, true), mat(c.R1), mat(c.P1), size,
+                              kind_ == Maps::kFloat ? CV_32FC1 : CV_16SC2, maps_->xy[0], maps_->interp[0]);
+  cv::initUndistortRectifyMap(mat(c.K2), cv::Mat(c.D2, true), mat(c.R2), mat(c.P2), size,
+                              kind_ == Maps::kFloat ? CV_32FC1 : CV_16SC2, maps_->xy[1], maps_->interp[1]);
 }
 
 StereoRectifier::~StereoRectifier() = default;
@@ -49,15 +102,85 @@ bool StereoRectifier::apply(const Image& left, const Image& right, Image& out_le
            i.data.size() == i.pixel_count() * 3U;
   };
   if (!fits(left) || !fits(right)) return false;
-  remap(left, out_left, maps_->xy[0], maps_->interp[0]);
-  remap(right, out_right, maps_->xy[1], maps_->interp[1]);
+  if (kind_ == Maps::kFloat) {
+    remap_float(left, out_left, maps_->xy[0], maps_->interp[0]);
+    remap_float(right, out_right, maps_->xy[1], maps_->interp[1]);
+  } else {
+    remap(left, out_left, maps_->xy[0], maps_->interp[0]);
+    remap(right, out_right, maps_->xy[1], maps_->interp[1]);
+  }
   return true;
 }
 
-void use_rectifier(PipelineConfig& config, std::shared_ptr<const StereoRectifier> rectifier) {
+Eigen::Vector2d StereoRectifier::raw_from_rectified(bool right, double x, double y) const {
+  const PointMap& m = points_[right ? 1 : 0];
+  const double* H = m.Hinv;
+  const double qx = x - 0.5, qy = y - 0.5;
+  const double w = H[6] * qx + H[7] * qy + H[8];
+  const double px = (H[0] * qx + H[1] * qy + H[2]) / w, py = (H[3] * qx + H[4] * qy + H[5]) / w;
+  const double r2 = px * px + py * py;
+  const double radial = 1.0 + r2 * (m.k1 + r2 * (m.k2 + r2 * m.k3));
+  const double xd = px * radial + 2.0 * m.p1 * px * py + m.p2 * (r2 + 2.0 * px * px);
+  const double yd = py * radial + m.p1 * (r2 + 2.0 * py * py) + 2.0 * m.p2 * px * py;
+  return {m.cx + m.fx * xd + 0.5, m.cy + m.fy * yd + 0.5};
+}
+
+void StereoRectifier::apply(bool right, double& x, double& y, double area) const {
+  const PointMap& m = points_[right ? 1 : 0];
+  double qx = x, qy = y;
+  rectify_point(m, qx, qy);
+  if (area > 0.0) {
+    // Laplacian of the forward map at the rectified point, by central differences over 2 px.
+    constexpr double h = 2.0;
+    const Eigen::Vector2d c = raw_from_rectified(right, qx, qy);
+    const Eigen::Vector2d lap =
+        (raw_from_rectified(right, qx + h, qy) + raw_from_rectified(right, qx - h, qy) +
+         raw_from_rectified(right, qx, qy + h) + raw_from_rectified(right, qx, qy - h) - 4.0 * c) /
+        (h * h);
+    const double second_moment = area / (4.0 * 3.141592653589793);
+    qx = x - 0.5 * second_moment * lap.x();
+    qy = y - 0.5 * second_moment * lap.y();
+    rectify_point(m, qx, qy);
+  }
+  x = qx;
+  y = qy;
+}
+
+void StereoRectifier::rectify_point(const PointMap& m, double& x, double& y) const {
+  // OpenCV's pixel convention inside: centres at integers.
+  const double xd = (x - 0.5 - m.cx) / m.fx, yd = (y - 0.5 - m.cy) / m.fy;
+  double px = xd, py = yd;
+  for (int it = 0; it < 20; ++it) {
+    const double r2 = px * px + py * py;
+    const double radial = 1.0 + r2 * (m.k1 + r2 * (m.k2 + r2 * m.k3));
+    const double dradial = m.k1 + r2 * (2.0 * m.k2 + 3.0 * r2 * m.k3);
+    const double fx = px * radial + 2.0 * m.p1 * px * py + m.p2 * (r2 + 2.0 * px * px) - xd;
+    const double fy = py * radial + m.p1 * (r2 + 2.0 * py * py) + 2.0 * m.p2 * px * py - yd;
+    const double j00 = radial + 2.0 * px * px * dradial + 2.0 * m.p1 * py + 6.0 * m.p2 * px;
+    const double j01 = 2.0 * px * py * dradial + 2.0 * m.p1 * px + 2.0 * m.p2 * py;
+    const double j11 = radial + 2.0 * py * py * dradial + 6.0 * m.p1 * py + 2.0 * m.p2 * px;
+    const double det = j00 * j11 - j01 * j01;
+    const double sx = (j11 * fx - j01 * fy) / det, sy = (j00 * fy - j01 * fx) / det;
+    px -= sx;
+    py -= sy;
+    if (sx * sx + sy * sy < 1e-28) break;
+  }
+  const double* H = m.H;
+  const double w = H[6] * px + H[7] * py + H[8];
+  x = (H[0] * px + H[1] * py + H[2]) / w + 0.5;
+  y = (H[3] * px + H[4] * py + H[5]) / w + 0.5;
+}
+
+void use_rectifier(PipelineConfig& config, std::shared_ptr<const StereoRectifier> rectifier, Rectify what) {
   config.rig = rectifier->calibration().rectified_rig();
   config.rig_frame = rectifier->calibration().rig_frame();
-  config.pair_transform = std::move(rectifier);
+  if (what == Rectify::kImages) {
+    config.pair_transform = std::move(rectifier);
+    config.point_transform.reset();
+  } else {
+    config.point_transform = std::move(rectifier);
+    config.pair_transform.reset();
+  }
 }
 
 }  // namespace diffbot::vision

@@ -44,6 +44,10 @@ struct StereoCalibration {
   [[nodiscard]] std::string validate() const;
 };
 
+/// c with R1, R2, P1, P2, Q (and E, F) computed from its K1 D1 K2 D2 R T by cv::stereoRectify
+/// (CALIB_ZERO_DISPARITY, the given alpha): a calibration from known intrinsics and extrinsics.
+[[nodiscard]] StereoCalibration with_rectification(StereoCalibration c, double alpha = 0.0);
+
 /// Writes OpenCV YAML: image_width, image_height, K1 D1 K2 D2 R T E F R1 R2 P1 P2 Q, rms. Throws
 /// std::runtime_error naming the file.
 void write_calibration(const std::string& path, const StereoCalibration& c);

@@ -52,10 +52,27 @@ class PairTransform {
   PairTransform& operator=(const PairTransform&) = default;
 };
 
+/// A map applied to the detected circle centres of each image before matching, e.g. undistortion and
+/// rectification of the points (diffbot/vision/stereo_rectifier.hpp). Immutable after construction; O(1)
+/// per point, no allocation.
+class PointTransform {
+ public:
+  virtual ~PointTransform() = default;
+  /// (x, y) in pixels of the left (right = false) or right image, replaced by the transformed point. `area`
+  /// [px^2] is the blob's: a centroid is the mean over the blob, which a curved map does not keep exactly.
+  virtual void apply(bool right, double& x, double& y, double area) const = 0;
+
+ protected:
+  PointTransform() = default;
+  PointTransform(const PointTransform&) = default;
+  PointTransform& operator=(const PointTransform&) = default;
+};
+
 struct PipelineConfig {
   StereoRig rig{};  ///< of the images detection sees (after pair_transform)
   RigFrame rig_frame{};
-  std::shared_ptr<const PairTransform> pair_transform;  ///< null: the pairs are used as they are
+  std::shared_ptr<const PairTransform> pair_transform;    ///< null: the pairs are used as they are
+  std::shared_ptr<const PointTransform> point_transform;  ///< null: the centres are used as detected
   CameraMount mount{};
   DetectorConfig detector{};
   MatchConfig match{};
