@@ -29,6 +29,9 @@ StereoCameraConfig example_lens_rig() {
   c.lens.left = LensDistortion{-0.12, 0.05, 4e-4, -3e-4, 0.0};
   c.lens.right = LensDistortion{-0.10, 0.03, -2e-4, 5e-4, 0.0};
   c.lens.right_rotation = Eigen::Vector3d(0.3, -0.4, 0.25) * kDeg;
+  // Resampling the ideal image moves the centroids of small circles; at 4 x it is below the pipeline's own
+  // error (the pose grid with the true calibration: 1.4 mm, 0.017 deg RMS against 2.5 mm, 0.029 deg at 2 x).
+  c.lens.oversampling = 4;
   return c;
 }
 

@@ -34,7 +34,8 @@ struct BoardPose {
 
 /// A rig with lens distortion and misalignment, as a real pair would have it: barrel distortion of about 8 %
 /// at the image corners, slightly different per eye, a little decentring; the right camera turned by
-/// (0.3, -0.4, 0.25) degrees; a true baseline of 0.302 m against the nominal 0.30. The calibration tests and
+/// (0.3, -0.4, 0.25) degrees; a true baseline of 0.302 m against the nominal 0.30; the lens stage at 4 x
+/// oversampling. The calibration tests and
 /// diffbot-calibrate --render-dir use it; the rest is StereoCameraConfig's defaults.
 [[nodiscard]] StereoCameraConfig example_lens_rig();
 

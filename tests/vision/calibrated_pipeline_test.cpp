@@ -176,6 +176,34 @@ TEST(CalibratedPipeline, GridOnDistortedMisalignedImagesWithImageRectification) 
   EXPECT_LE(g.max_heading, 0.5);
 }
 
+// The true calibration of the rig (from its known lens and extrinsics): what rectification reaches when
+// calibration is perfect, to tell the calibration's share of the error from the rectification's.
+StereoCalibration true_calibration(const StereoCameraConfig& rig) {
+  StereoCalibration c;
+  c.width = rig.width;
+  c.height = rig.height;
+  c.K1 << rig.focal_px, 0.0, rig.cx - 0.5, 0.0, rig.focal_px, rig.cy - 0.5, 0.0, 0.0, 1.0;
+  c.K2 = c.K1;
+  const auto d = [](const sim::LensDistortion& x) {
+    return std::vector<double>{x.k1, x.k2, x.p1, x.p2, x.k3};
+  };
+  c.D1 = d(rig.lens.left);
+  c.D2 = d(rig.lens.right);
+  c.R = sim::rotation_from_vector(rig.lens.right_rotation).transpose();
+  c.T = -c.R * Eigen::Vector3d(rig.baseline, 0.0, 0.0);
+  return with_rectification(c);
+}
+
+TEST(CalibratedPipeline, GridWithTheTrueCalibrationAndPointRectification) {
+  StereoCameraConfig camera = sim::example_lens_rig();
+  camera.noise_std = 0.0;
+  const GridStats g = run_grid(camera, std::make_shared<const StereoRectifier>(true_calibration(camera)));
+  report("truth", g);
+  EXPECT_EQ(g.failed, 0);
+  EXPECT_LE(g.rms_pos(), 2 * 1.10e-3);
+  EXPECT_LE(g.rms_heading(), 2 * 0.0101);
+}
+
 TEST(CalibratedPipeline, DISABLED_GridMeetsTwiceTheUndistortedFigures) {
   StereoCameraConfig camera = sim::example_lens_rig();
   camera.noise_std = 0.0;

@@ -130,16 +130,27 @@ void StereoRectifier::apply(bool right, double& x, double& y, double area) const
   double qx = x, qy = y;
   rectify_point(m, qx, qy);
   if (area > 0.0) {
-    // Laplacian of the forward map at the rectified point, by central differences over 2 px.
+    // The raw centroid is the mean of h over the blob weighted by h's area scale |J|: to second order
+    // c_raw = h(c) + sigma^2 (Laplacian(h) / 2 + J grad(ln |J|)) for a disc-like blob (second moment sigma^2
+    // per axis); both terms by central differences over 2 px.
     constexpr double h = 2.0;
-    const Eigen::Vector2d c = raw_from_rectified(right, qx, qy);
+    const auto H = [&](double u, double v) { return raw_from_rectified(right, u, v); };
+    const auto jac = [&](double u, double v) {
+      Eigen::Matrix2d J;
+      J.col(0) = (H(u + 1.0, v) - H(u - 1.0, v)) * 0.5;
+      J.col(1) = (H(u, v + 1.0) - H(u, v - 1.0)) * 0.5;
+      return J;
+    };
+    const Eigen::Vector2d c = H(qx, qy);
     const Eigen::Vector2d lap =
-        (raw_from_rectified(right, qx + h, qy) + raw_from_rectified(right, qx - h, qy) +
-         raw_from_rectified(right, qx, qy + h) + raw_from_rectified(right, qx, qy - h) - 4.0 * c) /
-        (h * h);
+        (H(qx + h, qy) + H(qx - h, qy) + H(qx, qy + h) + H(qx, qy - h) - 4.0 * c) / (h * h);
+    const Eigen::Vector2d grad_log_det(
+        (std::log(jac(qx + h, qy).determinant()) - std::log(jac(qx - h, qy).determinant())) / (2.0 * h),
+        (std::log(jac(qx, qy + h).determinant()) - std::log(jac(qx, qy - h).determinant())) / (2.0 * h));
     const double second_moment = area / (4.0 * 3.141592653589793);
-    qx = x - 0.5 * second_moment * lap.x();
-    qy = y - 0.5 * second_moment * lap.y();
+    const Eigen::Vector2d shift = second_moment * (0.5 * lap + jac(qx, qy) * grad_log_det);
+    qx = x - shift.x();
+    qy = y - shift.y();
     rectify_point(m, qx, qy);
   }
   x = qx;
