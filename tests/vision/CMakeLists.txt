@@ -30,11 +30,21 @@ if(TARGET vision_cli_test)
   add_dependencies(vision_cli_test diffbot-vision)
 endif()
 
+# diffbot-calibrate as a process (renders and calibrates chessboards: ~15 s).
+diffbot_add_gtest(vision_calibrate_cli_test SOURCES calibrate_cli_test.cpp
+                  LIBS nlohmann_json::nlohmann_json diffbot_image LABELS slow)
+if(TARGET vision_calibrate_cli_test)
+  target_compile_definitions(vision_calibrate_cli_test PRIVATE DIFFBOT_VISION_CLI="$<TARGET_FILE:diffbot-vision>"
+                                                               DIFFBOT_CALIBRATE_CLI="$<TARGET_FILE:diffbot-calibrate>")
+  add_dependencies(vision_calibrate_cli_test diffbot-vision diffbot-calibrate)
+endif()
+
 # Benchmarks (not tests): run build/host/bin/bench_vision and bench_camera by hand.
 if(DIFFBOT_BUILD_BENCHMARKS)
   foreach(b bench_vision bench_camera)
     add_executable(${b} ${b}.cpp)
-    target_link_libraries(${b} PRIVATE diffbot_camera benchmark::benchmark benchmark::benchmark_main)
+    target_link_libraries(${b} PRIVATE diffbot_camera diffbot_stereo_calibration benchmark::benchmark
+                                       benchmark::benchmark_main)
     diffbot_host_warnings(${b})
   endforeach()
 endif()

@@ -2,9 +2,15 @@
 // full frame every time (no region of interest from the previous frame). One core.
 #include <benchmark/benchmark.h>
 
+#include <memory>
+#include <opencv2/core.hpp>
+
 #include "camera/camera_bridge.hpp"
+#include "camera/chessboard.hpp"
 #include "camera/stereo_camera.hpp"
 #include "diffbot/vision/stereo_pipeline.hpp"
+#include "diffbot/vision/stereo_rectifier.hpp"
+#include "lens_truth.hpp"
 
 namespace {
 
@@ -27,7 +33,8 @@ Eigen::Vector3d pose_of(int i) {
 struct Frames {
   sim::StereoCamera camera{sim::StereoCameraConfig{}};
   vision::Image desired_left, desired_right, left, right;
-  explicit Frames(int pose) {
+  explicit Frames(int pose, const sim::StereoCameraConfig& config = sim::StereoCameraConfig{})
+      : camera(config) {
     camera.render(kGoal, desired_left, desired_right);
     camera.render(pose_of(pose), left, right);
   }
@@ -45,6 +52,29 @@ void BM_PipelineEstimate(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations());  // stereo pairs
 }
 BENCHMARK(BM_PipelineEstimate)->ArgName("pose")->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMicrosecond);
+
+// The same on pairs of the distorted, misaligned example rig (default noise), rectified with its
+// calibration: rectify = 0 the detected centres, 1 the images (cv::remap, one thread).
+void BM_PipelineEstimateRectified(benchmark::State& state) {
+  cv::setNumThreads(0);
+  sim::StereoCameraConfig rig = sim::example_lens_rig();
+  Frames f(static_cast<int>(state.range(0)), rig);
+  vision::PipelineConfig config = vision::pipeline_config_for(rig);
+  vision::use_rectifier(config,
+                        std::make_shared<const vision::StereoRectifier>(vision::true_calibration(rig)),
+                        state.range(1) == 0 ? vision::Rectify::kPoints : vision::Rectify::kImages);
+  vision::StereoPipeline pipe(config, f.desired_left, f.desired_right);
+  for (auto _ : state) {
+    auto e = pipe.estimate(f.left, f.right);
+    benchmark::DoNotOptimize(e);
+    if (!e.ok) state.SkipWithError("no estimate");
+  }
+  state.SetItemsProcessed(state.iterations());  // stereo pairs
+}
+BENCHMARK(BM_PipelineEstimateRectified)
+    ->ArgNames({"pose", "rectify"})
+    ->ArgsProduct({{0, 1, 2}, {0, 1}})
+    ->Unit(benchmark::kMicrosecond);
 
 void BM_RgbToHsv(benchmark::State& state) {
   Frames f(0);

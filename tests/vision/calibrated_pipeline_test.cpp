@@ -19,6 +19,7 @@
 #include "diffbot/vision/stereo_calibration.hpp"
 #include "diffbot/vision/stereo_pipeline.hpp"
 #include "diffbot/vision/stereo_rectifier.hpp"
+#include "lens_truth.hpp"
 
 namespace diffbot::vision {
 namespace {
@@ -32,7 +33,7 @@ constexpr double kDeg = std::numbers::pi / 180.0;
 
 // Calibrates the example rig from rendered chessboards (noise 1 grey level, 9 x 6 inner corners of 6 cm)
 // and returns the calibration after a round trip through its file.
-StereoCalibration calibrate_example_rig(int pairs, CalibrationResult* result = nullptr) {
+StereoCalibration calibrate_example_rig_now(int pairs, CalibrationResult* result) {
   StereoCameraConfig rig = sim::example_lens_rig();
   rig.noise_std = 1.0;
   rig.seed = 7;
@@ -60,6 +61,16 @@ StereoCalibration calibrate_example_rig(int pairs, CalibrationResult* result = n
   std::filesystem::remove(path);
   if (result) *result = res;
   return back;
+}
+
+// 60 pairs (30 give 3.6 mm and 0.045 deg RMS on the grid: the calibration's error dominates), computed once
+// for the tests of this file.
+constexpr int kPairs = 60;
+const StereoCalibration& calibrate_example_rig(CalibrationResult* result = nullptr) {
+  static CalibrationResult res;
+  static const StereoCalibration c = calibrate_example_rig_now(kPairs, &res);
+  if (result) *result = res;
+  return c;
 }
 
 struct GridStats {
@@ -120,7 +131,7 @@ void report(const char* name, const GridStats& g) {
 
 TEST(CalibratedPipeline, RenderedChessboardsCalibrateTheRigWithinTheBars) {
   CalibrationResult res;
-  const StereoCalibration c = calibrate_example_rig(30, &res);
+  const StereoCalibration c = calibrate_example_rig(&res);
   const StereoCameraConfig truth = sim::example_lens_rig();
   std::printf(
       "calibration: rms %.4f px, f %.3f %.3f / %.3f %.3f px (truth %.1f), c %.3f %.3f / %.3f %.3f "
@@ -134,7 +145,7 @@ TEST(CalibratedPipeline, RenderedChessboardsCalibrateTheRigWithinTheBars) {
   EXPECT_NEAR(c.T.norm(), truth.baseline, 0.001);
   EXPECT_GT(c.rms, 0.0);
   EXPECT_LT(c.rms, 0.3);
-  EXPECT_EQ(res.pair_rms.size(), 30U);
+  EXPECT_EQ(res.pair_rms.size(), static_cast<std::size_t>(kPairs));
   // The extrinsic rotation is the right camera's misalignment: R = exp([w]x)^T.
   const Eigen::Matrix3d R_true = sim::rotation_from_vector(truth.lens.right_rotation).transpose();
   const double angle_error = Eigen::AngleAxisd(c.R * R_true.transpose()).angle() / kDeg;
@@ -146,20 +157,20 @@ TEST(CalibratedPipeline, RenderedChessboardsCalibrateTheRigWithinTheBars) {
 }
 
 // Clean images of the distorted, misaligned rig, calibrated from rendered chessboards. The bar of the
-// issue is twice today's clean figures on undistorted images (1.10 mm, 0.0101 deg RMS); measured with point
-// rectification 3.8 mm and 0.047 deg RMS (2.6 mm, 0.033 deg with the true calibration; docs/vision.md), so
-// the bar is not met: it is checked in DISABLED_GridMeetsTwiceTheUndistortedFigures, and this test holds the
-// figures reached against regressions.
+// issue is twice today's clean figures on undistorted images (1.10 mm, 0.0101 deg RMS). Measured with point
+// rectification: 2.0 mm and 0.023 deg RMS (1.4 mm, 0.017 deg with the true calibration; docs/vision.md):
+// the position bar is met, the heading bar is not. The heading bar is checked in
+// DISABLED_GridMeetsTwiceTheUndistortedFigures; this test holds the heading reached against regressions.
 TEST(CalibratedPipeline, GridOnDistortedMisalignedImagesWithPointRectification) {
   StereoCameraConfig camera = sim::example_lens_rig();
   camera.noise_std = 0.0;
-  const auto rectifier = std::make_shared<const StereoRectifier>(calibrate_example_rig(30));
+  const auto rectifier = std::make_shared<const StereoRectifier>(calibrate_example_rig());
   const GridStats g = run_grid(camera, rectifier, Rectify::kPoints);
   report("points", g);
   EXPECT_EQ(g.failed, 0);
   EXPECT_GE(g.poses, 70);
-  EXPECT_LE(g.rms_pos(), 4.5e-3);
-  EXPECT_LE(g.rms_heading(), 0.06);
+  EXPECT_LE(g.rms_pos(), 2 * 1.10e-3);
+  EXPECT_LE(g.rms_heading(), 0.03);
   EXPECT_LE(g.max_pos, 0.02);
   EXPECT_LE(g.max_heading, 0.5);
 }
@@ -168,30 +179,12 @@ TEST(CalibratedPipeline, GridOnDistortedMisalignedImagesWithPointRectification) 
 TEST(CalibratedPipeline, GridOnDistortedMisalignedImagesWithImageRectification) {
   StereoCameraConfig camera = sim::example_lens_rig();
   camera.noise_std = 0.0;
-  const auto rectifier = std::make_shared<const StereoRectifier>(calibrate_example_rig(30));
+  const auto rectifier = std::make_shared<const StereoRectifier>(calibrate_example_rig());
   const GridStats g = run_grid(camera, rectifier, Rectify::kImages);
   report("images", g);
   EXPECT_EQ(g.failed, 0);
   EXPECT_LE(g.max_pos, 0.04);
   EXPECT_LE(g.max_heading, 0.5);
-}
-
-// The true calibration of the rig (from its known lens and extrinsics): what rectification reaches when
-// calibration is perfect, to tell the calibration's share of the error from the rectification's.
-StereoCalibration true_calibration(const StereoCameraConfig& rig) {
-  StereoCalibration c;
-  c.width = rig.width;
-  c.height = rig.height;
-  c.K1 << rig.focal_px, 0.0, rig.cx - 0.5, 0.0, rig.focal_px, rig.cy - 0.5, 0.0, 0.0, 1.0;
-  c.K2 = c.K1;
-  const auto d = [](const sim::LensDistortion& x) {
-    return std::vector<double>{x.k1, x.k2, x.p1, x.p2, x.k3};
-  };
-  c.D1 = d(rig.lens.left);
-  c.D2 = d(rig.lens.right);
-  c.R = sim::rotation_from_vector(rig.lens.right_rotation).transpose();
-  c.T = -c.R * Eigen::Vector3d(rig.baseline, 0.0, 0.0);
-  return with_rectification(c);
 }
 
 TEST(CalibratedPipeline, GridWithTheTrueCalibrationAndPointRectification) {
@@ -208,7 +201,7 @@ TEST(CalibratedPipeline, DISABLED_GridMeetsTwiceTheUndistortedFigures) {
   StereoCameraConfig camera = sim::example_lens_rig();
   camera.noise_std = 0.0;
   const GridStats g =
-      run_grid(camera, std::make_shared<const StereoRectifier>(calibrate_example_rig(30)), Rectify::kPoints);
+      run_grid(camera, std::make_shared<const StereoRectifier>(calibrate_example_rig()), Rectify::kPoints);
   EXPECT_LE(g.rms_pos(), 2 * 1.10e-3);
   EXPECT_LE(g.rms_heading(), 2 * 0.0101);
 }

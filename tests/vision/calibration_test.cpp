@@ -20,6 +20,7 @@
 #include "diffbot/vision/png_io.hpp"
 #include "diffbot/vision/stereo_calibration.hpp"
 #include "diffbot/vision/stereo_rectifier.hpp"
+#include "lens_truth.hpp"
 
 namespace diffbot::vision {
 namespace {
@@ -31,23 +32,6 @@ using sim::StereoCameraConfig;
 std::filesystem::path temp_path(const std::string& name) {
   return std::filesystem::temp_directory_path() /
          ("diffbot_calib_" + std::to_string(::getpid()) + "_" + name);
-}
-
-// The true calibration of a rendered rig (OpenCV's principal point is half a pixel less than ours).
-StereoCalibration true_calibration(const StereoCameraConfig& rig) {
-  StereoCalibration c;
-  c.width = rig.width;
-  c.height = rig.height;
-  c.K1 << rig.focal_px, 0.0, rig.cx - 0.5, 0.0, rig.focal_px, rig.cy - 0.5, 0.0, 0.0, 1.0;
-  c.K2 = c.K1;
-  const auto d = [](const sim::LensDistortion& x) {
-    return std::vector<double>{x.k1, x.k2, x.p1, x.p2, x.k3};
-  };
-  c.D1 = d(rig.lens.left);
-  c.D2 = d(rig.lens.right);
-  c.R = sim::rotation_from_vector(rig.lens.right_rotation).transpose();
-  c.T = -c.R * Eigen::Vector3d(rig.baseline, 0.0, 0.0);
-  return with_rectification(c);
 }
 
 TEST(LensModel, DistortionEqualsOpenCvProjectPoints) {
