@@ -45,7 +45,7 @@ class ChessboardRenderer {
   /// per pixel for the anti-aliasing. Throws std::invalid_argument on an invalid rig or board.
   ChessboardRenderer(const StereoCameraConfig& rig, Chessboard board, int samples = 4);
 
-  /// One eye's image of the board (grey, as RGB). About 20 ms at 640 x 480 and 4 x 4 samples.
+  /// One eye's image of the board (grey, as RGB). About 0.1-0.2 s at 640 x 480 and 4 x 4 samples.
   void render(const BoardPose& pose, Eye eye, vision::Image& out);
   /// The true image points of the inner corners, index j * cols + i; nullopt entries are behind the eye.
   [[nodiscard]] std::vector<Eigen::Vector2d> corners(const BoardPose& pose, Eye eye) const;

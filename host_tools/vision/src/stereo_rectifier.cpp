@@ -11,7 +11,7 @@
 namespace diffbot::vision {
 
 struct StereoRectifier::Tables {
-  cv::Mat xy[2], interp[2];  // kFixedPoint: CV_16SC2 and CV_16UC1; kFloat: x and y, CV_32FC1
+  cv::Mat xy[2], interp[2];  // CV_16SC2 integer parts, CV_16UC1 interpolation table indices
 };
 
 namespace {
@@ -29,37 +29,10 @@ void remap(const Image& in, Image& out, const cv::Mat& xy, const cv::Mat& interp
   cv::remap(src, dst, xy, interp, cv::INTER_LINEAR, cv::BORDER_CONSTANT, cv::Scalar::all(0));
 }
 
-// Bilinear at the exact map coordinates (OpenCV's convention: pixel centres at integers), black outside.
-void remap_float(const Image& in, Image& out, const cv::Mat& mx, const cv::Mat& my) {
-  out.resize(in.width, in.height);
-  const int W = in.width, H = in.height;
-  std::uint8_t* o = out.data.data();
-  for (int y = 0; y < H; ++y) {
-    const float* px = mx.ptr<float>(y);
-    const float* py = my.ptr<float>(y);
-    for (int x = 0; x < W; ++x, o += 3) {
-      const float fx = px[x], fy = py[x];
-      const int x0 = static_cast<int>(std::floor(fx)), y0 = static_cast<int>(std::floor(fy));
-      if (x0 < 0 || y0 < 0 || x0 + 1 >= W || y0 + 1 >= H) {
-        o[0] = o[1] = o[2] = 0;
-        continue;
-      }
-      const float a = fx - static_cast<float>(x0), b = fy - static_cast<float>(y0);
-      const std::uint8_t* p00 = in.pixel(x0, y0);
-      const std::uint8_t* p01 = p00 + 3U * static_cast<std::size_t>(W);
-      for (int c = 0; c < 3; ++c) {
-        const float v =
-            (1.0f - b) * ((1.0f - a) * p00[c] + a * p00[c + 3]) + b * ((1.0f - a) * p01[c] + a * p01[c + 3]);
-        o[c] = static_cast<std::uint8_t>(v + 0.5f);
-      }
-    }
-  }
-}
-
 }  // namespace
 
-StereoRectifier::StereoRectifier(const StereoCalibration& calibration, Maps kind)
-    : calibration_(calibration), kind_(kind), maps_(std::make_unique<Tables>()) {
+StereoRectifier::StereoRectifier(const StereoCalibration& calibration)
+    : calibration_(calibration), maps_(std::make_unique<Tables>()) {
   if (const std::string err = calibration_.validate(); !err.empty())
     throw std::invalid_argument("rectifier: " + err);
   const cv::Size size(calibration_.width, calibration_.height);
@@ -88,10 +61,10 @@ StereoRectifier::StereoRectifier(const StereoCalibration& calibration, Maps kind
       m.Hinv[i] = Hi(i / 3, i % 3);
     }
   }
-  cv::initUndistortRectifyMap(mat(c.K1), cv::Mat(c.D1, true), mat(c.R1), mat(c.P1), size,
-                              kind_ == Maps::kFloat ? CV_32FC1 : CV_16SC2, maps_->xy[0], maps_->interp[0]);
-  cv::initUndistortRectifyMap(mat(c.K2), cv::Mat(c.D2, true), mat(c.R2), mat(c.P2), size,
-                              kind_ == Maps::kFloat ? CV_32FC1 : CV_16SC2, maps_->xy[1], maps_->interp[1]);
+  cv::initUndistortRectifyMap(mat(c.K1), cv::Mat(c.D1, true), mat(c.R1), mat(c.P1), size, CV_16SC2,
+                              maps_->xy[0], maps_->interp[0]);
+  cv::initUndistortRectifyMap(mat(c.K2), cv::Mat(c.D2, true), mat(c.R2), mat(c.P2), size, CV_16SC2,
+                              maps_->xy[1], maps_->interp[1]);
 }
 
 StereoRectifier::~StereoRectifier() = default;
@@ -102,13 +75,8 @@ bool StereoRectifier::apply(const Image& left, const Image& right, Image& out_le
            i.data.size() == i.pixel_count() * 3U;
   };
   if (!fits(left) || !fits(right)) return false;
-  if (kind_ == Maps::kFloat) {
-    remap_float(left, out_left, maps_->xy[0], maps_->interp[0]);
-    remap_float(right, out_right, maps_->xy[1], maps_->interp[1]);
-  } else {
-    remap(left, out_left, maps_->xy[0], maps_->interp[0]);
-    remap(right, out_right, maps_->xy[1], maps_->interp[1]);
-  }
+  remap(left, out_left, maps_->xy[0], maps_->interp[0]);
+  remap(right, out_right, maps_->xy[1], maps_->interp[1]);
   return true;
 }
 

@@ -24,11 +24,7 @@ namespace diffbot::vision {
 class StereoRectifier final : public PairTransform, public PointTransform {
  public:
   /// Throws std::invalid_argument with StereoCalibration::validate()'s message.
-  enum class Maps : std::uint8_t {
-    kFixedPoint,  ///< cv::remap on CV_16SC2 maps: coordinates in 1/32 px steps (the fast form)
-    kFloat,       ///< bilinear on float maps, no coordinate rounding
-  };
-  explicit StereoRectifier(const StereoCalibration& calibration, Maps maps = Maps::kFixedPoint);
+  explicit StereoRectifier(const StereoCalibration& calibration);
   ~StereoRectifier() override;
   StereoRectifier(const StereoRectifier&) = delete;
   StereoRectifier& operator=(const StereoRectifier&) = delete;
@@ -48,7 +44,6 @@ class StereoRectifier final : public PairTransform, public PointTransform {
  private:
   struct Tables;
   StereoCalibration calibration_;
-  Maps kind_;
   std::unique_ptr<Tables> maps_;
   /// Per eye: K^-1 entries, distortion, and H = P[:, :3] R (rectified homogeneous pixel of a ray).
   struct PointMap {
