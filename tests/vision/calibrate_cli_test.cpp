@@ -61,6 +61,14 @@ TEST(CalibrateCli, RenderedPairsCalibrateAndTheNodeUsesTheCalibration) {
   EXPECT_EQ(j["pairs"].size(), 20U);
   EXPECT_NEAR(j["left"]["fx"].get<double>(), 400.0, 2.0);
   EXPECT_NEAR(j["baseline_m"].get<double>(), 0.302, 0.001);
+  EXPECT_NE(j["left"]["D"][4].get<double>(), 0.0);
+  // --fix-k3 holds k3 at zero in both cameras.
+  const Result k3 =
+      calibrate("--dir " + dir.string() + " --board 9x6 --square 0.06 --json --fix-k3 --out " + yaml);
+  ASSERT_EQ(k3.status, 0) << k3.out;
+  const auto jk = nlohmann::json::parse(k3.out);
+  EXPECT_EQ(jk["left"]["D"][4].get<double>(), 0.0);
+  EXPECT_EQ(jk["right"]["D"][4].get<double>(), 0.0);
   // The same with globs, as text: per-pair lines and the RMS line.
   const Result t = calibrate("--left '" + (dir / "left_*.png").string() + "' --right '" +
                              (dir / "right_*.png").string() + "' --board 9x6 --square 0.06 --out " + yaml);

@@ -38,6 +38,7 @@ struct Options {
   double square = 0.03;
   double alpha = 0.0;
   bool json = false;
+  bool fix_k3 = false;
   int render_count = 20;
   std::uint64_t render_seed = 1;
   double render_noise = 1.0;
@@ -148,7 +149,7 @@ int calibrate(const Options& o, const diffbot::vision::ChessboardSpec& spec,
   }
   if (names.size() < 3) throw UsageError("need at least 3 pairs, got " + std::to_string(names.size()));
 
-  const auto result = diffbot::vision::calibrate_stereo(left, right, spec, width, height, o.alpha);
+  const auto result = diffbot::vision::calibrate_stereo(left, right, spec, width, height, o.alpha, o.fix_k3);
   const auto& c = result.calibration;
   diffbot::vision::write_calibration(o.out, c);
   const auto rig = c.rectified_rig();
@@ -206,6 +207,8 @@ int run(int argc, char** argv) {
       ->check(CLI::Range(0.0, 1.0))
       ->capture_default_str();
   app.add_flag("--json", o.json, "one JSON object instead of text");
+  app.add_flag("--fix-k3", o.fix_k3,
+               "hold the sixth-order radial term k3 at 0 (lenses that are not wide-angle)");
   auto* o_render =
       app.add_option("--render-dir", o.render_dir,
                      "write rendered chessboard pairs of a distorted rig there (and truth.json)");

@@ -180,7 +180,8 @@ std::optional<std::vector<Eigen::Vector2d>> find_chessboard(const Image& image, 
 
 CalibrationResult calibrate_stereo(const std::vector<std::vector<Eigen::Vector2d>>& left,
                                    const std::vector<std::vector<Eigen::Vector2d>>& right,
-                                   const ChessboardSpec& spec, int width, int height, double alpha) {
+                                   const ChessboardSpec& spec, int width, int height, double alpha,
+                                   bool fix_k3) {
   if (left.size() != right.size() || left.size() < 3)
     throw std::invalid_argument("calibration: need at least 3 pairs with corners in both images");
   const auto n = static_cast<std::size_t>(spec.cols * spec.rows);
@@ -197,11 +198,12 @@ CalibrationResult calibrate_stereo(const std::vector<std::vector<Eigen::Vector2d
   const cv::TermCriteria criteria(cv::TermCriteria::COUNT + cv::TermCriteria::EPS, 200, 1e-12);
   cv::Mat K1, D1, K2, D2, rv, tv;
   CalibrationResult r;
-  r.left_rms = cv::calibrateCamera(object, pl, size, K1, D1, rv, tv, 0, criteria);
-  r.right_rms = cv::calibrateCamera(object, pr, size, K2, D2, rv, tv, 0, criteria);
+  const int k3 = fix_k3 ? cv::CALIB_FIX_K3 : 0;
+  r.left_rms = cv::calibrateCamera(object, pl, size, K1, D1, rv, tv, k3, criteria);
+  r.right_rms = cv::calibrateCamera(object, pr, size, K2, D2, rv, tv, k3, criteria);
   cv::Mat R, T, E, F, per_view;
   const double rms = cv::stereoCalibrate(object, pl, pr, K1, D1, K2, D2, size, R, T, E, F, per_view,
-                                         cv::CALIB_USE_INTRINSIC_GUESS, criteria);
+                                         cv::CALIB_USE_INTRINSIC_GUESS | k3, criteria);
   cv::Mat R1, R2, P1, P2, Q;
   cv::stereoRectify(K1, D1, K2, D2, size, R, T, R1, R2, P1, P2, Q, cv::CALIB_ZERO_DISPARITY, alpha);
 

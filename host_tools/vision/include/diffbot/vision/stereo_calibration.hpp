@@ -74,10 +74,12 @@ struct CalibrationResult {
 
 /// Calibrates both cameras, then the pair (intrinsics refined jointly), then rectifies with
 /// CALIB_ZERO_DISPARITY and the given alpha (0: only valid pixels in the rectified images; 1: every source
-/// pixel kept). Throws std::invalid_argument with fewer than 3 pairs or corner counts that do not match.
+/// pixel kept). fix_k3: k3 held at 0 (OpenCV's advice for lenses that are not wide-angle: fewer parameters
+/// to share the corners' information). Throws std::invalid_argument with fewer than 3 pairs or corner counts
+/// that do not match.
 [[nodiscard]] CalibrationResult calibrate_stereo(const std::vector<std::vector<Eigen::Vector2d>>& left,
                                                  const std::vector<std::vector<Eigen::Vector2d>>& right,
                                                  const ChessboardSpec& spec, int width, int height,
-                                                 double alpha = 0.0);
+                                                 double alpha = 0.0, bool fix_k3 = false);
 
 }  // namespace diffbot::vision
