@@ -68,8 +68,10 @@ add_library(diffbot_vision_capture STATIC
   src/side_by_side.cpp
   src/frame_pairer.cpp
   src/v4l2_capture.cpp
-  src/live_capture.cpp)
-target_link_libraries(diffbot_vision_capture PUBLIC diffbot_image PRIVATE PkgConfig::TURBOJPEG nlohmann_json::nlohmann_json)
+  src/live_capture.cpp
+  src/live_pair_source.cpp)
+target_link_libraries(diffbot_vision_capture PUBLIC diffbot_image PRIVATE PkgConfig::TURBOJPEG nlohmann_json::nlohmann_json
+                      diffbot_linux_time)
 diffbot_host_warnings(diffbot_vision_capture)
 target_sources(diffbot-vision PRIVATE app/live_run.cpp)
 target_link_libraries(diffbot-vision PRIVATE diffbot_vision_capture)
@@ -81,6 +83,7 @@ diffbot_host_warnings(diffbot-v4l2-feed)
 
 # --render-dir: rendered chessboards (a program may use the simulator).
 add_executable(diffbot-calibrate app/calibrate_main.cpp)
-target_link_libraries(diffbot-calibrate PRIVATE diffbot_stereo_calibration diffbot_camera CLI11::CLI11
+target_link_libraries(diffbot-calibrate PRIVATE diffbot_stereo_calibration diffbot_vision_capture diffbot_camera
+                                                diffbot_linux_time CLI11::CLI11
                                                 nlohmann_json::nlohmann_json)
 diffbot_host_warnings(diffbot-calibrate)

@@ -86,6 +86,17 @@ def check_error(out, name, device, words):
           f"error {name}: exit {status}, {text!r}")
 
 
+def check_calibration_capture(out):
+    """diffbot-calibrate on the looped-back chessboard pair: three pairs with the board, saved as PNGs."""
+    status = int((out / "calib_live.exit").read_text().strip())
+    err = (out / "calib_live.err").read_text(errors="replace")
+    files = sorted((out / "calib_live.files").read_text().split())
+    want = sorted([f"{side}_{k:03d}.png" for side in ("left", "right") for k in range(3)])
+    check(status == 0 and "board found (3 of 3)" in err,
+          f"calibrate: live capture exit {status}, {err.count('board found')} pairs with the board")
+    check(files == want, f"calibrate: saved {files}")
+
+
 def main():
     out = Path(sys.argv[1])
     cap0, cap1, cap2, out0 = (out / "nodes.txt").read_text().split()
@@ -96,6 +107,8 @@ def main():
     check_error(out, "mjpeg", cap0, ["unsupported format", "MJPG"])
     check_error(out, "size", cap0, ["asked for YUYV 800x600", "gave YUYV 640x480"])
     check_error(out, "busy", cap0, ["busy"])
+    check_calibration_capture(out)
+    check_error(out, "calib_missing", "/dev/video9", ["no such device"])
     if failures:
         print(f"check_vivid_run: {len(failures)} check(s) failed", file=sys.stderr)
         sys.exit(1)

@@ -83,5 +83,22 @@ kill -TERM "$feed" "$feed_sbs"
 wait "$feed"
 wait "$feed_sbs"
 cat feed.log feed_sbs.log
+
+# Live calibration capture: a rendered chessboard pair on the two cameras, diffbot-calibrate keeping the
+# pairs that show the board (capture only; the pairs go to /tmp, only their listing comes back).
+diffbot-v4l2-feed --output "$out0" --output "$out1" --vivid-loop "$cap0" --vivid-loop "$cap1" \
+  --left "$SHARE/left_000.png" --right "$SHARE/right_000.png" >feed_cb.log 2>&1 &
+feed_cb=$!
+wait_feed feed_cb.log 2 || status=1
+diffbot-calibrate --left "$cap0" --right "$cap1" --capture-count 3 --capture-interval 0.1 --save-dir /tmp/cb \
+  >calib_live.out 2>calib_live.err
+echo "$?" >calib_live.exit
+echo "live calibration capture: exit $(cat calib_live.exit)"
+cat calib_live.err
+ls /tmp/cb >calib_live.files 2>/dev/null
+diffbot-calibrate --stereo /dev/video9 --save-dir /tmp/cb9 >/dev/null 2>err_calib_missing.txt
+echo "$?" >err_calib_missing.exit
+kill -TERM "$feed_cb"
+wait "$feed_cb"
 echo "$cap0 $cap1 $cap2 $out0" >nodes.txt
 exit "$status"

@@ -4,31 +4,38 @@
 # and diffbot-vision capturing it through V4L2 (guest_vivid.sh), its references on vcan0. check_vivid_run.py
 # then checks what came back: pairs, formats, driver time stamps, the pose against the same pair rendered on
 # the host, the Reference frames, and the clean errors. Exit 77 (skipped) when the VM cannot be set up here (no kernel package, no QEMU).
-# Usage: vivid_vm_test.sh BIN_DIR [run_vm_test.sh options...]   (BIN_DIR holds diffbot-vision, diffbot-v4l2-feed)
+# Usage: vivid_vm_test.sh BIN_DIR [run_vm_test.sh options...]   (BIN_DIR holds diffbot-vision, diffbot-v4l2-feed,
+# diffbot-calibrate)
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
-[ $# -ge 1 ] && [ -x "$1/diffbot-vision" ] && [ -x "$1/diffbot-v4l2-feed" ] ||
+[ $# -ge 1 ] && [ -x "$1/diffbot-vision" ] && [ -x "$1/diffbot-v4l2-feed" ] &&
+  [ -x "$1/diffbot-calibrate" ] ||
   { echo "usage: vivid_vm_test.sh BIN_DIR [harness options]" >&2; exit 2; }
 bin="$1"
 shift
-out="$(mktemp -d "${TMPDIR:-/tmp}/diffbot-vivid-vm.XXXXXX")"
-trap 'rm -rf "$out"' EXIT
+tmp="$(mktemp -d "${TMPDIR:-/tmp}/diffbot-vivid-vm.XXXXXX")"
+trap 'rm -rf "$tmp"' EXIT
+out="$tmp/vm"
 
 # Per instance: node_types 0x101 = video capture + video output; one input of type 3 (HDMI), one output of
 # type 1 (HDMI); no crop, compose or scaler, so the capture size is the HDMI timings' size.
 params="n_devs=3 node_types=0x101,0x101,0x101 num_inputs=1,1,1 input_types=0x3,0x3,0x3"
 params+=" num_outputs=1,1,1 output_types=0x1,0x1,0x1 ccs_cap_mode=0,0,0 ccs_out_mode=0,0,0"
 
+# A chessboard pair of the rendered distorted rig for the live calibration capture.
+cb="$tmp/chessboard"
+"$bin/diffbot-calibrate" --render-dir "$cb" --render-count 1 --render-noise 0 >/dev/null
 start=$(date +%s)
 status=0
 "$here/run_vm_test.sh" --script "$here/guest_vivid.sh" --bin "$bin/diffbot-vision" --bin "$bin/diffbot-v4l2-feed" \
+  --bin "$bin/diffbot-calibrate" --file "$cb/left_000.png" --file "$cb/right_000.png" \
   --module "vivid:$params" --out "$out" "$@" || status=$?
 if [ "$status" -eq 3 ]; then
   echo "vivid_vm_test: SKIPPED: the VM could not be set up here (see the run_vm_test line above)" >&2
   exit 77
 fi
 [ -f "$out/devices.txt" ] && sed 's/^/guest device: /' "$out/devices.txt"
-for f in pair sbs; do [ -f "$out/$f.err" ] && sed "s/^/guest $f: /" "$out/$f.err"; done
+for f in pair sbs calib_live; do [ -f "$out/$f.err" ] && sed "s/^/guest $f: /" "$out/$f.err"; done
 [ "$status" -eq 0 ] || { echo "vivid_vm_test: VM run failed with status $status" >&2; exit 1; }
 echo "vivid_vm_test: VM run took $(($(date +%s) - start)) s"
 

@@ -4,6 +4,9 @@
 //   diffbot-calibrate --dir pairs/ --board 9x6 --square 0.03 --out stereo.yaml
 //   diffbot-calibrate --left 'cap/left_*.png' --right 'cap/right_*.png' --out stereo.yaml --json
 //   diffbot-calibrate --render-dir pairs/ --render-count 20     # rendered pairs of a distorted rig
+//   diffbot-calibrate --left /dev/video0 --right /dev/video2 --capture-count 20 --save-dir pairs/ --out
+//   stereo.yaml diffbot-calibrate --stereo /dev/video0 --width 640 --capture-count 20 --save-dir pairs/   #
+//   capture only
 //
 // Exit status 0, 2 for bad usage or input (one line naming it), 1 otherwise.
 #include <CLI/CLI.hpp>
@@ -20,7 +23,9 @@
 #include <vector>
 
 #include "camera/chessboard.hpp"
+#include "diffbot/hal/stop_signal.hpp"
 #include "diffbot/vision/frame_pair_source.hpp"
+#include "diffbot/vision/live_pair_source.hpp"
 #include "diffbot/vision/png_io.hpp"
 #include "diffbot/vision/stereo_calibration.hpp"
 
@@ -42,7 +47,23 @@ struct Options {
   int render_count = 20;
   std::uint64_t render_seed = 1;
   double render_noise = 1.0;
+  // Live capture (V4L2): --left/--right naming /dev/ devices, or --stereo.
+  std::string stereo, save_dir, format = "yuyv";
+  int width = 640, height = 480;
+  double fps = 30.0, max_skew_ms = 10.0;
+  int capture_count = 20;
+  double capture_interval = 2.0;
 };
+
+bool is_device(const std::string& path) { return path.rfind("/dev/", 0) == 0; }
+
+/// left_<n>.png / right_<n>.png, the names FilePairSource::from_dir reads back.
+void save_pair(const std::string& dir, std::size_t k, const diffbot::vision::FramePair& p) {
+  char name[32];
+  std::snprintf(name, sizeof name, "_%03zu.png", k);
+  diffbot::vision::write_png((fs::path(dir) / ("left" + std::string(name))).string(), p.left);
+  diffbot::vision::write_png((fs::path(dir) / ("right" + std::string(name))).string(), p.right);
+}
 
 diffbot::vision::ChessboardSpec parse_board(const std::string& text, double square) {
   diffbot::vision::ChessboardSpec s;
@@ -114,12 +135,15 @@ int render_pairs(const Options& o, const diffbot::vision::ChessboardSpec& spec) 
 
 double angle_deg(const Eigen::Matrix3d& R) { return Eigen::AngleAxisd(R).angle() * 180.0 / std::numbers::pi; }
 
+/// Files: every pair must show the board. Live: pairs without the board in both images are skipped, and
+/// capture stops after capture_count pairs with it; with --save-dir they are written there.
 int calibrate(const Options& o, const diffbot::vision::ChessboardSpec& spec,
-              diffbot::vision::FramePairSource& source) {
+              diffbot::vision::FramePairSource& source, bool live) {
   std::vector<std::vector<Eigen::Vector2d>> left, right;
   std::vector<std::string> names;
   int width = 0, height = 0;
-  while (true) {
+  std::size_t skipped = 0;
+  while (!live || static_cast<int>(names.size()) < o.capture_count) {
     std::optional<diffbot::vision::FramePair> p;
     try {
       p = source.next();
@@ -139,13 +163,31 @@ int calibrate(const Options& o, const diffbot::vision::ChessboardSpec& spec,
     }
     const auto cl = diffbot::vision::find_chessboard(p->left, spec);
     const auto cr = cl ? diffbot::vision::find_chessboard(p->right, spec) : std::nullopt;
+    if ((!cl || !cr) && live) {
+      ++skipped;
+      std::fprintf(stderr, "diffbot-calibrate: %s: no %dx%d chessboard in the %s image, skipped\n",
+                   p->name.c_str(), spec.cols, spec.rows, cl ? "right" : "left");
+      continue;
+    }
     if (!cl || !cr) {
       throw UsageError("no " + std::to_string(spec.cols) + "x" + std::to_string(spec.rows) +
                        " chessboard in the " + (cl ? "right" : "left") + " image of " + p->name);
     }
+    if (live && !o.save_dir.empty()) save_pair(o.save_dir, names.size(), *p);
     left.push_back(*cl);
     right.push_back(*cr);
     names.push_back(p->name);
+    if (live)
+      std::fprintf(stderr, "diffbot-calibrate: %s: board found (%zu of %d)\n", p->name.c_str(), names.size(),
+                   o.capture_count);
+  }
+  if (live) {
+    std::fprintf(stderr, "diffbot-calibrate: captured %zu pairs with the board, %zu without\n", names.size(),
+                 skipped);
+    if (o.out.empty()) {
+      std::printf("saved %zu pairs to %s\n", names.size(), o.save_dir.c_str());
+      return 0;
+    }
   }
   if (names.size() < 3) throw UsageError("need at least 3 pairs, got " + std::to_string(names.size()));
 
@@ -197,8 +239,26 @@ int run(int argc, char** argv) {
       "diffbot stereo calibration: chessboard pairs -> OpenCV YAML (intrinsics, distortion, R, T, "
       "rectification)"};
   Options o;
-  auto* o_left = app.add_option("--left", o.left, "left images, a glob pattern (quote it), sorted by name");
-  auto* o_right = app.add_option("--right", o.right, "right images, a glob pattern, paired in order");
+  auto* o_left = app.add_option("--left", o.left,
+                                "left images, a glob pattern (quote it), sorted by name; or a /dev/ camera");
+  auto* o_right =
+      app.add_option("--right", o.right, "right images, a glob pattern, paired in order; or a /dev/ camera");
+  auto* o_stereo =
+      app.add_option("--stereo", o.stereo, "one side-by-side stereo camera (V4L2), left eye left");
+  app.add_option("--width", o.width, "live: image width per eye [px]")->check(CLI::PositiveNumber);
+  app.add_option("--height", o.height, "live: image height [px]")->check(CLI::PositiveNumber);
+  app.add_option("--fps", o.fps, "live: frame rate to ask for")->check(CLI::PositiveNumber);
+  app.add_option("--format", o.format, "live: pixel format")->check(CLI::IsMember({"yuyv", "mjpeg"}));
+  app.add_option("--max-skew", o.max_skew_ms, "live, two cameras: pairing limit [ms]")
+      ->check(CLI::PositiveNumber);
+  app.add_option("--capture-count", o.capture_count, "live: pairs with the board to capture")
+      ->check(CLI::Range(1, 500))
+      ->capture_default_str();
+  app.add_option("--capture-interval", o.capture_interval,
+                 "live: driver time between captured pairs, to move the board [s]")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  app.add_option("--save-dir", o.save_dir, "live: write the pairs with the board there (left_<n>.png ...)");
   auto* o_dir = app.add_option("--dir", o.dir, "directory of pairs left_<n>.png, right_<n>.png");
   app.add_option("--board", o.board, "inner corners COLSxROWS")->capture_default_str();
   app.add_option("--square", o.square, "square size [m]")->check(CLI::PositiveNumber)->capture_default_str();
@@ -219,7 +279,8 @@ int run(int argc, char** argv) {
   o_left->needs(o_right);
   o_right->needs(o_left);
   o_dir->excludes(o_left);
-  o_render->excludes(o_left)->excludes(o_dir)->excludes(o_out);
+  o_stereo->excludes(o_left)->excludes(o_dir);
+  o_render->excludes(o_left)->excludes(o_dir)->excludes(o_out)->excludes(o_stereo);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -228,8 +289,38 @@ int run(int argc, char** argv) {
   }
   const auto spec = parse_board(o.board, o.square);
   if (!o.render_dir.empty()) return render_pairs(o, spec);
-  if (o.left.empty() && o.dir.empty()) throw UsageError("give --left/--right or --dir (or --render-dir)");
-  if (o.out.empty()) throw UsageError("give --out FILE");
+  if (o.left.empty() && o.dir.empty() && o.stereo.empty())
+    throw UsageError("give --left/--right, --dir or --stereo (or --render-dir)");
+  const bool live = !o.stereo.empty() || is_device(o.left);
+  if (!o.left.empty() && is_device(o.left) != is_device(o.right))
+    throw UsageError("--left and --right: two /dev/ cameras or two glob patterns");
+  if (o.out.empty() && !(live && !o.save_dir.empty()))
+    throw UsageError("give --out FILE (or, capturing live, --save-dir DIR to capture only)");
+  if (live) {
+    if (!o.save_dir.empty()) fs::create_directories(o.save_dir);
+    diffbot::vision::LivePairSourceConfig c;
+    c.capture.left = o.stereo.empty() ? o.left : "";
+    c.capture.right = o.stereo.empty() ? o.right : "";
+    c.capture.stereo = o.stereo;
+    c.capture.settings.width = o.width;
+    c.capture.settings.height = o.height;
+    c.capture.settings.fps = o.fps;
+    c.capture.settings.format =
+        o.format == "mjpeg" ? diffbot::vision::PixelFormat::kMjpeg : diffbot::vision::PixelFormat::kYuyv;
+    c.capture.max_skew_ms = o.max_skew_ms;
+    c.interval_s = o.capture_interval;
+    std::optional<diffbot::vision::LivePairSource> camera;
+    try {
+      camera.emplace(c);
+    } catch (const diffbot::vision::CaptureError& e) {
+      throw UsageError(e.what());
+    }
+    if (!diffbot::hal::install_stop_signal_handlers())
+      throw std::runtime_error("cannot install signal handlers");
+    for (const std::string& line : camera->capture().describe())
+      std::fprintf(stderr, "diffbot-calibrate: %s\n", line.c_str());
+    return calibrate(o, spec, *camera, true);
+  }
   std::unique_ptr<diffbot::vision::FramePairSource> source;
   try {
     source = std::make_unique<diffbot::vision::FilePairSource>(
@@ -238,7 +329,7 @@ int run(int argc, char** argv) {
   } catch (const std::invalid_argument& e) {
     throw UsageError(e.what());
   }
-  return calibrate(o, spec, *source);
+  return calibrate(o, spec, *source, false);
 }
 
 }  // namespace
