@@ -15,6 +15,7 @@ add_library(diffbot_sim STATIC
   runner/run.cpp
   runner/vision_references.cpp
   runner/controller_dispatch.cpp
+  runner/ablation.cpp
   runner/table1.cpp
   runner/timing_sweep.cpp
   runner/campaign.cpp

@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "runner/ablation.hpp"
 #include "runner/campaign.hpp"
 #include "runner/report.hpp"
 #include "runner/run.hpp"
@@ -32,7 +33,7 @@ struct Options {
   std::string scenario_path, goal, csv_path, json_path,
       bus_mode = "none", canlog_path, figures_dir, references, duration, seed, controller_type, campaign_path;
   std::vector<std::string> overrides;
-  bool list_keys = false, quiet = false, table1 = false, timing_sweep = false;
+  bool list_keys = false, quiet = false, table1 = false, timing_sweep = false, ablation = false;
   unsigned runs = 0, threads = 2;
 };
 
@@ -61,12 +62,15 @@ void define_cli(CLI::App& app, Options& o) {
       ->check(CLI::IsMember({"ionc", "nbc", "hosm", "pi"}));
   app.add_flag("--table1", o.table1,
                "run every controller on every Table-1 row and print Table 1 (--json: all runs)");
+  app.add_flag("--ablation", o.ablation,
+               "IONC on the scenario with our defaults, then each deviation from the paper switched back to "
+               "the printed form alone, then all together (--json: every run; docs/reproduction.md)");
   app.add_flag("--timing-sweep", o.timing_sweep,
                "every controller over the virtual bus at every controller phase (free-running drive) and "
                "drive clock error (synchronous and free-running); --json: every run");
   app.add_option("--campaign", o.campaign_path, "robustness campaign file (--csv: per run, --json: summary)");
   app.add_option("--runs", o.runs, "with --campaign: runs per controller instead of the file's campaign.n");
-  app.add_option("--threads", o.threads, "with --table1 / --campaign: worker threads")
+  app.add_option("--threads", o.threads, "with --table1 / --ablation / --campaign: worker threads")
       ->check(CLI::Range(1u, 64u));
   app.add_flag("--list-keys", o.list_keys, "print every scenario key with its value and exit");
   app.add_flag("--quiet", o.quiet, "no summary on stdout");
@@ -179,6 +183,7 @@ int main(int argc, char** argv) {
       return 0;
     }
     if (o.table1) return run_table1_command(s, o.json_path, o.quiet, o.threads);
+    if (o.ablation) return run_ablation_command(s, o.json_path, o.quiet, o.threads);
     if (o.timing_sweep) return run_timing_sweep_command(s, o.json_path, o.quiet, o.threads);
     if (!o.campaign_path.empty()) {
       std::optional<std::uint64_t> seed;

@@ -19,7 +19,7 @@ namespace diffbot::sim {
 /// IONC's settings with the scenario's sampling time.
 template <typename S>
 [[nodiscard]] core::IoncSettings<S> ionc_settings(const Scenario& s) {
-  core::IoncSettings<double> d = s.ionc;
+  core::IoncSettings<double> d = scenario_ionc(s);
   d.T = s.T;
   return core::cast_settings<S>(d);
 }

@@ -3,6 +3,7 @@
 /// Defaults are the paper's section 7 scenario.
 
 #include <cstdint>
+#include <limits>
 #include <string>
 
 #include <Eigen/Core>
@@ -110,6 +111,12 @@ struct DriveSettings {
   VescSettings vesc{};
 };
 
+/// Which point of the robot the vision references' planner steers (planner.geometry).
+enum class PlannerGeometry {
+  kAxle,  ///< the wheel-axle centre: the camera fit converted with the rig's mount (ours)
+  kRig,   ///< the rig centre: the camera fit (R, t) of (45), (46) taken as it is (the paper as printed)
+};
+
 /// Where the reference twist comes from.
 enum class ReferenceMode {
   kVision,  ///< the stereo pipeline on rendered images at the camera rate, then the planner (paper section 6)
@@ -155,6 +162,22 @@ struct Scenario {
   DriveSettings drive{};
   ReferenceMode references = ReferenceMode::kVision;
   VisionSettings vision{};
+  PlannerGeometry planner_geometry = PlannerGeometry::kAxle;
 };
+
+/// IONC's settings with the identifier's random initial weights (if any) drawn from the scenario's seed.
+[[nodiscard]] inline core::IoncSettings<double> scenario_ionc(const Scenario& s) {
+  core::IoncSettings<double> d = s.ionc;
+  d.rhonn.weight_seed = s.seed ^ 0x2545f4914f6cdd1dULL;
+  return d;
+}
+
+/// The planner's settings; without the twist limiter (reference.limit_twist = false) its omega_r is not
+/// clamped either, as in (51) printed.
+[[nodiscard]] inline core::PlannerSettings<double> scenario_planner(const Scenario& s) {
+  core::PlannerSettings<double> p = s.planner;
+  if (!s.limits.enabled) p.omega_max = std::numeric_limits<double>::infinity();
+  return p;
+}
 
 }  // namespace diffbot::sim

@@ -33,6 +33,9 @@ VisionReferences::VisionReferences(const Scenario& s) : settings_(s.vision) {
   vision::Image dl, dr;
   desired_camera.render(s.goal, dl, dr);
   vision::PipelineConfig pipeline = vision::pipeline_config_for(desired_config);
+  // The paper's planner reads the camera's (R, t) directly: the pose of the rig centre, not of the axle.
+  if (s.planner_geometry == PlannerGeometry::kRig)
+    pipeline.mount = vision::CameraMount{0.0, 0.0, pipeline.mount.height};
   if (settings_.lost_duration > 0.0) {
     StereoCameraConfig hidden = config;
     Occluder wall;  // a screen just in front of the board, wider than the target
@@ -44,7 +47,8 @@ VisionReferences::VisionReferences(const Scenario& s) : settings_(s.vision) {
     hidden_camera_ = std::make_unique<StereoCamera>(hidden);
   }
   sink_ = std::make_unique<Sink>();
-  node_ = std::make_unique<vision::VisionNode>(vision::StereoPipeline(pipeline, dl, dr), s.planner, *sink_);
+  node_ = std::make_unique<vision::VisionNode>(vision::StereoPipeline(pipeline, dl, dr), scenario_planner(s),
+                                               *sink_);
 }
 
 VisionReferences::~VisionReferences() = default;

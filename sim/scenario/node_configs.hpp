@@ -80,7 +80,7 @@ template <typename S = float>
   c.feedback_transfer_us = virtual_bus ? static_cast<std::uint32_t>(std::llround(s.bus.latency_us)) : 0u;
   c.period_us = static_cast<std::uint32_t>(microseconds(s.T));
   c.reference_timeout_us = static_cast<std::uint32_t>(microseconds(s.vision.reference_timeout));
-  c.controller = core::cast_settings<S>(s.ionc);
+  c.controller = core::cast_settings<S>(scenario_ionc(s));
   c.limits = core::cast_settings<S>(s.limits);
   c.odometry = odometry_settings<S>(s);
   return c;
@@ -157,7 +157,7 @@ template <typename S = float>
 [[nodiscard]] inline ReferenceSourceConfig reference_source_config(const Scenario& s) {
   ReferenceSourceConfig r;
   r.period_us = static_cast<std::uint32_t>(std::llround(1e6 / s.bus.reference_rate));
-  r.planner = s.planner;
+  r.planner = scenario_planner(s);
   return r;
 }
 

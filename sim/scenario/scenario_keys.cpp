@@ -493,9 +493,27 @@ Registry build_registry() {
   add_enum<core::LookAhead>(r, "controller.look_ahead",
                             [](Scenario& s) -> core::LookAhead& { return s.ionc.look_ahead; },
                             {{"predict", core::LookAhead::kPredict}, {"hold", core::LookAhead::kHold}});
-  add_enum<core::InputGainModel>(
-      r, "controller.input_gains", [](Scenario& s) -> core::InputGainModel& { return s.ionc.input_gains; },
-      {{"euler", core::InputGainModel::kEuler}, {"zoh", core::InputGainModel::kZeroOrderHold}});
+  add_enum<core::InputGainModel>(r, "controller.input_gains",
+                                 [](Scenario& s) -> core::InputGainModel& { return s.ionc.input_gains; },
+                                 {{"euler", core::InputGainModel::kEuler},
+                                  {"zoh", core::InputGainModel::kZeroOrderHold},
+                                  {"printed", core::InputGainModel::kPrinted}});
+  // The switches back to the paper as printed (docs/reproduction.md); structure = paper sets the identifier,
+  // the fixed weights, the initial weights, the law and the lateral term together, over the keys below.
+  add_enum<core::IoncStructure>(
+      r, "controller.structure", [](Scenario& s) -> core::IoncStructure& { return s.ionc.structure; },
+      {{"ours", core::IoncStructure::kOurs}, {"paper", core::IoncStructure::kPaper}});
+  add_bool(r, "controller.known_structure",
+           [](Scenario& s) -> bool& { return s.ionc.rhonn.known_structure; });
+  add_enum<bool>(r, "controller.initial_weights",
+                 [](Scenario& s) -> bool& { return s.ionc.rhonn.random_initial_weights; },
+                 {{"zero", false}, {"random", true}});
+  add_number(r, "controller.initial_weight_bound", non_negative(1e3, "a bound on the random initial weights"),
+             [](Scenario& s) -> double& { return s.ionc.rhonn.initial_weight_bound; });
+  add_bool(r, "reference.limit_twist", [](Scenario& s) -> bool& { return s.limits.enabled; });
+  add_enum<PlannerGeometry>(r, "planner.geometry",
+                            [](Scenario& s) -> PlannerGeometry& { return s.planner_geometry; },
+                            {{"axle", PlannerGeometry::kAxle}, {"rig", PlannerGeometry::kRig}});
   add_number(r, "controller.beta", positive(1e3, "a sigmoid slope"),
              [](Scenario& s) -> double& { return s.ionc.rhonn.beta; });
   for (unsigned i = 0; i < core::kNeurons; ++i) {

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "diffbot/core/rhonn.hpp"
 
 namespace diffbot::core {
@@ -72,6 +74,17 @@ TEST(BlockControl, DesiredCurrentInvertsTheVelocityBlock) {
 TEST(BlockControl, HeadingErrorIsWrapped) {
   const Vec3<double> z = pose_error<double>({0, 0, 3.1}, {0, 0, -3.1});
   EXPECT_NEAR(z(2), 6.2 - 2 * kPi<double>, 1e-12);
+}
+
+TEST(BlockControl, PseudoInverseOfTheRankOnePrintedGainIsTheMoorePenroseInverse) {
+  // The printed w'_1 has two equal columns: A A^+ A = A and A^+ A A^+ = A^+ still hold, and it is finite.
+  Mat32<float> a;
+  a << std::cos(0.4f), std::cos(0.4f), std::sin(0.4f), std::sin(0.4f), 1.0f / 0.75f, 1.0f / 0.75f;
+  const Mat23<float> p = pseudo_inverse(a);
+  ASSERT_TRUE(p.allFinite());
+  EXPECT_LT((a * p * a - a).norm(), 1e-5f);
+  EXPECT_LT((p * a * p - p).norm(), 1e-5f);
+  EXPECT_EQ(pseudo_inverse(Mat32<float>::Zero().eval()), Mat23<float>::Zero());
 }
 
 }  // namespace

@@ -119,5 +119,45 @@ TEST(Ionc, RefusesGainsOutsideTheUnitInterval) {
   EXPECT_TRUE(c.configure(default_ionc_settings<double>()));
 }
 
+TYPED_TEST(IoncTyped, PaperStructureOverridesTheIdentifierTheLawAndTheLateralTerm) {
+  using S = TypeParam;
+  auto s = default_ionc_settings<S>();
+  s.structure = IoncStructure::kPaper;
+  s.rhonn.weight_seed = 3;
+  const IoncSettings<S> e = effective_ionc_settings(s);
+  EXPECT_FALSE(e.rhonn.known_structure);
+  EXPECT_TRUE(e.rhonn.random_initial_weights);
+  EXPECT_EQ(e.input_gains, InputGainModel::kPrinted);
+  EXPECT_FALSE(e.feedforward);
+  EXPECT_EQ(e.gains.k_lateral, S(0));
+  EXPECT_EQ(e.gains.k1, s.gains.k1);  // the rest as given
+  const IoncSettings<S> ours = effective_ionc_settings(default_ionc_settings<S>());
+  EXPECT_TRUE(ours.rhonn.known_structure);
+  EXPECT_EQ(ours.gains.k_lateral, default_ionc_settings<S>().gains.k_lateral);
+
+  // On the plant it runs without a non-finite voltage, whatever it tracks.
+  Ionc<S> c;
+  ASSERT_TRUE(c.configure(s));
+  EXPECT_GT(c.identifier().pose_neuron(0).weights().norm(), S(0));  // the random draw
+  sim::PlantModel<double> plant;
+  ASSERT_TRUE(plant.configure(RobotParams<double>{}));
+  sim::PlantState<double> x = sim::PlantState<double>::Zero();
+  ReferenceGenerator<S> ref;
+  ref.reset(Vec3<S>::Zero());
+  for (int k = 0; k < 300; ++k) {
+    ref.update(Twist<S>{S(0.2), S(-0.1)}, TwistLimits<S>{}, S(0.01));
+    IoncInput<S> in;
+    in.chi = {x.segment<3>(0).cast<S>(), x.segment<2>(3).cast<S>(), x.segment<2>(5).cast<S>()};
+    in.reference = ref.window();
+    in.reference_twist = ref.twist();
+    const auto out = c.step(in);
+    ASSERT_TRUE(out.valid) << k;
+    ASSERT_TRUE(out.u.allFinite()) << k;
+    plant.step(x, out.u.template cast<double>(), Vec2<double>::Zero(), 0.01, 10, sim::Integrator::kRk4);
+    ref.advance();
+  }
+  EXPECT_TRUE(x.allFinite());
+}
+
 }  // namespace
 }  // namespace diffbot::core

@@ -74,5 +74,20 @@ TEST(Reference, WindowHoldsTheLimitedTwistAndAdvanceMovesOneTick) {
   EXPECT_EQ(ref.pose(), w[1]);
 }
 
+TEST(Reference, DisabledLimitsPassTheCommandAsItIs) {
+  TwistLimits<double> lim;
+  lim.enabled = false;
+  const Twist<double> cmd{3.0, -4.0};  // beyond every speed and acceleration limit
+  const Twist<double> out = limit_twist(cmd, Twist<double>{}, lim, 0.01);
+  EXPECT_EQ(out.v, 3.0);
+  EXPECT_EQ(out.omega, -4.0);
+  const Twist<double> stop =
+      limit_twist(Twist<double>{std::numeric_limits<double>::quiet_NaN(), 0.0}, out, lim, 0.01);
+  EXPECT_EQ(stop.v, 0.0);
+  EXPECT_EQ(stop.omega, 0.0);
+  lim.enabled = true;
+  EXPECT_LT(limit_twist(cmd, Twist<double>{}, lim, 0.01).v, 0.1);
+}
+
 }  // namespace
 }  // namespace diffbot::core

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cstdio>
+#include <limits>
 #include <random>
 
 #include "plant/plant_model.hpp"
@@ -113,6 +114,74 @@ TEST(Rhonn, RefusesInvalidSettings) {
   s = RhonnSettings<double>{};
   s.ekf[4].r = -1.0;
   EXPECT_FALSE(nn.configure(s, nominal_input_gains(RobotParams<double>{}, 0.01)));
+}
+
+TEST(Rhonn, PrintedFixedWeightsAreThePapersMatrices) {
+  const RobotParams<double> p;
+  const auto g = nominal_input_gains(p, 0.01, InputGainModel::kPrinted);
+  const Mat32<double> a = kinematic_gain(g, 0.3);
+  EXPECT_DOUBLE_EQ(a(0, 0), std::cos(0.3));
+  EXPECT_DOUBLE_EQ(a(0, 1), std::cos(0.3));
+  EXPECT_DOUBLE_EQ(a(1, 0), std::sin(0.3));
+  EXPECT_DOUBLE_EQ(a(2, 0), 1.0 / p.R);
+  EXPECT_DOUBLE_EQ(a(2, 1), 1.0 / p.R);  // +1/R as printed
+  EXPECT_EQ(g.w2, Mat2<double>::Identity());
+  EXPECT_EQ(g.w3, Vec2<double>::Ones());
+}
+
+TEST(Rhonn, WithoutTheKnownStructureTheUntrainedDriftIsZero) {
+  RhonnSettings<double> s;
+  Rhonn<double> ours, printed;
+  ASSERT_TRUE(ours.configure(s, nominal_input_gains(RobotParams<double>{}, 0.01)));
+  s.known_structure = false;
+  ASSERT_TRUE(printed.configure(s, nominal_input_gains(RobotParams<double>{}, 0.01)));
+  BlockState<double> chi;
+  chi.pose << 1.0, -0.5, 0.2;
+  chi.wheel << 1.5, 1.2;
+  chi.current << 0.3, -0.2;
+  const auto d_ours = ours.drift(chi, ours.features_of(chi));
+  const auto d_printed = printed.drift(chi, printed.features_of(chi));
+  EXPECT_EQ(d_ours.pose, chi.pose);
+  EXPECT_EQ(d_ours.current, chi.current);
+  EXPECT_EQ(d_printed.pose, Vec3<double>::Zero());
+  EXPECT_EQ(d_printed.wheel, Vec2<double>::Zero());
+  EXPECT_EQ(d_printed.current, Vec2<double>::Zero());
+}
+
+template <typename S>
+Eigen::Matrix<S, Eigen::Dynamic, 1> all_weights(const Rhonn<S>& nn) {
+  Eigen::Matrix<S, Eigen::Dynamic, 1> w(3 * kPoseRegressors + 4 * kDriveRegressors);
+  for (int i = 0; i < 3; ++i)
+    w.template segment<kPoseRegressors>(i * kPoseRegressors) = nn.pose_neuron(i).weights();
+  for (int i = 0; i < 4; ++i)
+    w.template segment<kDriveRegressors>(3 * kPoseRegressors + i * kDriveRegressors) =
+        nn.drive_neuron(i).weights();
+  return w;
+}
+
+TEST(Rhonn, RandomInitialWeightsComeFromTheSeedWithinTheBound) {
+  const auto g = nominal_input_gains(RobotParams<float>{}, 0.01f);
+  RhonnSettings<float> s;
+  Rhonn<float> zero;
+  ASSERT_TRUE(zero.configure(s, g));
+  EXPECT_EQ(all_weights(zero).norm(), 0.0f);
+  s.random_initial_weights = true;
+  s.initial_weight_bound = 0.5f;
+  s.weight_seed = 7;
+  Rhonn<float> a, b, c;
+  ASSERT_TRUE(a.configure(s, g));
+  ASSERT_TRUE(b.configure(s, g));
+  s.weight_seed = 8;
+  ASSERT_TRUE(c.configure(s, g));
+  const auto wa = all_weights(a);
+  EXPECT_EQ(wa, all_weights(b));  // same seed, same draw
+  EXPECT_NE(wa, all_weights(c));  // another seed, another draw
+  EXPECT_LE(wa.cwiseAbs().maxCoeff(), 0.5f);
+  EXPECT_GT(wa.cwiseAbs().minCoeff(), 0.0f);
+  a.reset();
+  EXPECT_EQ(all_weights(a), wa);  // every enable starts from the same draw
+  s.initial_weight_bound = std::numeric_limits<float>::quiet_NaN();
+  EXPECT_FALSE(c.configure(s, g));
 }
 
 }  // namespace

@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <sstream>
 
 #include "runner/metrics.hpp"
@@ -100,6 +101,86 @@ TEST(ClosedLoop, TorquePulseIsRejected) {
       run({"disturbance.pulse_start=8", "disturbance.pulse_duration=0.5", "disturbance.pulse_torque=2,-2"});
   expect_bars_without_resets(m, "torque pulse");
   EXPECT_LE(m.goal_error, 0.02);
+}
+
+void expect_finite(const RunSummary& m, const char* what) {
+  for (unsigned a = 0; a < 3; ++a) {
+    EXPECT_TRUE(std::isfinite(m.tracking[a].mean) && std::isfinite(m.tracking[a].std) &&
+                std::isfinite(m.tracking[a].rmse))
+        << what << " axis " << a;
+  }
+  EXPECT_TRUE(std::isfinite(m.saturation_fraction) && std::isfinite(m.mean_abs_du)) << what;
+  EXPECT_TRUE(m.final_pose.allFinite() && std::isfinite(m.goal_error)) << what;
+}
+
+TEST(ClosedLoop, PaperStructureRunsToTheEndWithFiniteFigures) {
+  for (const auto& overrides : std::vector<std::vector<std::string>>{
+           {"controller.structure=paper"},
+           // and with every other switch back to the printed form (the geometry only acts on vision)
+           {"controller.structure=paper", "reference.limit_twist=false", "controller.twist_ahead=false",
+            "controller.look_ahead=hold", "plant.integrator=euler", "plant.substeps=1"}}) {
+    Scenario s;
+    s.references = ReferenceMode::kTruth;
+    for (const auto& o : overrides) apply_override(s, o);
+    const RunResult r = run_closed_loop(s);
+    EXPECT_EQ(r.outcome, RunOutcome::kCompleted) << overrides.size();
+    EXPECT_EQ(r.summary.ticks, 3000u);
+    expect_finite(r.summary, "paper structure");
+    EXPECT_GT(r.summary.clf_violations, 0u) << "the monitor reports the literal law's violations";
+  }
+}
+
+TEST(ClosedLoop, TheSwitchesAtTheirDefaultsLeaveTheRunUnchanged) {
+  Scenario s;
+  s.references = ReferenceMode::kTruth;
+  s.duration = 5.0;
+  Scenario explicit_defaults = s;
+  for (const char* o :
+       {"controller.structure=ours", "controller.known_structure=true", "controller.initial_weights=zero",
+        "controller.initial_weight_bound=5", "controller.input_gains=euler", "reference.limit_twist=true",
+        "planner.geometry=axle"})
+    apply_override(explicit_defaults, o);
+  EXPECT_EQ(summary_json(s, "ionc", run_closed_loop(s)).dump(),
+            summary_json(explicit_defaults, "ionc", run_closed_loop(explicit_defaults)).dump());
+}
+
+TEST(ClosedLoop, RandomInitialWeightsAreDrawnFromTheScenarioSeed) {
+  const auto first_u = [](const std::vector<std::string>& overrides) {
+    Scenario s;
+    s.references = ReferenceMode::kTruth;
+    s.duration = 0.2;
+    for (const auto& o : overrides) apply_override(s, o);
+    const RunLog log = record_closed_loop(s);
+    for (const TickRecord& r : log.ticks)
+      if (r.running) return r.u;
+    return Eigen::Vector2d(Eigen::Vector2d::Zero());
+  };
+  EXPECT_EQ(first_u({"seed=1"}), first_u({"seed=2"})) << "zero initial weights: the seed plays no part";
+  const Eigen::Vector2d r1 = first_u({"seed=1", "controller.initial_weights=random"});
+  EXPECT_EQ(r1, first_u({"seed=1", "controller.initial_weights=random"}));
+  EXPECT_NE(r1, first_u({"seed=2", "controller.initial_weights=random"}));
+  EXPECT_NE(r1, first_u({"seed=1"}));
+}
+
+TEST(ClosedLoop, WithoutTheTwistLimiterTheReferenceTakesThePlannersCommandAtOnce) {
+  const auto first_running = [](bool limited) {
+    Scenario s;
+    s.references = ReferenceMode::kTruth;
+    s.duration = 0.2;
+    if (!limited) apply_override(s, "reference.limit_twist=false");
+    const RunLog log = record_closed_loop(s);
+    for (const TickRecord& r : log.ticks)
+      if (r.running && r.v_cmd > 0.0) return r;
+    return TickRecord{};
+  };
+  const TickRecord limited = first_running(true);
+  const TickRecord printed = first_running(false);
+  // At the start the planner asks for 0.2 m/s and turns at -K_d t_y = -0.8 rad/s, beyond the 0.6 clamp.
+  EXPECT_LT(limited.v_ref, 0.5 * limited.v_cmd) << "the limiter ramps the twist";
+  EXPECT_GE(limited.omega_cmd, -0.6 - 1e-6) << "the planner clamps omega";
+  EXPECT_DOUBLE_EQ(printed.v_ref, printed.v_cmd);
+  EXPECT_DOUBLE_EQ(printed.omega_ref, printed.omega_cmd);
+  EXPECT_LT(printed.omega_cmd, -0.7) << "omega unclamped";
 }
 
 }  // namespace

@@ -515,5 +515,30 @@ TEST(ParseSeed, RefusesNegativesFractionsGarbageAndOverflowNamingTheRange) {
   EXPECT_TRUE(contains(set_error("seed", "-1"), "seed = -1 is out of range: " + range));
 }
 
+TEST(ScenarioKeys, TheSwitchesBackToThePrintedFormSetTheirSettings) {
+  Scenario s;
+  for (const char* o :
+       {"controller.structure=paper", "controller.known_structure=false", "controller.initial_weights=random",
+        "controller.initial_weight_bound=0.25", "controller.input_gains=printed",
+        "reference.limit_twist=false", "planner.geometry=rig"})
+    apply_override(s, o);
+  validate_scenario(s);
+  EXPECT_EQ(s.ionc.structure, core::IoncStructure::kPaper);
+  EXPECT_FALSE(s.ionc.rhonn.known_structure);
+  EXPECT_TRUE(s.ionc.rhonn.random_initial_weights);
+  EXPECT_EQ(s.ionc.rhonn.initial_weight_bound, 0.25);
+  EXPECT_EQ(s.ionc.input_gains, core::InputGainModel::kPrinted);
+  EXPECT_FALSE(s.limits.enabled);
+  EXPECT_EQ(s.planner_geometry, PlannerGeometry::kRig);
+  // Without the limiter the planner's omega_r is not clamped either.
+  EXPECT_TRUE(std::isinf(scenario_planner(s).omega_max));
+  EXPECT_EQ(scenario_planner(Scenario{}).omega_max, Scenario{}.planner.omega_max);
+  // The identifier's draw follows the scenario's seed.
+  Scenario other = s;
+  other.seed = s.seed + 1;
+  EXPECT_NE(scenario_ionc(s).rhonn.weight_seed, scenario_ionc(other).rhonn.weight_seed);
+  EXPECT_THROW(apply_override(s, "controller.structure=printed"), ScenarioError);
+}
+
 }  // namespace
 }  // namespace diffbot::sim

@@ -4,8 +4,10 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <sstream>
 
+#include "runner/ablation.hpp"
 #include "scenario/scenario_keys.hpp"
 
 namespace diffbot::sim {
@@ -116,6 +118,48 @@ TEST(Table1, ABadRowKeyNamesTheKey) {
   } catch (const ScenarioError& e) {
     EXPECT_NE(std::string(e.what()).find("plant.nope"), std::string::npos);
   }
+}
+
+TEST(Ablation, OursFirstThenOneSwitchPerRowThenAllTogether) {
+  const auto rows = default_ablation_rows();
+  ASSERT_GE(rows.size(), 3u);
+  EXPECT_TRUE(rows.front().overrides.empty());
+  const auto keys_of = [](const Table1Row& row) {
+    Scenario s;
+    for (const auto& o : row.overrides) apply_override(s, o);
+    validate_scenario(s);
+    return scenario_keys(s);
+  };
+  const auto ours = keys_of(rows.front());
+  for (std::size_t i = 1; i < rows.size(); ++i) {
+    EXPECT_NE(keys_of(rows[i]), ours) << rows[i].name << " switches something";
+  }
+  // The last row holds every single switch except the ones structure = paper covers.
+  const auto& all = rows.back().overrides;
+  for (const char* o :
+       {"controller.structure=paper", "reference.limit_twist=false", "controller.twist_ahead=false",
+        "controller.look_ahead=hold", "planner.geometry=rig", "plant.integrator=euler"})
+    EXPECT_NE(std::find(all.begin(), all.end(), o), all.end()) << o;
+}
+
+TEST(Ablation, JsonHasTheSingleRunKeysPlusTheRowAndDoesNotDependOnTheThreadCount) {
+  Scenario base = truth_fed();
+  base.duration = 1.0;
+  auto rows = default_ablation_rows();
+  rows = {rows.front(), rows[1], rows.back()};
+  const auto one = ablation_json(run_ablation(base, rows, 1));
+  const auto two = ablation_json(run_ablation(base, rows, 2));
+  EXPECT_EQ(one.dump(), two.dump());
+  ASSERT_EQ(one.size(), rows.size());
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    EXPECT_EQ(one[i]["ablation"]["name"], rows[i].name);
+    EXPECT_EQ(one[i]["ablation"]["overrides"].size(), rows[i].overrides.size());
+    EXPECT_TRUE(one[i].contains("tracking_error") && one[i].contains("clf_violations"));
+  }
+  EXPECT_NE(one[0]["tracking_error"].dump(), one[2]["tracking_error"].dump());
+  std::ostringstream text;
+  print_ablation(text, run_ablation(base, rows, 2));
+  for (const auto& r : rows) EXPECT_NE(text.str().find(r.name), std::string::npos) << r.name;
 }
 
 }  // namespace

@@ -2,8 +2,12 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+
+#include "camera/stereo_camera.hpp"
 #include "runner/metrics.hpp"
 #include "runner/run.hpp"
+#include "runner/vision_references.hpp"
 #include "scenario/scenario_keys.hpp"
 #include "tracking_bars.hpp"
 
@@ -64,6 +68,33 @@ TEST(VisionLoop, OverTheBusTheFirmwareFaultsBrakesAndIsRearmedByTheVisionNode) {
   EXPECT_EQ(states[3], "running");
   EXPECT_GE(log.result.events[3].first, 9.0);
   EXPECT_LT(log.result.events[3].first, 9.1);
+}
+
+TEST(VisionLoop, RigGeometryHandsThePlannerTheRigCentresPose) {
+  // Turned away from the goal's heading, the rig centre's pose relative to its place at the goal differs from
+  // the axle's by the mount's lever arm.
+  const Eigen::Vector3d pose(1.0, -0.3, -0.3);
+  const auto estimate = [&](const char* geometry) {
+    const Scenario s = scenario({std::string("planner.geometry=") + geometry});
+    VisionReferences v(s);
+    const auto report = v.poll(0.0, pose);
+    EXPECT_TRUE(report && report->estimate.ok) << geometry;
+    return report ? report->estimate.pose : core::RelativePose<double>{};
+  };
+  const Scenario s;
+  const double forward = StereoCameraConfig{}.mount_forward;
+  const auto rig_of = [&](const Eigen::Vector3d& p) {
+    return Eigen::Vector3d(p(0) + forward * std::cos(p(2)), p(1) + forward * std::sin(p(2)), p(2));
+  };
+  const core::RelativePose<double> axle_truth = core::relative_pose<double>(s.goal, pose);
+  const core::RelativePose<double> rig_truth = core::relative_pose<double>(rig_of(s.goal), rig_of(pose));
+  ASSERT_GT(std::abs(rig_truth.y - axle_truth.y), 0.05);
+  const core::RelativePose<double> axle = estimate("axle");
+  const core::RelativePose<double> rig = estimate("rig");
+  EXPECT_NEAR(axle.y, axle_truth.y, 0.01);
+  EXPECT_NEAR(rig.y, rig_truth.y, 0.01);
+  EXPECT_NEAR(rig.x, rig_truth.x, 0.02);
+  EXPECT_NEAR(rig.theta, axle.theta, 1e-9);
 }
 
 }  // namespace

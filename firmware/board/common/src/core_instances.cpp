@@ -18,6 +18,7 @@ template class Hosm<float>;
 template class PiKanayama<float>;
 
 template IoncSettings<float> default_ionc_settings<float>();
+template IoncSettings<float> effective_ionc_settings<float>(const IoncSettings<float>&);
 template PlannerSettings<float> default_planner_settings<float>();
 template TwistLimits<float> default_twist_limits<float>();
 template NbcSettings<float> default_nbc_settings<float>();

@@ -18,10 +18,17 @@ struct BlockGains {
   S k_lateral = S(0);
 };
 
-/// Moore-Penrose pseudo-inverse (A^T A)^-1 A^T of the full-column-rank 3x2 kinematic gain.  (27)
+/// Moore-Penrose pseudo-inverse of the 3x2 kinematic gain.  (27)
+/// Full column rank: (A^T A)^-1 A^T. The printed w'_1 has two equal columns (rank 1); then A^+ = A^T /
+/// |A|_F^2, which needs no inverse of the singular A^T A.
 template <typename S>
 [[nodiscard]] Mat23<S> pseudo_inverse(const Mat32<S>& a) {
   const Mat2<S> ata = a.transpose() * a;
+  const S trace = ata.trace();
+  if (!(ata.determinant() > S(1e-4) * trace * trace)) {
+    if (!(trace > S(0))) return Mat23<S>::Zero();
+    return a.transpose() / trace;
+  }
   return ata.inverse() * a.transpose();  // closed-form 2x2 inverse
 }
 

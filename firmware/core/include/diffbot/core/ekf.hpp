@@ -62,6 +62,11 @@ class EkfNeuron {
     p_ = Matrix::Identity() * p0_scaled_;
   }
 
+  /// Sets the weights (the RHONN's random initial draw); non-finite weights are refused. O(L).
+  void set_weights(const Vector& w) {
+    if (w.allFinite()) w_ = w;
+  }
+
   /// One training step (17)-(19) with regressor h = phi_i and identification error e = chi_i - x_i.
   /// O(L^2), no allocation.
   EkfStatus update(const Vector& h, S e) {

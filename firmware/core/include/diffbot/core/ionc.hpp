@@ -30,6 +30,11 @@
 /// so that the identifier learns steps from actuation to actuation. Without it a sample older than about
 /// T/2 makes the current block's inversion unstable (docs/ionc_design.md, "Sample age").
 ///
+/// The paper as printed. IoncStructure::kPaper configures the identifier (24) without the known structure,
+/// with the printed fixed weights and random initial weights (RhonnSettings::weight_seed), (33) applied
+/// literally (no feedforward) and no lateral term, whatever the individual settings say; every other setting
+/// stays as given (docs/reproduction.md).
+///
 /// Contract: step() is O(1), allocation-free, non-blocking and never throws; non-finite inputs yield u = 0
 /// and valid = false. Call from the control task only.
 
@@ -46,6 +51,9 @@ namespace diffbot::core {
 
 enum class LookAhead : std::uint8_t { kPredict, kHold };
 
+/// kOurs: the settings as given. kPaper: the controller of the paper as printed (see the file comment).
+enum class IoncStructure : std::uint8_t { kOurs, kPaper };
+
 template <typename S>
 struct IoncSettings {
   S T = S(0.01);                   ///< sampling time [s]
@@ -61,7 +69,22 @@ struct IoncSettings {
   /// start (docs/ionc_design.md, "Fixed weights").
   InputGainModel input_gains = InputGainModel::kEuler;
   bool predict_to_actuation = true;  ///< move the sample forward by its age, see above
+  IoncStructure structure = IoncStructure::kOurs;
 };
+
+/// The settings IONC runs with: as given, or with the paper's printed identifier and law (kPaper).
+template <typename S>
+[[nodiscard]] IoncSettings<S> effective_ionc_settings(const IoncSettings<S>& given) {
+  IoncSettings<S> s = given;
+  if (s.structure == IoncStructure::kPaper) {
+    s.rhonn.known_structure = false;
+    s.rhonn.random_initial_weights = true;
+    s.input_gains = InputGainModel::kPrinted;
+    s.feedforward = false;
+    s.gains.k_lateral = S(0);
+  }
+  return s;
+}
 
 template <typename S>
 struct IoncInput {
@@ -104,8 +127,10 @@ class Ionc {
   static constexpr const char* kName = "ionc";
 
   /// Validates the settings, derives the fixed weights and resets. Returns false on invalid settings.
-  [[nodiscard]] bool configure(const IoncSettings<S>& s) {
+  [[nodiscard]] bool configure(const IoncSettings<S>& given) {
+    const IoncSettings<S> s = effective_ionc_settings(given);
     if (!(s.T > S(0) && s.u_max > S(0))) return false;
+    if (!(std::isfinite(s.gains.k_lateral) && s.gains.k_lateral >= S(0))) return false;
     if ((s.gains.k1.cwiseAbs().array() >= S(1)).any() || (s.gains.k2.cwiseAbs().array() >= S(1)).any())
       return false;
     if (!(s.law.P.determinant() > S(0) && s.law.P(0, 0) > S(0)) ||

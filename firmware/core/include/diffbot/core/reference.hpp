@@ -38,6 +38,8 @@ struct TwistLimits {
   S wheel_accel_max = S(20.0);  ///< |d nu_j / dt| [rad/s^2]
   S r = S(0.15);                ///< wheel radius [m], nominal
   S R = S(0.75);                ///< half width [m], nominal
+  /// false: the paper's (35) as printed, the command integrated as it is (non-finite commands still stop).
+  bool enabled = true;
 };
 
 /// Wheel speeds of a twist: nu_1 = (v + R omega) / r, nu_2 = (v - R omega) / r.
@@ -51,6 +53,7 @@ template <typename S>
 template <typename S>
 [[nodiscard]] Twist<S> limit_twist(Twist<S> cmd, const Twist<S>& prev, const TwistLimits<S>& lim, S T) {
   if (!std::isfinite(cmd.v) || !std::isfinite(cmd.omega)) cmd = Twist<S>{};
+  if (!lim.enabled) return cmd;
   S scale = S(1);
   if (std::abs(cmd.v) > lim.v_max) scale = lim.v_max / std::abs(cmd.v);
   if (std::abs(cmd.omega) * scale > lim.omega_max) scale = lim.omega_max / std::abs(cmd.omega);

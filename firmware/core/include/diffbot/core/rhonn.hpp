@@ -18,6 +18,10 @@
 /// (docs/ionc_design.md, "Fixed weights"). Neurons read the measured plant state chi_k, never their own state
 /// (series-parallel).
 ///
+/// The paper as printed (RhonnSettings::known_structure = false, InputGainModel::kPrinted): the neurons are
+/// x_i,k+1 = w_i^T phi_i(chi_k) + w'_i u_i,k with w'_1 = [cos cos; sin sin; 1/R 1/R], w'_2 = w'_3 = I, and
+/// the weights start at random values drawn from RhonnSettings::weight_seed (docs/reproduction.md).
+///
 /// All calls: O(1), no allocation, non-blocking.
 
 #include <array>
@@ -46,12 +50,15 @@ struct InputGains {
   S inv_R = S(0);                ///< 1 / R
   Mat2<S> w2 = Mat2<S>::Zero();  ///< w'_2: wheel speed change per tick per ampere
   Vec2<S> w3 = Vec2<S>::Zero();  ///< diagonal of w'_3: current change per tick per volt
+  S turn_sign = S(-1);           ///< sign of the left wheel's heading entry of w'_1 (J(theta): -1/R)
 };
 
 /// How the nominal fixed weights w'_2, w'_3 are derived from the nominal parameters.
 enum class InputGainModel : std::uint8_t {
   kZeroOrderHold,  ///< exact ZOH discretisation of the linear drive (nominal_input_gains' default)
   kEuler,          ///< Euler: w'_2 = T M^-1 N K_T, w'_3 = T / L_a (IoncSettings' default)
+  /// The paper's printed values: w'_1 = [cos cos; sin sin; 1/R 1/R] (no T r / 2, +1/R), w'_2 = w'_3 = I.
+  kPrinted,
 };
 
 /// Nominal fixed weights from the nominal robot parameters and the sampling time T.
@@ -61,7 +68,12 @@ template <typename S>
   InputGains<S> g;
   g.half_r_T = S(0.5) * p.r * T;
   g.inv_R = S(1) / p.R;
-  if (model == InputGainModel::kEuler) {
+  if (model == InputGainModel::kPrinted) {
+    g.half_r_T = S(1);
+    g.turn_sign = S(1);
+    g.w2 = Mat2<S>::Identity();
+    g.w3 = Vec2<S>::Ones();
+  } else if (model == InputGainModel::kEuler) {
     g.w2 = (T * p.N * p.KT) * inertia_matrix(p).inverse();
     g.w3 = Vec2<S>::Constant(T / p.La);
   } else {
@@ -79,7 +91,7 @@ template <typename S>
   const S s = g.half_r_T * std::sin(theta);
   const S w = g.half_r_T * g.inv_R;
   Mat32<S> a;
-  a << c, c, s, s, w, -w;
+  a << c, c, s, s, w, g.turn_sign * w;
   return a;
 }
 
@@ -145,6 +157,14 @@ struct RhonnSettings {
       {S(1e2), S(1e3), S(1e3), S(1), S(1e12)},
       {S(1e2), S(1e3), S(1e3), S(1), S(1e12)},
   }};
+  /// Keep the known part chi_i,k of (2) in every neuron (docs/ionc_design.md, "Identifier structure");
+  /// false: the neurons of (24) as printed, sigmoid terms and w' u only.
+  bool known_structure = true;
+  /// Initial weights: zero, or (the paper: "initialized in a random way") uniform in
+  /// [-initial_weight_bound, initial_weight_bound], drawn from weight_seed on every reset.
+  bool random_initial_weights = false;
+  S initial_weight_bound = S(1);
+  std::uint64_t weight_seed = 0;
 };
 
 /// Per-neuron outcome of one training step.
@@ -159,6 +179,8 @@ class Rhonn {
   /// Validates and stores the settings and fixed weights, then resets. Returns false on invalid settings.
   [[nodiscard]] bool configure(const RhonnSettings<S>& settings, const InputGains<S>& gains) {
     if (!(settings.T > S(0) && settings.beta > S(0) && std::isfinite(settings.beta))) return false;
+    if (!(settings.initial_weight_bound >= S(0) && std::isfinite(settings.initial_weight_bound)))
+      return false;
     for (int i = 0; i < 3; ++i) {
       if (!pose_[static_cast<unsigned>(i)].configure(settings.ekf[static_cast<unsigned>(i)])) return false;
     }
@@ -172,10 +194,16 @@ class Rhonn {
     return true;
   }
 
-  /// Weights to zero, covariances to P0, no pending prediction. Called on every enable.
+  /// Weights to zero (or the seeded random draw), covariances to P0, no pending prediction. Called on every
+  /// enable; the same seed gives the same initial weights.
   void reset() {
     for (auto& n : pose_) n.reset();
     for (auto& n : drive_) n.reset();
+    if (settings_.random_initial_weights) {
+      std::uint64_t state = settings_.weight_seed;
+      for (auto& n : pose_) n.set_weights(random_weights<kPoseRegressors>(state));
+      for (auto& n : drive_) n.set_weights(random_weights<kDriveRegressors>(state));
+    }
     has_prediction_ = false;
     error_.setZero();
   }
@@ -192,7 +220,7 @@ class Rhonn {
   [[nodiscard]] Vec3<S> pose_drift(const Vec3<S>& pose, const Features<S>& f) const {
     const auto phi_p = pose_regressor(f);
     Vec3<S> d;
-    for (int i = 0; i < 3; ++i) d(i) = pose(i) + pose_[static_cast<unsigned>(i)].output(phi_p);
+    for (int i = 0; i < 3; ++i) d(i) = known(pose(i)) + pose_[static_cast<unsigned>(i)].output(phi_p);
     return d;
   }
 
@@ -200,7 +228,7 @@ class Rhonn {
   [[nodiscard]] Vec2<S> wheel_drift(const Vec2<S>& wheel, const Features<S>& f) const {
     Vec2<S> d;
     for (int j = 0; j < 2; ++j)
-      d(j) = wheel(j) + drive_[static_cast<unsigned>(j)].output(drive_regressor(f, j));
+      d(j) = known(wheel(j)) + drive_[static_cast<unsigned>(j)].output(drive_regressor(f, j));
     return d;
   }
 
@@ -210,7 +238,8 @@ class Rhonn {
     d.pose = pose_drift(chi.pose, f);
     d.wheel = wheel_drift(chi.wheel, f);
     for (int j = 0; j < 2; ++j)
-      d.current(j) = chi.current(j) + drive_[static_cast<unsigned>(j + 2)].output(drive_regressor(f, j));
+      d.current(j) =
+          known(chi.current(j)) + drive_[static_cast<unsigned>(j + 2)].output(drive_regressor(f, j));
     return d;
   }
 
@@ -286,6 +315,25 @@ class Rhonn {
   }
 
  private:
+  /// The known-structure term chi_i,k of a neuron, or nothing for the neurons as printed.
+  [[nodiscard]] S known(S chi) const { return settings_.known_structure ? chi : S(0); }
+
+  /// L weights uniform in [-bound, bound] from a splitmix64 stream (deterministic, no heap).
+  template <int L>
+  [[nodiscard]] Eigen::Matrix<S, L, 1> random_weights(std::uint64_t& state) const {
+    Eigen::Matrix<S, L, 1> w;
+    for (int i = 0; i < L; ++i) {
+      state += 0x9e3779b97f4a7c15ULL;
+      std::uint64_t z = state;
+      z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
+      z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
+      z ^= z >> 31;
+      const S unit = static_cast<S>(z >> 40) / static_cast<S>(1u << 24);  // [0, 1)
+      w(i) = settings_.initial_weight_bound * (S(2) * unit - S(1));
+    }
+    return w;
+  }
+
   static void count(EkfStatus s, RhonnTrainingReport& r) {
     if (s == EkfStatus::kSkipped) ++r.skipped;
     if (s == EkfStatus::kReset) ++r.resets;

@@ -17,6 +17,10 @@ template <typename T, typename S>
   o.T = T(s.T);
   o.beta = T(s.beta);
   for (unsigned i = 0; i < o.ekf.size(); ++i) o.ekf[i] = cast_settings<T>(s.ekf[i]);
+  o.known_structure = s.known_structure;
+  o.random_initial_weights = s.random_initial_weights;
+  o.initial_weight_bound = T(s.initial_weight_bound);
+  o.weight_seed = s.weight_seed;
   return o;
 }
 
@@ -37,12 +41,13 @@ template <typename T, typename S>
   o.twist_ahead = s.twist_ahead;
   o.input_gains = s.input_gains;
   o.predict_to_actuation = s.predict_to_actuation;
+  o.structure = s.structure;
   return o;
 }
 
 template <typename T, typename S>
 [[nodiscard]] TwistLimits<T> cast_settings(const TwistLimits<S>& s) {
-  return {T(s.v_max), T(s.omega_max), T(s.wheel_speed_max), T(s.wheel_accel_max), T(s.r), T(s.R)};
+  return {T(s.v_max), T(s.omega_max), T(s.wheel_speed_max), T(s.wheel_accel_max), T(s.r), T(s.R), s.enabled};
 }
 
 template <typename T, typename S>
