@@ -159,5 +159,91 @@ TYPED_TEST(IoncTyped, PaperStructureOverridesTheIdentifierTheLawAndTheLateralTer
   EXPECT_TRUE(x.allFinite());
 }
 
+/// A few ticks on a moving, turning state so that the identifier has learned something; returns the last
+/// output and leaves `last` as the last input.
+IoncOutput<double> run_ticks(Ionc<double>& c, IoncInput<double>& last) {
+  IoncOutput<double> out;
+  for (int k = 0; k < 6; ++k) {
+    BlockState<double> chi;
+    chi.pose << 0.002 * k, -0.001 * k, -0.01 * k;
+    chi.wheel << 1.0 + 0.1 * k, 0.8 + 0.05 * k;
+    chi.current << 0.3 - 0.02 * k, 0.2 + 0.03 * k;
+    last = straight_input<double>(chi, Vec3<double>(0.002 * k, 0.0, 0.0), 0.2, 0.01);
+    last.reference_twist.omega = -0.3;
+    for (unsigned i = 1; i < kReferenceWindow; ++i)
+      last.reference[i] = unicycle_step(last.reference[i - 1], last.reference_twist, 0.01);
+    out = c.step(last);
+  }
+  return out;
+}
+
+IoncSettings<double> switch_test_settings() {
+  auto s = default_ionc_settings<double>();
+  s.predict_to_actuation = false;  // the law on the measured state itself
+  return s;
+}
+
+TEST(IoncSwitches, LookAheadHoldTakesTheNextDesiredCurrentAsThePresentOne) {
+  for (const LookAhead mode : {LookAhead::kHold, LookAhead::kPredict}) {
+    auto s = switch_test_settings();
+    s.look_ahead = mode;
+    Ionc<double> c;
+    ASSERT_TRUE(c.configure(s));
+    IoncInput<double> in;
+    const auto out = run_ticks(c, in);
+    const auto& nn = c.identifier();
+    const NeuralDrift<double> d = nn.drift(in.chi, nn.features_of(in.chi));
+    const Mat2<double> g3 = nn.gains().w3.asDiagonal();
+    // Feedforward with chi_3delta,k+1 = chi_3delta,k: u = -(learned drift) / w'_3 + (33) on z_3.
+    const Vec2<double> held = -(d.current - in.chi.current).cwiseQuotient(nn.gains().w3) +
+                              inverse_optimal_law<double>(out.z3, g3, s.law);
+    if (mode == LookAhead::kHold)
+      EXPECT_LT((out.u_unsaturated - held).norm(), 1e-9);
+    else
+      EXPECT_GT((out.u_unsaturated - held).norm(), 1e-3)
+          << "the predicted look-ahead adds its own feedforward";
+  }
+}
+
+TEST(IoncSwitches, WithoutFeedforwardTheLawActsOnTheWholeVoltage) {
+  auto s = switch_test_settings();
+  s.look_ahead = LookAhead::kHold;  // chi_3delta,k+1 = chi_3delta,k, readable from the output
+  s.feedforward = false;
+  Ionc<double> c;
+  ASSERT_TRUE(c.configure(s));
+  IoncInput<double> in;
+  const auto out = run_ticks(c, in);
+  const auto& nn = c.identifier();
+  const NeuralDrift<double> d = nn.drift(in.chi, nn.features_of(in.chi));
+  // (33) literally: f = w_3 phi_3 (with the known structure) - chi_3delta,k+1, g = w'_3.
+  const Vec2<double> literal =
+      inverse_optimal_law<double>(d.current - out.current_desired, nn.gains().w3.asDiagonal(), s.law);
+  EXPECT_LT((out.u_unsaturated - literal).norm(), 1e-9);
+  s.feedforward = true;
+  Ionc<double> ff;
+  ASSERT_TRUE(ff.configure(s));
+  IoncInput<double> in_ff;
+  EXPECT_GT((run_ticks(ff, in_ff).u_unsaturated - literal).norm(), 1e-3);
+}
+
+TEST(IoncSwitches, TwistAheadIntegratesTheLookAheadWithThePredictedTwists) {
+  const auto u_of = [](bool twist_ahead, bool has, double v_ahead) {
+    auto s = switch_test_settings();
+    s.twist_ahead = twist_ahead;
+    Ionc<double> c;
+    EXPECT_TRUE(c.configure(s));
+    BlockState<double> chi;
+    chi.wheel << 0.5, 0.5;
+    auto in = straight_input<double>(chi, Vec3<double>::Zero(), 0.1, 0.01);
+    in.has_twist_ahead = has;
+    in.twist_ahead = {Twist<double>{v_ahead, 0.0}, Twist<double>{v_ahead, 0.0}};
+    return c.step(in).u_unsaturated;
+  };
+  const Vec2<double> held = u_of(false, false, 0.0);
+  EXPECT_EQ(u_of(false, true, 0.3), held) << "off: the predicted twists are ignored";
+  EXPECT_EQ(u_of(true, true, 0.1), held) << "the predicted twists equal to the held one: the same window";
+  EXPECT_GT((u_of(true, true, 0.3) - held).norm(), 1e-6) << "a ramping twist moves chi_1delta,k+2, k+3";
+}
+
 }  // namespace
 }  // namespace diffbot::core
