@@ -135,6 +135,11 @@ TYPED_TEST(IoncTyped, PaperStructureOverridesTheIdentifierTheLawAndTheLateralTer
   EXPECT_TRUE(ours.rhonn.known_structure);
   EXPECT_EQ(ours.gains.k_lateral, default_ionc_settings<S>().gains.k_lateral);
 
+  IoncSettings<S> bad = s;
+  bad.structure = static_cast<IoncStructure>(7);
+  Ionc<S> refused;
+  EXPECT_FALSE(refused.configure(bad));
+
   // On the plant it runs without a non-finite voltage, whatever it tracks.
   Ionc<S> c;
   ASSERT_TRUE(c.configure(s));

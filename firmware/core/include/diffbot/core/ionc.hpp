@@ -128,6 +128,10 @@ class Ionc {
 
   /// Validates the settings, derives the fixed weights and resets. Returns false on invalid settings.
   [[nodiscard]] bool configure(const IoncSettings<S>& given) {
+    if (given.structure != IoncStructure::kOurs && given.structure != IoncStructure::kPaper) return false;
+    if (given.input_gains != InputGainModel::kEuler && given.input_gains != InputGainModel::kZeroOrderHold &&
+        given.input_gains != InputGainModel::kPrinted)
+      return false;
     const IoncSettings<S> s = effective_ionc_settings(given);
     if (!(s.T > S(0) && s.u_max > S(0))) return false;
     if (!(std::isfinite(s.gains.k_lateral) && s.gains.k_lateral >= S(0))) return false;
