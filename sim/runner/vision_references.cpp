@@ -38,6 +38,9 @@ VisionReferences::VisionReferences(const Scenario& s) : settings_(s.vision) {
   desired_camera.render(s.goal, dl, dr);
   vision::PipelineConfig pipeline = vision::pipeline_config_for(desired_config);
   pipeline.match.require_equal_counts = s.vision.require_equal_counts;
+  // The paper's planner reads the camera's (R, t) directly: the pose of the rig centre, not of the axle.
+  if (s.planner_geometry == PlannerGeometry::kRig)
+    pipeline.mount = vision::CameraMount{0.0, 0.0, pipeline.mount.height};
   if (settings_.lost_duration > 0.0) {
     StereoCameraConfig hidden = config;
     Occluder wall;  // a screen just in front of the board, wider than the target
@@ -49,9 +52,9 @@ VisionReferences::VisionReferences(const Scenario& s) : settings_(s.vision) {
     hidden_camera_ = std::make_unique<StereoCamera>(hidden);
   }
   sink_ = std::make_unique<Sink>();
-  node_ =
-      std::make_unique<vision::VisionNode>(vision::StereoPipeline(pipeline, dl, dr), s.planner, *sink_,
-                                           vision::TargetSearch{s.vision.search_rate, s.vision.search_turn});
+  node_ = std::make_unique<vision::VisionNode>(
+      vision::StereoPipeline(pipeline, dl, dr), scenario_planner(s), *sink_,
+      vision::TargetSearch{s.vision.search_rate, s.vision.search_turn});
 }
 
 VisionReferences::~VisionReferences() = default;

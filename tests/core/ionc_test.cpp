@@ -119,5 +119,136 @@ TEST(Ionc, RefusesGainsOutsideTheUnitInterval) {
   EXPECT_TRUE(c.configure(default_ionc_settings<double>()));
 }
 
+TYPED_TEST(IoncTyped, PaperStructureOverridesTheIdentifierTheLawAndTheLateralTerm) {
+  using S = TypeParam;
+  auto s = default_ionc_settings<S>();
+  s.structure = IoncStructure::kPaper;
+  s.rhonn.weight_seed = 3;
+  const IoncSettings<S> e = effective_ionc_settings(s);
+  EXPECT_FALSE(e.rhonn.known_structure);
+  EXPECT_TRUE(e.rhonn.random_initial_weights);
+  EXPECT_EQ(e.input_gains, InputGainModel::kPrinted);
+  EXPECT_FALSE(e.feedforward);
+  EXPECT_EQ(e.gains.k_lateral, S(0));
+  EXPECT_EQ(e.gains.k1, s.gains.k1);  // the rest as given
+  const IoncSettings<S> ours = effective_ionc_settings(default_ionc_settings<S>());
+  EXPECT_TRUE(ours.rhonn.known_structure);
+  EXPECT_EQ(ours.gains.k_lateral, default_ionc_settings<S>().gains.k_lateral);
+
+  IoncSettings<S> bad = s;
+  bad.structure = static_cast<IoncStructure>(7);
+  Ionc<S> refused;
+  EXPECT_FALSE(refused.configure(bad));
+
+  // On the plant it runs without a non-finite voltage, whatever it tracks.
+  Ionc<S> c;
+  ASSERT_TRUE(c.configure(s));
+  EXPECT_GT(c.identifier().pose_neuron(0).weights().norm(), S(0));  // the random draw
+  sim::PlantModel<double> plant;
+  ASSERT_TRUE(plant.configure(RobotParams<double>{}));
+  sim::PlantState<double> x = sim::PlantState<double>::Zero();
+  ReferenceGenerator<S> ref;
+  ref.reset(Vec3<S>::Zero());
+  for (int k = 0; k < 300; ++k) {
+    ref.update(Twist<S>{S(0.2), S(-0.1)}, TwistLimits<S>{}, S(0.01));
+    IoncInput<S> in;
+    in.chi = {x.segment<3>(0).cast<S>(), x.segment<2>(3).cast<S>(), x.segment<2>(5).cast<S>()};
+    in.reference = ref.window();
+    in.reference_twist = ref.twist();
+    const auto out = c.step(in);
+    ASSERT_TRUE(out.valid) << k;
+    ASSERT_TRUE(out.u.allFinite()) << k;
+    plant.step(x, out.u.template cast<double>(), Vec2<double>::Zero(), 0.01, 10, sim::Integrator::kRk4);
+    ref.advance();
+  }
+  EXPECT_TRUE(x.allFinite());
+}
+
+/// A few ticks on a moving, turning state so that the identifier has learned something; returns the last
+/// output and leaves `last` as the last input.
+IoncOutput<double> run_ticks(Ionc<double>& c, IoncInput<double>& last) {
+  IoncOutput<double> out;
+  for (int k = 0; k < 6; ++k) {
+    BlockState<double> chi;
+    chi.pose << 0.002 * k, -0.001 * k, -0.01 * k;
+    chi.wheel << 1.0 + 0.1 * k, 0.8 + 0.05 * k;
+    chi.current << 0.3 - 0.02 * k, 0.2 + 0.03 * k;
+    last = straight_input<double>(chi, Vec3<double>(0.002 * k, 0.0, 0.0), 0.2, 0.01);
+    last.reference_twist.omega = -0.3;
+    for (unsigned i = 1; i < kReferenceWindow; ++i)
+      last.reference[i] = unicycle_step(last.reference[i - 1], last.reference_twist, 0.01);
+    out = c.step(last);
+  }
+  return out;
+}
+
+IoncSettings<double> switch_test_settings() {
+  auto s = default_ionc_settings<double>();
+  s.predict_to_actuation = false;  // the law on the measured state itself
+  return s;
+}
+
+TEST(IoncSwitches, LookAheadHoldTakesTheNextDesiredCurrentAsThePresentOne) {
+  for (const LookAhead mode : {LookAhead::kHold, LookAhead::kPredict}) {
+    auto s = switch_test_settings();
+    s.look_ahead = mode;
+    Ionc<double> c;
+    ASSERT_TRUE(c.configure(s));
+    IoncInput<double> in;
+    const auto out = run_ticks(c, in);
+    const auto& nn = c.identifier();
+    const NeuralDrift<double> d = nn.drift(in.chi, nn.features_of(in.chi));
+    const Mat2<double> g3 = nn.gains().w3.asDiagonal();
+    // Feedforward with chi_3delta,k+1 = chi_3delta,k: u = -(learned drift) / w'_3 + (33) on z_3.
+    const Vec2<double> held = -(d.current - in.chi.current).cwiseQuotient(nn.gains().w3) +
+                              inverse_optimal_law<double>(out.z3, g3, s.law);
+    if (mode == LookAhead::kHold)
+      EXPECT_LT((out.u_unsaturated - held).norm(), 1e-9);
+    else
+      EXPECT_GT((out.u_unsaturated - held).norm(), 1e-3)
+          << "the predicted look-ahead adds its own feedforward";
+  }
+}
+
+TEST(IoncSwitches, WithoutFeedforwardTheLawActsOnTheWholeVoltage) {
+  auto s = switch_test_settings();
+  s.look_ahead = LookAhead::kHold;  // chi_3delta,k+1 = chi_3delta,k, readable from the output
+  s.feedforward = false;
+  Ionc<double> c;
+  ASSERT_TRUE(c.configure(s));
+  IoncInput<double> in;
+  const auto out = run_ticks(c, in);
+  const auto& nn = c.identifier();
+  const NeuralDrift<double> d = nn.drift(in.chi, nn.features_of(in.chi));
+  // (33) literally: f = w_3 phi_3 (with the known structure) - chi_3delta,k+1, g = w'_3.
+  const Vec2<double> literal =
+      inverse_optimal_law<double>(d.current - out.current_desired, nn.gains().w3.asDiagonal(), s.law);
+  EXPECT_LT((out.u_unsaturated - literal).norm(), 1e-9);
+  s.feedforward = true;
+  Ionc<double> ff;
+  ASSERT_TRUE(ff.configure(s));
+  IoncInput<double> in_ff;
+  EXPECT_GT((run_ticks(ff, in_ff).u_unsaturated - literal).norm(), 1e-3);
+}
+
+TEST(IoncSwitches, TwistAheadIntegratesTheLookAheadWithThePredictedTwists) {
+  const auto u_of = [](bool twist_ahead, bool has, double v_ahead) {
+    auto s = switch_test_settings();
+    s.twist_ahead = twist_ahead;
+    Ionc<double> c;
+    EXPECT_TRUE(c.configure(s));
+    BlockState<double> chi;
+    chi.wheel << 0.5, 0.5;
+    auto in = straight_input<double>(chi, Vec3<double>::Zero(), 0.1, 0.01);
+    in.has_twist_ahead = has;
+    in.twist_ahead = {Twist<double>{v_ahead, 0.0}, Twist<double>{v_ahead, 0.0}};
+    return c.step(in).u_unsaturated;
+  };
+  const Vec2<double> held = u_of(false, false, 0.0);
+  EXPECT_EQ(u_of(false, true, 0.3), held) << "off: the predicted twists are ignored";
+  EXPECT_EQ(u_of(true, true, 0.1), held) << "the predicted twists equal to the held one: the same window";
+  EXPECT_GT((u_of(true, true, 0.3) - held).norm(), 1e-6) << "a ramping twist moves chi_1delta,k+2, k+3";
+}
+
 }  // namespace
 }  // namespace diffbot::core
