@@ -24,6 +24,15 @@ class VisionReferenceNode {
         rearm_(s.vision.rearm),
         timeout_us_(static_cast<std::uint64_t>(s.vision.reference_timeout * 1e6)) {}
 
+  /// A frame the node received: the controller's TelemetryPose is the odometry the bridge runs on.
+  void observe(const hal::CanRxFrame& rx) {
+    protocol::TelemetryPose pose;
+    std::uint8_t counter = 0;
+    if (protocol::identify(rx.frame.id, ids_) == protocol::MessageKind::kTelemetryPose &&
+        protocol::decode(rx.frame, ids_, pose, counter) == protocol::DecodeStatus::kOk)
+      references_.odometry(pose.x, pose.y, pose.theta);
+  }
+
   /// Takes a camera frame when one is due and sends its reference, if it has one.
   ReferencePoll poll(Bus& bus, std::uint64_t now_us, const Eigen::Vector3d& true_pose) {
     const auto frame = references_.poll(static_cast<double>(now_us) * 1e-6, true_pose);

@@ -69,6 +69,7 @@ nlohmann::ordered_json summary_json(const Scenario& s, const std::string& contro
   j["final_faults"] = r.final_faults;
   j["events"] = nlohmann::ordered_json::array();
   for (const auto& [t, e] : r.events) j["events"].push_back({{"t", t}, {"state", e}});
+  if (r.vision_bridged_frames) j["vision"]["bridged_frames"] = *r.vision_bridged_frames;
   if (r.bus) j["bus"] = bus_json(*r.bus);
   return j;
 }

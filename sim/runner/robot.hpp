@@ -28,6 +28,9 @@ class ScenarioReferences {
   explicit ScenarioReferences(const Scenario& s) : truth_(reference_source_config(s), s.goal) {
     if (s.references == ReferenceMode::kVision) vision_ = std::make_unique<VisionReferenceNode<P>>(s, ids_);
   }
+  void observe(const hal::CanRxFrame& rx) {
+    if (vision_) vision_->observe(rx);
+  }
   ReferencePoll poll(P& bus, std::uint64_t now_us, const core::Vec3<double>& true_pose) {
     return vision_ ? vision_->poll(bus, now_us, true_pose) : truth_.poll(bus, now_us, true_pose);
   }

@@ -184,8 +184,9 @@ void run_robot(World& world, Task& task, References& references, BenchNode<typen
     bench.poll(world.bench_port(), t);
     world.poll(t);
     if (has_pending && t >= pending_at) flush();  // the command has reached the drives
-    // The companion computer does not listen to the controller's frames here.
+    // The companion computer hears the controller's frames (its odometry) if its node takes them.
     while (world.reference_port().receive(ignored)) {
+      if constexpr (requires { references.observe(ignored); }) references.observe(ignored);
     }
     const bool silent = s.references_stop_us > 0 && t >= s.references_stop_us &&
                         !(s.references_resume_us > 0 && t >= s.references_resume_us);

@@ -254,6 +254,9 @@ RunResult run_in(const Scenario& s, World& world, const typename C::Settings& se
   RunResult result;
   result.summary = summary.finish(s.goal, controller_covariance_resets(robot->task().controller()));
   outcome.finish(result);
+  if (const auto* v = robot->references().vision();
+      v != nullptr && s.vision.bridge_distance > 0.0 && s.vision.bridge_time > 0.0)
+    result.vision_bridged_frames = v->references().bridged_frames();
   if constexpr (std::is_same_v<World, VirtualBusWorld>) {
     result.bus =
         world.report(robot->task(), robot->schedule().ticks * robot->schedule().period_us,

@@ -54,6 +54,8 @@ struct RunResult {
   /// State changes of the controller, with time [s] and the latched fault bits.
   std::vector<std::pair<double, std::string>> events;
   std::optional<BusReport> bus;
+  /// Camera frames whose reference was bridged with odometry; set when the bridge is on (vision.bridge_*).
+  std::optional<std::uint32_t> vision_bridged_frames;
 };
 
 using TickSink = std::function<void(const TickRecord&)>;

@@ -142,6 +142,10 @@ struct VisionSettings {
   /// for at most search_turn of commanded turn; 0: it waits.
   double search_rate = 0.3;                      ///< [rad/s], positive: to the left
   double search_turn = 2.0 * 3.141592653589793;  ///< [rad]
+  /// After the first sighting, frames without an estimate carry the last fix forward with the controller's
+  /// odometry (vision::OdometryBridge) for at most this path length and this time; either 0: off.
+  double bridge_distance = 0.0;  ///< [m]
+  double bridge_time = 0.0;      ///< [s]
   TargetSettings target{};
   /// A circle seen by one camera only (at the image border) makes the frame bad; false: it is left out and
   /// the frame still gives a pose from the circles both cameras see (vision::MatchConfig).

@@ -49,12 +49,15 @@ VisionReferences::VisionReferences(const Scenario& s) : settings_(s.vision) {
     hidden_camera_ = std::make_unique<StereoCamera>(hidden);
   }
   sink_ = std::make_unique<Sink>();
-  node_ =
-      std::make_unique<vision::VisionNode>(vision::StereoPipeline(pipeline, dl, dr), s.planner, *sink_,
-                                           vision::TargetSearch{s.vision.search_rate, s.vision.search_turn});
+  node_ = std::make_unique<vision::VisionNode>(
+      vision::StereoPipeline(pipeline, dl, dr), s.planner, *sink_,
+      vision::TargetSearch{s.vision.search_rate, s.vision.search_turn},
+      vision::OdometryBridge{s.vision.bridge_distance, s.vision.bridge_time});
 }
 
 VisionReferences::~VisionReferences() = default;
+
+void VisionReferences::odometry(double x, double y, double theta) { node_->odometry(x, y, theta); }
 
 std::optional<vision::FrameReport> VisionReferences::poll(double t, const Eigen::Vector3d& true_pose) {
   if (t + 1e-9 < next_frame_) return std::nullopt;
@@ -65,6 +68,7 @@ std::optional<vision::FrameReport> VisionReferences::poll(double t, const Eigen:
   vision::FrameReport report = node_->process(left_, right_, t);
   ++frames_;
   if (!report.sent) ++misses_;
+  if (report.bridged) ++bridged_;
   return report;
 }
 

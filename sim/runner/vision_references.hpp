@@ -3,7 +3,7 @@
 /// pipeline of paper section 6 and the planner of planner.type, at the camera rate. It produces a reference
 /// twist only for frames with a pose estimate; a frame without one (target hidden, too few circles...)
 /// produces nothing, never a made-up value -- apart from the search turn before the target is first seen
-/// (vision.search_rate, vision::TargetSearch).
+/// (vision.search_rate, vision::TargetSearch) and the odometry bridge after it (vision.bridge_*).
 
 #include <memory>
 #include <optional>
@@ -33,8 +33,14 @@ class VisionReferences {
   /// Takes a frame when one is due at time t [s] (true pose [x, y, theta]); returns its report then.
   std::optional<vision::FrameReport> poll(double t, const Eigen::Vector3d& true_pose);
 
+  /// The robot's odometry, the controller's own estimate (never the true pose): the bridge's input.
+  void odometry(double x, double y, double theta);
+
   [[nodiscard]] unsigned frames() const { return frames_; }
+  /// Frames that sent no reference.
   [[nodiscard]] unsigned frames_without_estimate() const { return misses_; }
+  /// Frames whose reference came from the odometry bridge (no estimate of their own).
+  [[nodiscard]] unsigned bridged_frames() const { return bridged_; }
 
  private:
   struct Sink;
@@ -45,7 +51,7 @@ class VisionReferences {
   std::unique_ptr<vision::VisionNode> node_;
   vision::Image left_, right_;
   double next_frame_ = 0.0;
-  unsigned frames_ = 0, misses_ = 0;
+  unsigned frames_ = 0, misses_ = 0, bridged_ = 0;
 };
 
 }  // namespace diffbot::sim

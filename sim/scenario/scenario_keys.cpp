@@ -603,6 +603,12 @@ Registry build_registry() {
              [](Scenario& s) -> double& { return s.vision.search_rate; });
   add_number(r, "vision.search_turn", non_negative(100.0, "a search angle", "rad"),
              [](Scenario& s) -> double& { return s.vision.search_turn; });
+  add_number(r, "vision.bridge_distance",
+             with_note(non_negative(1e3, "an odometry path length", "m"), "0: no odometry bridge"),
+             [](Scenario& s) -> double& { return s.vision.bridge_distance; });
+  add_number(r, "vision.bridge_time",
+             with_note(non_negative(kMaxTime, "a duration", "s"), "0: no odometry bridge"),
+             [](Scenario& s) -> double& { return s.vision.bridge_time; });
   // The board stands in front of the goal unless x, y or facing place it. x and y cover any goal (|x|, |y| <=
   // 1e6) plus the distance, since validate_scenario() checks the placement in effect.
   add_number(r, "vision.target.distance", positive(1e3, "a distance beyond the goal", "m"),

@@ -7,6 +7,8 @@
 #include <numbers>
 #include <vector>
 
+#include <Eigen/Geometry>
+
 #include "camera/camera_bridge.hpp"
 #include "camera/stereo_camera.hpp"
 
@@ -126,6 +128,112 @@ TEST(VisionNode, ArrivalIsLatchedUntilReset) {
   const FrameReport again = node.process(l, r, 0.2);
   EXPECT_EQ(again.frame, 0u);
   EXPECT_GT(again.plan.twist.v, 0.0);
+}
+
+// SE(2) composition with Eigen's isometries, independent of the node's own arithmetic.
+Eigen::Isometry2d iso(double x, double y, double theta) {
+  Eigen::Isometry2d m = Eigen::Isometry2d::Identity();
+  m.translate(Eigen::Vector2d(x, y));
+  m.rotate(theta);
+  return m;
+}
+
+struct BridgeFixture : Fixture {
+  core::PlannerSettings<double> pose_planner = [] {
+    core::PlannerSettings<double> p;
+    p.type = core::PlannerType::kPose;
+    return p;
+  }();
+  Image away_l, away_r, seen_l, seen_r;
+  const Eigen::Vector3d seen{1.0, -0.6, 0.1};
+  BridgeFixture() {
+    cam.render(Eigen::Vector3d(0, 0, std::numbers::pi / 2), away_l, away_r);  // target out of view
+    cam.render(seen, seen_l, seen_r);
+  }
+};
+
+TEST(VisionNode, BridgePropagatesTheLastFixWithOdometry) {
+  BridgeFixture f;
+  VisionNode node(f.pipeline(), f.pose_planner, f.sink, {}, OdometryBridge{1.0, 2.0});
+  // The odometry frame is arbitrary: only the motion since the fix counts.
+  const Eigen::Isometry2d odom_fix = iso(5.0, -3.0, 2.0);
+  node.odometry(5.0, -3.0, 2.0);
+  const FrameReport fix = node.process(f.seen_l, f.seen_r, 1.0);
+  ASSERT_TRUE(fix.estimate.ok);
+  // The robot drives 0.3 m forward, 0.05 m to the left and turns 0.8 rad (in its frame at the fix).
+  const Eigen::Isometry2d odom_now = odom_fix * iso(0.3, 0.05, 0.8);
+  const double theta_now = std::atan2(odom_now.linear()(1, 0), odom_now.linear()(0, 0));
+  node.odometry(odom_now.translation().x(), odom_now.translation().y(), theta_now);
+  const FrameReport b = node.process(f.away_l, f.away_r, 1.5);
+  EXPECT_FALSE(b.estimate.ok);
+  ASSERT_TRUE(b.sent);
+  EXPECT_TRUE(b.bridged);
+  EXPECT_FALSE(b.searching);
+  const Eigen::Isometry2d expected =
+      iso(fix.estimate.pose.x, fix.estimate.pose.y, fix.estimate.pose.theta) * odom_fix.inverse() * odom_now;
+  EXPECT_NEAR(b.bridged_pose.x, expected.translation().x(), 1e-12);
+  EXPECT_NEAR(b.bridged_pose.y, expected.translation().y(), 1e-12);
+  EXPECT_NEAR(b.bridged_pose.theta, fix.estimate.pose.theta + 0.8, 1e-12);
+  // Against the truth: the robot's pose relative to the goal after that motion (clean images).
+  const Eigen::Isometry2d world_now = iso(f.seen(0), f.seen(1), f.seen(2)) * iso(0.3, 0.05, 0.8);
+  const auto truth = core::relative_pose<double>(
+      kGoal, Eigen::Vector3d(world_now.translation().x(), world_now.translation().y(), f.seen(2) + 0.8));
+  EXPECT_NEAR(b.bridged_pose.x, truth.x, 0.02);
+  EXPECT_NEAR(b.bridged_pose.y, truth.y, 0.02);
+  EXPECT_NEAR(b.bridged_pose.theta, truth.theta, 0.01);
+  // The planner ran on the propagated pose, and the sink got it.
+  core::PosePlanner<double> planner;
+  (void)planner.update(fix.estimate.pose, f.pose_planner);
+  const auto plan = planner.update(b.bridged_pose, f.pose_planner);
+  EXPECT_DOUBLE_EQ(b.plan.twist.v, plan.twist.v);
+  EXPECT_DOUBLE_EQ(b.plan.twist.omega, plan.twist.omega);
+  ASSERT_EQ(f.sent.size(), 2u);
+  EXPECT_DOUBLE_EQ(f.sent[1].pose.x, b.bridged_pose.x);
+}
+
+TEST(VisionNode, BridgeStopsAtItsLimitsAndAGoodFrameResetsThem) {
+  BridgeFixture f;
+  VisionNode node(f.pipeline(), f.pose_planner, f.sink, {}, OdometryBridge{1.0, 2.0});
+  node.odometry(0.0, 0.0, 0.0);
+  ASSERT_TRUE(node.process(f.seen_l, f.seen_r, 10.0).estimate.ok);
+  EXPECT_TRUE(node.process(f.away_l, f.away_r, 11.9).bridged);
+  const FrameReport late = node.process(f.away_l, f.away_r, 12.1);  // 2.1 s after the fix
+  EXPECT_FALSE(late.sent);
+  EXPECT_FALSE(late.bridged);
+  // A good frame is a new fix: the clock and the distance start again.
+  ASSERT_TRUE(node.process(f.seen_l, f.seen_r, 12.2).estimate.ok);
+  EXPECT_TRUE(node.process(f.away_l, f.away_r, 14.1).bridged);
+  // The distance is the odometry's path length, not the displacement: 0.3 m out and back, twice.
+  for (double x : {0.3, 0.0, 0.3}) node.odometry(x, 0.0, 0.0);
+  EXPECT_TRUE(node.process(f.away_l, f.away_r, 14.15).bridged);  // 0.9 m travelled, ...
+  node.odometry(0.0, 0.0, 0.0);                                  // ... 1.2 m, 0 m from the fix
+  EXPECT_FALSE(node.process(f.away_l, f.away_r, 14.18).sent);
+  ASSERT_TRUE(node.process(f.seen_l, f.seen_r, 14.2).estimate.ok);
+  node.odometry(0.5, 0.0, 0.0);
+  EXPECT_TRUE(node.process(f.away_l, f.away_r, 14.3).bridged);
+}
+
+TEST(VisionNode, NoBridgeBeforeAcquisitionWithoutOdometryOrWhenOff) {
+  BridgeFixture f;
+  VisionNode node(f.pipeline(), f.pose_planner, f.sink, {}, OdometryBridge{1.0, 2.0});
+  node.odometry(0.0, 0.0, 0.0);
+  EXPECT_FALSE(node.process(f.away_l, f.away_r, 0.0).sent);  // never seen: nothing to propagate
+  // After reset() the fix is forgotten along with the first sighting.
+  ASSERT_TRUE(node.process(f.seen_l, f.seen_r, 0.1).estimate.ok);
+  node.reset();
+  EXPECT_FALSE(node.process(f.away_l, f.away_r, 0.2).sent);
+  // A fix taken without any odometry cannot be propagated.
+  VisionNode blind(f.pipeline(), f.pose_planner, f.sink, {}, OdometryBridge{1.0, 2.0});
+  ASSERT_TRUE(blind.process(f.seen_l, f.seen_r, 0.0).estimate.ok);
+  blind.odometry(0.1, 0.0, 0.0);
+  EXPECT_FALSE(blind.process(f.away_l, f.away_r, 0.1).sent);
+  // Either limit 0 turns the bridge off.
+  for (const OdometryBridge off : {OdometryBridge{0.0, 2.0}, OdometryBridge{1.0, 0.0}}) {
+    VisionNode plain(f.pipeline(), f.pose_planner, f.sink, {}, off);
+    plain.odometry(0.0, 0.0, 0.0);
+    ASSERT_TRUE(plain.process(f.seen_l, f.seen_r, 0.0).estimate.ok);
+    EXPECT_FALSE(plain.process(f.away_l, f.away_r, 0.1).sent);
+  }
 }
 
 TEST(VisionNode, PaperScenarioClosesTheLoopOnVisionAlone) {

@@ -2,7 +2,8 @@
 /// The companion vision node: stereo pair -> StereoPipeline -> the planner PlannerSettings::type names (the
 /// paper's (47)-(52) or the pose planner) -> sink.
 /// One call per image pair; a good frame updates the planner and sends (v_r, omega_r); a bad frame leaves the
-/// planner untouched and sends nothing (see reference_sink.hpp) -- except while searching (TargetSearch).
+/// planner untouched and sends nothing (see reference_sink.hpp) -- except while searching (TargetSearch) or
+/// bridging with odometry (OdometryBridge).
 
 #include <cstdint>
 
@@ -22,25 +23,44 @@ struct TargetSearch {
   double max_angle = 2.0 * 3.141592653589793;  ///< give up after this much commanded turn [rad]
 };
 
+/// After the target has been acquired, a frame without an estimate may be bridged: the last vision fix is
+/// carried forward with the robot's own wheel odometry since that fix (rel = rel_fix o (odom_fix^-1 o
+/// odom_now)) and the planner keeps running on it, so that the robot can turn through a stretch where the
+/// board is out of view. Odometry drifts, so the bridge is bounded by the path length the odometry reports
+/// and by the time since the fix; past either limit the node falls silent and the firmware's watchdog brakes.
+/// Either limit 0 disables bridging. A good frame replaces the fix.
+struct OdometryBridge {
+  double max_distance = 0.0;  ///< [m] odometry path length since the fix
+  double max_time = 0.0;      ///< [s] since the fix
+  [[nodiscard]] bool enabled() const { return max_distance > 0.0 && max_time > 0.0; }
+};
+
 struct FrameReport {
   std::uint64_t frame = 0;
   double t = 0.0;  ///< [s]
   PoseEstimate estimate{};
-  bool sent = false;                   ///< a reference went to the sink
-  bool searching = false;              ///< ... and it was a search turn (TargetSearch), not the planner's
-  core::PlannerOutput<double> plan{};  ///< valid when sent
+  bool sent = false;       ///< a reference went to the sink
+  bool searching = false;  ///< ... and it was a search turn (TargetSearch), not the planner's
+  bool bridged = false;    ///< ... and it came from the odometry bridge (OdometryBridge)
+  core::RelativePose<double> bridged_pose{};  ///< the propagated fix the plan used, valid when bridged
+  core::PlannerOutput<double> plan{};         ///< valid when sent
 };
 
 class VisionNode {
  public:
   /// `sink` must outlive the node. |search.rate| is bounded by planner.omega_max.
   VisionNode(StereoPipeline pipeline, const core::PlannerSettings<double>& planner, ReferenceSink& sink,
-             const TargetSearch& search = {});
+             const TargetSearch& search = {}, const OdometryBridge& bridge = {});
+
+  /// The robot's latest wheel odometry [x, y, theta] in its odometry frame (the controller's TelemetryPose).
+  /// A fix pairs its frame with the latest odometry given before process(): the sample at or before the
+  /// frame's time.
+  void odometry(double x, double y, double theta);
 
   /// Processes the pair taken at time t. O(pixels).
   FrameReport process(const Image& left, const Image& right, double t);
 
-  /// Forgets the planner's arrival latch and the first sighting, and restarts the frame count.
+  /// Forgets the planner's arrival latch, the first sighting and the fix, and restarts the frame count.
   void reset();
 
   [[nodiscard]] StereoPipeline& pipeline() { return pipeline_; }
@@ -55,6 +75,17 @@ class VisionNode {
   std::uint64_t frame_ = 0;
   bool acquired_ = false;  ///< a good frame since reset(): no more searching
   double search_start_ = 0.0;
+  OdometryBridge bridge_;
+  struct Odometry {
+    double x = 0.0, y = 0.0, theta = 0.0;
+  };
+  Odometry odom_{};
+  bool have_odom_ = false;
+  core::RelativePose<double> fix_rel_{};  ///< the last good frame's estimate ...
+  Odometry fix_odom_{};                   ///< ... the odometry then ...
+  double fix_t_ = 0.0;                    ///< ... and its time
+  bool have_fix_ = false;
+  double travelled_ = 0.0;  ///< odometry path length since the fix [m]
 };
 
 }  // namespace diffbot::vision
