@@ -147,9 +147,10 @@ struct VisionSettings {
   double bridge_distance = 0.0;  ///< [m]
   double bridge_time = 0.0;      ///< [s]
   TargetSettings target{};
-  /// A circle seen by one camera only (at the image border) makes the frame bad; false: it is left out and
-  /// the frame still gives a pose from the circles both cameras see (vision::MatchConfig).
-  bool require_equal_counts = true;
+  /// true: a circle seen by one camera only (at the image border) makes the frame bad; false: it is left out
+  /// and the frame still gives a pose from the circles both cameras see, each pairing still checked
+  /// (vision::MatchConfig). false keeps the board in use while the image border cuts it (docs/planner.md).
+  bool require_equal_counts = false;
 };
 
 struct Scenario {

@@ -66,5 +66,20 @@ TEST(VisionLoop, OverTheBusTheFirmwareFaultsBrakesAndIsRearmedByTheVisionNode) {
   EXPECT_LT(log.result.events[3].first, 9.1);
 }
 
+TEST(VisionLoop, OdometryBridgeCarriesTheRobotThroughALargeTurn) {
+  // The board in front of goal (1.5, 0, 1.2) leaves the field of view as the robot turns towards the goal.
+  const std::vector<std::string> goal = {"planner.type=pose", "goal=1.5,0,1.2", "duration=20"};
+  std::vector<std::string> bridged = goal;
+  bridged.insert(bridged.end(), {"vision.bridge_distance=2", "vision.bridge_time=10"});
+  const RunResult off = run_closed_loop(scenario(goal));
+  EXPECT_GT(off.summary.goal_error, 0.5) << "without the bridge the watchdog brakes on the way";
+  EXPECT_FALSE(off.vision_bridged_frames) << "not counted when the bridge is off";
+  const RunResult on = run_closed_loop(scenario(bridged));
+  EXPECT_LE(on.summary.goal_error, 0.05);
+  ASSERT_TRUE(on.vision_bridged_frames);
+  EXPECT_GT(*on.vision_bridged_frames, 30u);
+  EXPECT_EQ(on.final_state, "running");
+}
+
 }  // namespace
 }  // namespace diffbot::sim
