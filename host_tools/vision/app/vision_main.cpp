@@ -133,7 +133,8 @@ struct CanRun {
   double time_scale = 1.0;
   double fps = 30.0;
   bool json = false;
-  std::string lockstep_fifo;  ///< non-empty: lock-step follower
+  std::string lockstep_fifo;                 ///< non-empty: lock-step follower
+  diffbot::vision::OdometryBridge bridge{};  ///< fed by the controller's TelemetryPose
 };
 
 template <class Bus, class WaitStep, class StepDone>
@@ -142,7 +143,7 @@ int can_loop(const CanRun& o, Bus& bus, WaitStep wait_step, StepDone step_done,
              const diffbot::core::PlannerSettings<double>& planner, const std::vector<FramePair>& frames) {
   namespace tools = diffbot::tools;
   diffbot::vision::CanReferenceSink<Bus> sink(bus, o.bus.ids);
-  diffbot::vision::VisionNode node(std::move(pipeline), planner, sink);
+  diffbot::vision::VisionNode node(std::move(pipeline), planner, sink, {}, o.bridge);
   tools::TruthPoseReceiver truth(o.bus.ids);
   const auto camera_period_us = static_cast<std::uint64_t>(std::llround(1e6 / o.fps));
   const auto end_us = static_cast<std::uint64_t>(o.bus.duration_s * 1e6);
@@ -167,7 +168,14 @@ int can_loop(const CanRun& o, Bus& bus, WaitStep wait_step, StepDone step_done,
     if (!start_us) start_us = now;
     const std::uint64_t wall_start = diffbot::hal::LinuxMonotonicClock{}.now_us();
     diffbot::hal::CanRxFrame rx;
-    while (bus.receive(rx)) (void)truth.on_frame(rx);
+    while (bus.receive(rx)) {
+      (void)truth.on_frame(rx);
+      diffbot::protocol::TelemetryPose odometry;
+      std::uint8_t counter = 0;
+      if (diffbot::protocol::decode(rx.frame, o.bus.ids, odometry, counter) ==
+          diffbot::protocol::DecodeStatus::kOk)
+        node.odometry(odometry.x, odometry.y, odometry.theta);
+    }
     if (next_frame_us && now < *next_frame_us) {  // no camera frame due in this step
       step_done();
       continue;
@@ -200,6 +208,10 @@ int can_loop(const CanRun& o, Bus& bus, WaitStep wait_step, StepDone step_done,
                 << '\n';
       if (report.estimate.ok) {
         condition = "estimates ok, references sent";
+      } else if (report.bridged) {
+        condition = std::string("no estimate (") + diffbot::vision::to_string(report.estimate.reason) +
+                    "): bridged with odometry, reference sent";
+        ++no_estimate;
       } else {
         condition = std::string("no estimate (") + diffbot::vision::to_string(report.estimate.reason) +
                     "): no reference sent";
@@ -259,11 +271,13 @@ int run_on_can(const CanRun& o, diffbot::hal::SocketCanBus& socket, diffbot::sim
   }
   const tools::ScaledTime time(o.time_scale);
   CanBus bus(socket, time);
-  const diffbot::hal::CanFilter truth_filter{
-      diffbot::protocol::frame_id(diffbot::protocol::MessageKind::kSimTruthPose, o.bus.ids),
-      diffbot::hal::kCanStandardIdMask};
-  // Nothing but the true pose is read; without --render-from-can the filter keeps the queue empty too.
-  (void)bus.set_filters(&truth_filter, 1);
+  const diffbot::hal::CanFilter filters[] = {
+      {diffbot::protocol::frame_id(diffbot::protocol::MessageKind::kSimTruthPose, o.bus.ids),
+       diffbot::hal::kCanStandardIdMask},
+      {diffbot::protocol::frame_id(diffbot::protocol::MessageKind::kTelemetryPose, o.bus.ids),
+       diffbot::hal::kCanStandardIdMask}};
+  // The true pose, and the controller's odometry when the bridge is on; nothing else is read.
+  (void)bus.set_filters(filters, o.bridge.enabled() ? 2 : 1);
   std::string error;
   auto loop = tools::PeriodicLoop::create(static_cast<std::uint64_t>(std::llround(1e6 / o.fps)), 0, time,
                                           diffbot::hal::stop_requested(), error);
@@ -292,6 +306,7 @@ struct Options {
   bool render_from_can = false;
   double truth_max_age_ms = 100.0, time_scale = 1.0;
   std::string lockstep_fifo;
+  diffbot::vision::OdometryBridge bridge{};
   diffbot::tools::LiveRun live;  ///< --left/--right naming /dev/ devices, or --stereo
   std::string capture_format = "yuyv";
   std::string calibration;  ///< stereo calibration (diffbot-calibrate): rectify every pair
@@ -388,6 +403,14 @@ void define_cli(CLI::App& app, Options& o) {
                  "with --render-from-can: render nothing when the latest SimTruthPose is older than this")
       ->check(CLI::Range(1.0, 10000.0))
       ->capture_default_str();
+  app.add_option(
+         "--bridge-distance", o.bridge.max_distance,
+         "with --can: after the first sighting, bridge frames without an estimate with the controller's "
+         "odometry (TelemetryPose) for at most this path length [m]; 0: off (docs/planner.md)")
+      ->check(CLI::Range(0.0, 1000.0));
+  app.add_option("--bridge-time", o.bridge.max_time,
+                 "with --can: ... and at most this long after the last fix [s]; 0: off")
+      ->check(CLI::Range(0.0, 3600.0));
   app.add_option("--time-scale", o.time_scale,
                  "with --can: slow motion, simulated time = S x CLOCK_MONOTONIC (0 < S <= 1; the same S on "
                  "every process of the bus)")
@@ -520,6 +543,7 @@ int run_can(const Options& o, diffbot::hal::SocketCanBus& socket, diffbot::sim::
   can.fps = o.fps;
   can.json = o.json;
   can.lockstep_fifo = o.lockstep_fifo;
+  can.bridge = o.bridge;
   return run_on_can(can, socket, cam, std::move(pipeline), o.planner, frames);
 }
 

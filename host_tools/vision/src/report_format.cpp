@@ -22,6 +22,16 @@ const char* to_string(core::PlannerPhase p) {
 std::string format_text(const FrameReport& r) {
   char buf[512];
   const PoseEstimate& e = r.estimate;
+  if (!e.ok && r.bridged) {
+    std::snprintf(
+        buf, sizeof buf,
+        "frame %llu t=%.3f no-estimate reason=%s bridged x=%+.4f y=%+.4f theta=%+.3fdeg -> v_r=%+.4f "
+        "omega_r=%+.4f %s",
+        static_cast<unsigned long long>(r.frame), r.t, to_string(e.reason), r.bridged_pose.x,
+        r.bridged_pose.y, r.bridged_pose.theta * 180.0 / std::numbers::pi, r.plan.twist.v, r.plan.twist.omega,
+        to_string(r.plan.phase));
+    return buf;
+  }
   if (!e.ok) {
     std::snprintf(
         buf, sizeof buf, "frame %llu t=%.3f no-estimate reason=%s left=%d right=%d -> no reference sent",
@@ -56,6 +66,8 @@ std::string format_json(const FrameReport& r, const std::string& source) {
     j["pose"] = nullptr;
     j["fit_rms"] = nullptr;
   }
+  if (r.bridged)  // only then, so that the output without the odometry bridge stays as it was
+    j["bridged"] = {{"x", r.bridged_pose.x}, {"y", r.bridged_pose.y}, {"theta", r.bridged_pose.theta}};
   if (r.sent) {
     j["v_r"] = r.plan.twist.v;
     j["omega_r"] = r.plan.twist.omega;
