@@ -50,6 +50,24 @@ TEST(ReportFormat, TextOfABadFrameSaysWhyAndThatNothingWasSent) {
   EXPECT_EQ(s.find("v_r"), std::string::npos);
 }
 
+TEST(ReportFormat, ABridgedFrameShowsThePropagatedPoseAndItsReference) {
+  FrameReport r = bad();
+  r.sent = r.bridged = true;
+  r.bridged_pose = {-1.25, 0.5, 0.1};
+  r.plan.twist = {0.15, 0.3};
+  const std::string s = format_text(r);
+  EXPECT_NE(s.find("no-estimate reason=mismatched_counts bridged x=-1.2500 y=+0.5000"), std::string::npos);
+  EXPECT_NE(s.find("v_r=+0.1500"), std::string::npos);
+  EXPECT_EQ(s.find("no reference sent"), std::string::npos);
+  const auto j = nlohmann::json::parse(format_json(r, "can"));
+  EXPECT_EQ(j["ok"], false);
+  EXPECT_DOUBLE_EQ(j["bridged"]["x"].get<double>(), -1.25);
+  EXPECT_DOUBLE_EQ(j["v_r"].get<double>(), 0.15);
+  // Frames that were not bridged keep their former fields only.
+  EXPECT_FALSE(nlohmann::json::parse(format_json(bad(), "can")).contains("bridged"));
+  EXPECT_FALSE(nlohmann::json::parse(format_json(good(), "can")).contains("bridged"));
+}
+
 TEST(ReportFormat, JsonCarriesTheSameFields) {
   const auto j = nlohmann::json::parse(format_json(good(), "render:0,0,0"));
   EXPECT_EQ(j["frame"], 3);
