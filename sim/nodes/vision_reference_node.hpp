@@ -1,9 +1,9 @@
 #pragma once
 /// The companion vision computer as a CAN node: the rendered camera, the stereo pipeline and the planner
-/// (VisionReferences), sending a Reference frame for every camera frame with a pose estimate and nothing for
-/// the others. After a gap longer than the firmware's reference timeout it re-arms the controller with a
-/// clear-faults command along with the first fresh reference (the firmware braked and latched the fault).
-/// Host code.
+/// (VisionReferences), sending a Reference frame for every camera frame with a pose estimate (or bridged
+/// with the controller's odometry, vision.bridge_*) and nothing for the others. After a gap longer than the
+/// firmware's reference timeout it re-arms the controller with a clear-faults command along with the first
+/// fresh reference (the firmware braked and latched the fault). Host code.
 
 #include <cstdint>
 
