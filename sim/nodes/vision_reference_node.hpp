@@ -1,9 +1,9 @@
 #pragma once
 /// The companion vision computer as a CAN node: the rendered camera, the stereo pipeline and the planner
-/// (VisionReferences), sending a Reference frame for every camera frame with a pose estimate and nothing for
-/// the others. After a gap longer than the firmware's reference timeout it re-arms the controller with a
-/// clear-faults command along with the first fresh reference (the firmware braked and latched the fault).
-/// Host code.
+/// (VisionReferences), sending a Reference frame for every camera frame with a pose estimate (or bridged
+/// with the controller's odometry, vision.bridge_*) and nothing for the others. After a gap longer than the
+/// firmware's reference timeout it re-arms the controller with a clear-faults command along with the first
+/// fresh reference (the firmware braked and latched the fault). Host code.
 
 #include <cstdint>
 
@@ -23,6 +23,15 @@ class VisionReferenceNode {
         ids_(ids),
         rearm_(s.vision.rearm),
         timeout_us_(static_cast<std::uint64_t>(s.vision.reference_timeout * 1e6)) {}
+
+  /// A frame the node received: the controller's TelemetryPose is the odometry the bridge runs on.
+  void observe(const hal::CanRxFrame& rx) {
+    protocol::TelemetryPose pose;
+    std::uint8_t counter = 0;
+    if (protocol::identify(rx.frame.id, ids_) == protocol::MessageKind::kTelemetryPose &&
+        protocol::decode(rx.frame, ids_, pose, counter) == protocol::DecodeStatus::kOk)
+      references_.odometry(pose.x, pose.y, pose.theta);
+  }
 
   /// Takes a camera frame when one is due and sends its reference, if it has one.
   ReferencePoll poll(Bus& bus, std::uint64_t now_us, const Eigen::Vector3d& true_pose) {
