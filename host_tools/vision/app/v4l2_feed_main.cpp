@@ -37,13 +37,7 @@ namespace {
 using diffbot::vision::CaptureError;
 using diffbot::vision::Image;
 
-int xioctl(int fd, unsigned long request, void* arg) {
-  int r = 0;
-  do {
-    r = ::ioctl(fd, request, arg);
-  } while (r == -1 && errno == EINTR);
-  return r;
-}
+using diffbot::vision::xioctl;
 
 class Fd {
  public:

@@ -33,6 +33,7 @@
 #include "diffbot/bench/truth_pose.hpp"
 #include "diffbot/hal/stop_signal.hpp"
 #include "diffbot/vision/can_reference_sink.hpp"
+#include "diffbot/vision/frame_pair_source.hpp"
 #include "diffbot/vision/png_io.hpp"
 #include "diffbot/vision/report_format.hpp"
 #include "diffbot/vision/stereo_rectifier.hpp"
@@ -81,46 +82,17 @@ struct FramePair {
   std::optional<Eigen::Vector3d> pose;
 };
 
-// "left_<digits>.png" -> ("left", n); false for any other name.
-bool parse_frame_name(const std::string& file, std::string& side, unsigned long long& n) {
-  for (const char* s : {"left_", "right_"}) {
-    const std::string prefix(s);
-    if (file.rfind(prefix, 0) != 0 || file.size() <= prefix.size() + 4) continue;
-    if (file.compare(file.size() - 4, 4, ".png") != 0) continue;
-    const std::string digits = file.substr(prefix.size(), file.size() - prefix.size() - 4);
-    if (digits.empty() || digits.size() > 18 ||
-        !std::all_of(digits.begin(), digits.end(), [](char c) { return c >= '0' && c <= '9'; })) {
-      return false;
-    }
-    side = prefix.substr(0, prefix.size() - 1);
-    n = std::stoull(digits);
-    return true;
-  }
-  return false;
-}
-
 // left_<n>.png / right_<n>.png in numeric order; every left needs its right and vice versa.
 std::vector<FramePair> list_dir(const std::string& dir) {
-  if (!fs::is_directory(dir)) throw UsageError("--dir: not a directory: " + dir);
-  std::map<unsigned long long, FramePair> pairs;
-  for (const auto& entry : fs::directory_iterator(dir)) {
-    std::string side;
-    unsigned long long n = 0;
-    if (!parse_frame_name(entry.path().filename().string(), side, n)) continue;
-    FramePair& p = pairs[n];
-    (side == "left" ? p.left : p.right) = entry.path().string();
+  try {
+    const auto files = diffbot::vision::FilePairSource::from_dir(dir);
+    std::vector<FramePair> out;
+    for (std::size_t k = 0; k < files.size(); ++k)
+      out.push_back({files.left_files()[k], files.right_files()[k], std::nullopt});
+    return out;
+  } catch (const std::invalid_argument& e) {
+    throw UsageError(std::string("--dir: ") + e.what());
   }
-  std::vector<FramePair> out;
-  for (auto& [n, p] : pairs) {
-    if (p.left.empty() || p.right.empty()) {
-      throw UsageError("--dir: frame " + std::to_string(n) + " lacks its " +
-                       (p.left.empty() ? "left" : "right") + " image (" +
-                       (p.left.empty() ? p.right : p.left) + ")");
-    }
-    out.push_back(p);
-  }
-  if (out.empty()) throw UsageError("--dir: no left_<n>.png / right_<n>.png pairs in " + dir);
-  return out;
 }
 
 /// The node on a CAN bus: references go out as Reference frames, one per good frame. Frames come from the

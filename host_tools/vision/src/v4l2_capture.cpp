@@ -15,8 +15,6 @@
 
 namespace diffbot::vision {
 
-namespace {
-
 int xioctl(int fd, unsigned long request, void* arg) {
   int r = 0;
   do {
@@ -24,6 +22,8 @@ int xioctl(int fd, unsigned long request, void* arg) {
   } while (r == -1 && errno == EINTR);
   return r;
 }
+
+namespace {
 
 std::uint32_t fourcc(PixelFormat f) {
   return f == PixelFormat::kYuyv ? V4L2_PIX_FMT_YUYV : V4L2_PIX_FMT_MJPEG;

@@ -41,6 +41,8 @@ class FilePairSource final : public FramePairSource {
 
   std::optional<FramePair> next() override;
   [[nodiscard]] std::size_t size() const { return left_.size(); }
+  [[nodiscard]] const std::vector<std::string>& left_files() const { return left_; }
+  [[nodiscard]] const std::vector<std::string>& right_files() const { return right_; }
 
  private:
   std::vector<std::string> left_, right_;

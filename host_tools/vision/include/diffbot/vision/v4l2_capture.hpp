@@ -14,6 +14,9 @@ namespace diffbot::vision {
 enum class PixelFormat { kYuyv, kMjpeg };
 [[nodiscard]] const char* to_string(PixelFormat f);
 
+/// ioctl(2), retried while a signal interrupts it (EINTR).
+int xioctl(int fd, unsigned long request, void* arg);
+
 /// A device that cannot be used as asked: missing, busy, not a capture device, unsupported format. what()
 /// is one line that names the device and the reason.
 struct CaptureError : std::runtime_error {
