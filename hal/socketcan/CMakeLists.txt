@@ -12,5 +12,5 @@ diffbot_firmware_warnings(diffbot_socketcan)
 
 # Bench tool: what the robot's Linux binaries see on an interface (open error, state, frames, counters).
 add_executable(diffbot-can-probe tools/can_probe_main.cpp)
-target_link_libraries(diffbot-can-probe PRIVATE diffbot_socketcan)
+target_link_libraries(diffbot-can-probe PRIVATE diffbot_socketcan diffbot_candump)
 diffbot_host_warnings(diffbot-can-probe)

@@ -1,4 +1,4 @@
-# CAN bench tools: a DBC reader, a candump -L parser, diffbot-candecode and diffbot-canframe. Host only.
+# CAN bench tools: a DBC reader, a DBC-driven frame decoder, diffbot-candecode and diffbot-canframe. Host only.
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json REQUIRED)
 
@@ -8,9 +8,9 @@ target_include_directories(diffbot_dbc PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_features(diffbot_dbc PUBLIC cxx_std_20)
 diffbot_host_warnings(diffbot_dbc)
 
-add_library(diffbot_canbench STATIC candump.cpp frame_decoder.cpp)
+add_library(diffbot_canbench STATIC frame_decoder.cpp)
 target_include_directories(diffbot_canbench PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(diffbot_canbench PUBLIC diffbot_dbc diffbot_protocol diffbot_hal nlohmann_json::nlohmann_json)
+target_link_libraries(diffbot_canbench PUBLIC diffbot_dbc diffbot_protocol diffbot_hal diffbot_candump nlohmann_json::nlohmann_json)
 diffbot_host_warnings(diffbot_canbench)
 
 if(DIFFBOT_BUILD_FUZZERS)

@@ -18,8 +18,8 @@
 
 #include <CLI/CLI.hpp>
 
-#include "candump.hpp"
 #include "dbc.hpp"
+#include "diffbot/hal/candump.hpp"
 #include "frame_decoder.hpp"
 
 #ifndef DIFFBOT_DEFAULT_DBC
@@ -119,9 +119,9 @@ int main(int argc, char** argv) {
     std::size_t bad = 0;
     while (std::getline(*in, line)) {
       ++number;
-      if (tools::blank_line(line)) continue;
+      if (hal::blank_line(line)) continue;
       std::string error;
-      const auto record = tools::parse_candump_line(line, error);
+      const auto record = hal::parse_candump_line(line, error);
       if (!record) {
         ++bad;
         std::fprintf(stderr, "%s:%zu: %s\n", log_path == "-" ? "<stdin>" : log_path.c_str(), number,

@@ -15,7 +15,7 @@
 
 #include <CLI/CLI.hpp>
 
-#include "candump.hpp"
+#include "diffbot/hal/candump.hpp"
 #include "diffbot/protocol/messages.hpp"
 #include "diffbot/protocol/vesc.hpp"
 
@@ -289,6 +289,6 @@ int main(int argc, char** argv) {
                  app.get_subcommands().front()->get_name().c_str(), protocol::to_string(status));
     return 2;
   }
-  std::printf("%s\n", tools::format_frame(frame).c_str());
+  std::printf("%s\n", hal::format_frame(frame).c_str());
   return 0;
 }

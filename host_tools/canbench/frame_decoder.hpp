@@ -17,12 +17,15 @@
 
 #include <nlohmann/json.hpp>
 
-#include "candump.hpp"
 #include "dbc.hpp"
+#include "diffbot/hal/candump.hpp"
 #include "diffbot/protocol/e2e.hpp"
 #include "diffbot/protocol/messages.hpp"
 
 namespace diffbot::tools {
+
+using hal::CandumpRecord;
+using hal::hex_bytes;
 
 struct DecodedSignal {
   const dbc::Signal* signal = nullptr;

@@ -9,8 +9,8 @@
 #include <string>
 #include <string_view>
 
-#include "candump.hpp"
 #include "dbc.hpp"
+#include "diffbot/hal/candump.hpp"
 #include "frame_decoder.hpp"
 
 #include "fuzz_check.hpp"
@@ -27,7 +27,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   static tools::FrameDecoder decoder(database());
   const std::string_view line(reinterpret_cast<const char*>(data), size);
   std::string error;
-  const auto r = tools::parse_candump_line(line, error);
+  const auto r = hal::parse_candump_line(line, error);
   if (!r) {
     DIFFBOT_CHECK(!error.empty());
     return 0;
@@ -35,9 +35,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   if (r->fd || r->error_frame) return 0;
   DIFFBOT_CHECK(r->frame.dlc <= 15);
   if (!(r->frame.flags & hal::kCanFlagRemote)) {
-    const std::string again = "(" + r->timestamp + ") " + r->interface + " " + tools::format_frame(r->frame);
+    const std::string again = "(" + r->timestamp + ") " + r->interface + " " + hal::format_frame(r->frame);
     std::string error2;
-    const auto r2 = tools::parse_candump_line(again, error2);
+    const auto r2 = hal::parse_candump_line(again, error2);
     DIFFBOT_CHECK(r2.has_value());
     DIFFBOT_CHECK(r2->frame.id == r->frame.id && r2->frame.dlc == r->frame.dlc &&
                   r2->frame.flags == r->frame.flags);

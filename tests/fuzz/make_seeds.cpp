@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "candump.hpp"
+#include "diffbot/hal/candump.hpp"
 #include "diffbot/protocol/messages.hpp"
 #include "diffbot/protocol/vesc.hpp"
 #include "message_table.hpp"
@@ -79,7 +79,7 @@ int main(int argc, char** argv) {
       bytes.insert(bytes.end(), f.data.begin(), f.data.end());
       write(root / target_of(kind), n++, bytes);
     }
-    const std::string line = "(1700000000.000000) vcan0 " + tools::format_frame(f);
+    const std::string line = "(1700000000.000000) vcan0 " + hal::format_frame(f);
     write(root / "fuzz_candump", n++, std::vector<std::uint8_t>(line.begin(), line.end()));
   }
   // VESC: control byte (0: extended, dlc 8), packet, frame's controller id, receiver's id, data. Both wheels,
@@ -112,7 +112,7 @@ int main(int argc, char** argv) {
         bytes[0] = 0x64;  // dlc 6
         write(root / "fuzz_decode_vesc", n++, bytes);
       }
-      const std::string line = "(1700000000.000000) vcan0 " + tools::format_frame(f);
+      const std::string line = "(1700000000.000000) vcan0 " + hal::format_frame(f);
       write(root / "fuzz_candump", n++, std::vector<std::uint8_t>(line.begin(), line.end()));
     }
   }

@@ -28,7 +28,7 @@ target_compile_definitions(dbc_agreement_test PRIVATE DIFFBOT_PROTOCOL_DBC_PATH=
 
 # The bench tools' libraries.
 diffbot_add_gtest(dbc_test SOURCES dbc_test.cpp LIBS diffbot_dbc)
-diffbot_add_gtest(candump_test SOURCES candump_test.cpp LIBS diffbot_canbench)
+diffbot_add_gtest(candump_test SOURCES candump_test.cpp LIBS diffbot_canbench diffbot_log2long)
 diffbot_add_gtest(frame_decoder_test SOURCES frame_decoder_test.cpp LIBS diffbot_canbench)
 target_compile_definitions(frame_decoder_test PRIVATE DIFFBOT_PROTOCOL_DBC_PATH="${DIFFBOT_PROTOCOL_DBC}")
 

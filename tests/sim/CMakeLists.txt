@@ -16,8 +16,8 @@ endif()
 
 # The firmware task, the driver emulator and the reference source over the virtual bus.
 diffbot_add_gtest(bus_loop_tests
-  SOURCES bus_loop_test.cpp vesc_bus_test.cpp
-  LIBS diffbot_sim
+  SOURCES bus_loop_test.cpp vesc_bus_test.cpp canlog_interop_test.cpp
+  LIBS diffbot_sim diffbot_log2long diffbot_candump
   LABELS closed_loop bus)
 
 # References from the rendered stereo camera and the vision pipeline.

@@ -7,7 +7,8 @@
 #     the vision process is killed at KILL_AT (simulated s after enable), a new one started at RESTART_AT, the
 #     latched reference timeout cleared with cansend, and the run goes on to the goal until END_AT;
 #  3. SIGTERM to diffbot-fw (its exit status and last motor command are checked on the host), then the others;
-#  4. canplayer replays the log onto vcan1, recorded again by candump, for the host to compare.
+#  4. canplayer replays the log onto vcan1, recorded again by candump, for the host to compare;
+#  5. with --drive vesc, canplayer replays a VESC run's log written by diffbot-sim onto vcan1 the same way.
 set -u
 . "$SHARE/robot_vm.conf"
 status=0
@@ -140,5 +141,18 @@ sleep 0.5
 kill -TERM "$dump"
 wait "$dump"
 note "replayed $(wc -l <replay.log) of $(wc -l <bus.log) frames $(uptime_s)"
+
+# --- 5. a log the simulator wrote (diffbot-sim --canlog, VESC drives): canplayer must take every line -------
+if [ -f "$SHARE/sim_vesc.log" ]; then
+  candump -r 67108864 -L vcan1 >sim_replay.log 2>sim_replay.err &
+  dump=$!
+  wait_listener vcan1 || note "candump on vcan1 did not start"
+  canplayer -I "$SHARE/sim_vesc.log" vcan1=vbus0 2>sim_canplayer.err
+  echo "$?" >sim_canplayer.exit
+  sleep 0.5
+  kill -TERM "$dump"
+  wait "$dump"
+  note "replayed the simulator's log: $(wc -l <sim_replay.log) of $(wc -l <"$SHARE/sim_vesc.log") frames"
+fi
 cp /proc/net/can/stats can_stats.txt 2>/dev/null
 exit "$status"

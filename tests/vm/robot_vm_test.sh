@@ -96,11 +96,21 @@ camera="--width 320 --height 240 --focal 200 --cx 160 --cy 120 --supersampling 4
   done
 } >"$work/robot_vm.conf"
 
+# With VESC drives, a log the simulator wrote (29-bit and 11-bit frames) for canplayer in the guest.
+sim_files=()
+if [ "$drive" = vesc ]; then
+  [ -x "$bin/diffbot-sim" ] || { echo "robot_vm_test: $bin/diffbot-sim not built" >&2; exit 2; }
+  "$bin/diffbot-sim" --bus virtual --set drive.protocol=vesc --references truth --duration 2 --quiet \
+    --canlog "$work/sim_vesc.log" || { echo "robot_vm_test: diffbot-sim could not write the VESC log" >&2; exit 1; }
+  sim_files=(--file "$work/sim_vesc.log")
+fi
+
 start_s=$(date +%s)
 status=0
 "$here/run_vm_test.sh" --script "$here/robot_guest.sh" \
   --bin "$bin/diffbot-fw" --bin "$bin/diffbot-drive-emu" --bin "$bin/diffbot-vision" --bin "$bin/deny_can_socket" \
-  --file "$work/robot_vm.conf" --file "$repo/sim/scenarios/paper.yaml" --vcan vcan0 --vcan vcan1 \
+  --file "$work/robot_vm.conf" --file "$repo/sim/scenarios/paper.yaml" ${sim_files[@]+"${sim_files[@]}"} \
+  --vcan vcan0 --vcan vcan1 \
   --smp 2 --out "$out" --console "$work/console.log" "${harness[@]+"${harness[@]}"}" || status=$?
 vm_s=$(($(date +%s) - start_s))
 [ -f "$out/events.log" ] && sed 's/^/  guest: /' "$out/events.log"
@@ -151,6 +161,15 @@ if [ "$drive" = vesc ]; then
     head -5 "$work/candied_vesc.txt" >&2
     die "candied and diffbot-candecode disagree on the VESC frames: $(tail -1 "$work/candied_vesc.txt")"
   fi
+fi
+if [ "$drive" = vesc ]; then
+  # The simulator's log through canplayer: accepted, and every frame back as it was (id width, data).
+  [ "$(cat "$out/sim_canplayer.exit" 2>/dev/null)" = 0 ] ||
+    die "canplayer refused the simulator's VESC log: $(head -1 "$out/sim_canplayer.err" 2>/dev/null)"
+  if ! cmp -s <(cut -d' ' -f3 "$work/sim_vesc.log") <(cut -d' ' -f3 "$out/sim_replay.log"); then
+    die "canplayer's replay of the simulator's VESC log differs: $(wc -l <"$out/sim_replay.log") of $(wc -l <"$work/sim_vesc.log") lines"
+  fi
+  say "ok: canplayer replayed all $(wc -l <"$work/sim_vesc.log") lines of the simulator's VESC log"
 fi
 # 3. The rest, from the decoded frames.
 real_scale=1

@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "diffbot/hal/candump.hpp"
 #include "diffbot/hal/linux_clock.hpp"
 #include "diffbot/hal/socketcan_bus.hpp"
 #include "diffbot/hal/stop_signal.hpp"
@@ -140,12 +141,7 @@ int main(int argc, char** argv) {
         continue;
       }
       // candump -L layout, but on CLOCK_MONOTONIC (what the firmware's timeouts see).
-      std::printf("(%llu.%06llu) %s %0*X#", static_cast<unsigned long long>(rx.timestamp_us / 1000000u),
-                  static_cast<unsigned long long>(rx.timestamp_us % 1000000u), iface.c_str(),
-                  (rx.frame.flags & diffbot::hal::kCanFlagExtended) ? 8 : 3,
-                  static_cast<unsigned>(rx.frame.id));
-      for (std::uint8_t b = 0; b < rx.frame.dlc; ++b) std::printf("%02X", rx.frame.data[b]);
-      std::printf("\n");
+      std::printf("%s\n", diffbot::hal::candump_line(rx.timestamp_us, iface, rx.frame).c_str());
     }
     std::printf("state %s\n", to_string(bus.state()));
   }

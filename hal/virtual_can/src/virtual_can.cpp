@@ -4,6 +4,7 @@
 #include <cstdio>
 
 #include "diffbot/hal/can_bit_timing.hpp"
+#include "diffbot/hal/candump.hpp"
 
 namespace diffbot::hal {
 
@@ -132,13 +133,7 @@ void VirtualCanBus::transmit(const VirtualCanPort& from, CanFrame frame) {
 
 void VirtualCanBus::log_frame(const CanFrame& f, std::uint64_t t_us) {
   if (log_ == nullptr) return;
-  char line[80];
-  int n = std::snprintf(
-      line, sizeof line, "(%010llu.%06llu) %s %03X#", static_cast<unsigned long long>(t_us / 1000000u),
-      static_cast<unsigned long long>(t_us % 1000000u), iface_.c_str(), static_cast<unsigned>(f.id));
-  for (unsigned i = 0; i < f.dlc && n < 76; ++i)
-    n += std::snprintf(line + n, sizeof line - static_cast<unsigned>(n), "%02X", f.data[i]);
-  *log_ << line << '\n';
+  *log_ << candump_line(t_us, iface_, f) << '\n';
 }
 
 double VirtualCanBus::load(double bitrate, std::uint64_t elapsed_us) const {

@@ -1,9 +1,9 @@
-#include "candump.hpp"
+#include "diffbot/hal/candump.hpp"
 
 #include <cctype>
 #include <cstdio>
 
-namespace diffbot::tools {
+namespace diffbot::hal {
 
 namespace {
 
@@ -101,19 +101,19 @@ std::optional<CandumpRecord> parse_candump_line(std::string_view line, std::stri
     id = id * 16u + static_cast<std::uint32_t>(d);
   }
   if (id_text.size() == 3) {
-    if (id > hal::kCanStandardIdMask) {
+    if (id > kCanStandardIdMask) {
       error = "standard identifier " + std::string(id_text) + " above 7FF";
       return std::nullopt;
     }
   } else {
     r.error_frame = (id & kCanErrFlag) != 0;
-    if (!r.error_frame && id > hal::kCanExtendedIdMask) {
+    if (!r.error_frame && id > kCanExtendedIdMask) {
       error = "extended identifier " + std::string(id_text) + " above 1FFFFFFF";
       return std::nullopt;
     }
-    r.frame.flags = hal::kCanFlagExtended;
+    r.frame.flags = kCanFlagExtended;
   }
-  r.frame.id = r.error_frame ? (id & hal::kCanExtendedIdMask) : id;
+  r.frame.id = r.error_frame ? (id & kCanExtendedIdMask) : id;
   std::string_view payload = frame.substr(hash + 1);
   // CAN FD: ##<flags nibble><data>
   if (!payload.empty() && payload.front() == '#') {
@@ -132,7 +132,7 @@ std::optional<CandumpRecord> parse_candump_line(std::string_view line, std::stri
   }
   // remote frame: R[dlc]
   if (!payload.empty() && (payload.front() == 'R' || payload.front() == 'r')) {
-    r.frame.flags = static_cast<std::uint8_t>(r.frame.flags | hal::kCanFlagRemote);
+    r.frame.flags = static_cast<std::uint8_t>(r.frame.flags | kCanFlagRemote);
     payload.remove_prefix(1);
     if (payload.size() == 1 && std::isdigit(static_cast<unsigned char>(payload.front())) &&
         payload.front() <= '8') {
@@ -161,11 +161,11 @@ std::optional<CandumpRecord> parse_candump_line(std::string_view line, std::stri
     error = "data '" + std::string(payload) + "' is not an even number of hex digits";
     return std::nullopt;
   }
-  if (bytes.size() > hal::kCanMaxDlc) {
+  if (bytes.size() > kCanMaxDlc) {
     error = "more than 8 data bytes (" + std::to_string(bytes.size()) + ")";
     return std::nullopt;
   }
-  if (raw_dlc && bytes.size() != hal::kCanMaxDlc) {
+  if (raw_dlc && bytes.size() != kCanMaxDlc) {
     error = "dlc suffix needs 8 data bytes";
     return std::nullopt;
   }
@@ -185,18 +185,18 @@ std::string hex_bytes(const std::uint8_t* data, std::size_t size) {
   return s;
 }
 
-std::string format_frame(const hal::CanFrame& f) {
+std::string format_frame(const CanFrame& f) {
   char id[16];
-  if (f.flags & hal::kCanFlagExtended) {
+  if (f.flags & kCanFlagExtended) {
     std::snprintf(id, sizeof id, "%08X", static_cast<unsigned>(f.id));
   } else {
     std::snprintf(id, sizeof id, "%03X", static_cast<unsigned>(f.id));
   }
   std::string s = std::string(id) + "#";
-  if (f.flags & hal::kCanFlagRemote) return s + "R";
-  const std::size_t n = f.dlc > hal::kCanMaxDlc ? hal::kCanMaxDlc : f.dlc;
+  if (f.flags & kCanFlagRemote) return s + "R";
+  const std::size_t n = f.dlc > kCanMaxDlc ? kCanMaxDlc : f.dlc;
   s += hex_bytes(f.data.data(), n);
-  if (f.dlc > hal::kCanMaxDlc) {
+  if (f.dlc > kCanMaxDlc) {
     char suffix[8];
     std::snprintf(suffix, sizeof suffix, "_%X", static_cast<unsigned>(f.dlc));
     s += suffix;
@@ -204,4 +204,15 @@ std::string format_frame(const hal::CanFrame& f) {
   return s;
 }
 
-}  // namespace diffbot::tools
+std::string candump_line(std::uint64_t t_us, std::string_view iface, const CanFrame& f) {
+  char ts[40];
+  std::snprintf(ts, sizeof ts, "(%010llu.%06llu) ", static_cast<unsigned long long>(t_us / 1000000u),
+                static_cast<unsigned long long>(t_us % 1000000u));
+  std::string s(ts);
+  s.append(iface);
+  s.push_back(' ');
+  s += format_frame(f);
+  return s;
+}
+
+}  // namespace diffbot::hal
