@@ -1,5 +1,6 @@
-# The host tools: the companion computer's vision node, the robot's Linux processes, the CAN bench tools and
-# the plots.
+# The host tools: the YAML file reader, the companion computer's vision node, the robot's Linux processes, the
+# CAN bench tools and the plots.
+add_subdirectory(config)
 add_subdirectory(vision)
 add_subdirectory(bench_nodes)
 add_subdirectory(canbench)

@@ -24,7 +24,7 @@ add_library(diffbot_sim STATIC
   scenario/scenario_keys.cpp)
 target_link_libraries(diffbot_sim PUBLIC diffbot_sim_headers diffbot_virtual_can diffbot_camera
                                   nlohmann_json::nlohmann_json
-                                  PRIVATE yaml-cpp)
+                                  PRIVATE yaml-cpp diffbot_yaml_file)
 diffbot_host_warnings(diffbot_sim)
 
 add_executable(diffbot-sim app/diffbot_sim.cpp)

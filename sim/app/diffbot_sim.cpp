@@ -34,7 +34,8 @@ struct Options {
       bus_mode = "none", canlog_path, figures_dir, references, duration, seed, controller_type, campaign_path;
   std::vector<std::string> overrides;
   bool list_keys = false, quiet = false, table1 = false, timing_sweep = false, ablation = false;
-  unsigned runs = 0, threads = 2;
+  std::string runs_text;
+  unsigned threads = 2;
 };
 
 void define_cli(CLI::App& app, Options& o) {
@@ -69,7 +70,8 @@ void define_cli(CLI::App& app, Options& o) {
                "every controller over the virtual bus at every controller phase (free-running drive) and "
                "drive clock error (synchronous and free-running); --json: every run");
   app.add_option("--campaign", o.campaign_path, "robustness campaign file (--csv: per run, --json: summary)");
-  app.add_option("--runs", o.runs, "with --campaign: runs per controller instead of the file's campaign.n");
+  app.add_option("--runs", o.runs_text,
+                 "with --campaign: runs per controller instead of the file's campaign.n, in [1, 1000000]");
   app.add_option("--threads", o.threads, "with --table1 / --ablation / --campaign: worker threads")
       ->check(CLI::Range(1u, 64u));
   app.add_flag("--list-keys", o.list_keys, "print every scenario key with its value and exit");
@@ -100,6 +102,20 @@ std::ofstream open_output(const std::string& path) {
   return f;
 }
 
+/// The folder `dir` (given with `flag`), made if missing; a file of that name, or a folder that cannot be
+/// made, is a usage error named by its flag.
+void make_output_folder(const char* flag, const std::string& dir) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  const fs::file_status st = fs::status(dir, ec);
+  if (fs::exists(st) && !fs::is_directory(st))
+    throw ScenarioError(std::string(flag) + " '" + dir +
+                        "' is a file: it must name a folder (made if missing)");
+  fs::create_directories(dir, ec);
+  if (ec)
+    throw ScenarioError(std::string(flag) + " '" + dir + "': cannot make the folder (" + ec.message() + ")");
+}
+
 int plot_figures(const Scenario& s, const std::string& dir, const std::string& run_csv, bool quiet) {
   const char* script_env = std::getenv("DIFFBOT_PLOT_SCRIPT");
   const std::string script = script_env ? script_env : DIFFBOT_PLOT_DIR "/paper_figures.py";
@@ -128,7 +144,7 @@ int run_single(const Scenario& s, const Options& o) {
   }
   const std::string figures_run_csv = o.figures_dir.empty() ? "" : o.figures_dir + "/run.csv";
   if (!o.figures_dir.empty()) {
-    std::filesystem::create_directories(o.figures_dir);
+    make_output_folder("--figures", o.figures_dir);
     figures_csv = open_output(figures_run_csv);
     figures_writer.emplace(figures_csv);
   }
@@ -177,6 +193,11 @@ int main(int argc, char** argv) {
   }
 
   try {
+    unsigned runs = 0;  // 0: the campaign file's n
+    if (app.count("--runs") > 0) {
+      if (o.campaign_path.empty()) throw ScenarioError("--runs needs --campaign");
+      runs = parse_count("--runs", o.runs_text, 1, 1000000);
+    }
     const Scenario s = scenario_from(o);
     if (o.list_keys) {
       for (const auto& [k, v] : scenario_keys(s)) std::cout << k << " = " << v << '\n';
@@ -188,7 +209,7 @@ int main(int argc, char** argv) {
     if (!o.campaign_path.empty()) {
       std::optional<std::uint64_t> seed;
       if (!o.seed.empty()) seed = s.seed;
-      return run_campaign_command(s, o.campaign_path, o.runs, seed, o.threads, o.csv_path, o.json_path);
+      return run_campaign_command(s, o.campaign_path, runs, seed, o.threads, o.csv_path, o.json_path);
     }
     return run_single(s, o);
   } catch (const ScenarioError& e) {

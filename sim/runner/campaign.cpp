@@ -11,6 +11,7 @@
 #include <iostream>
 #include <mutex>
 
+#include "diffbot/config/yaml_file.hpp"
 #include "runner/run.hpp"
 #include "runner/run_stats.hpp"
 #include "runner/table1.hpp"
@@ -115,12 +116,11 @@ double Draw::sample(std::mt19937_64& rng) const {
 }
 
 CampaignSpec load_campaign_file(const std::string& path, const Scenario& base) {
-  if (!std::filesystem::is_regular_file(path)) throw ScenarioError("campaign file '" + path + "' not found");
   YAML::Node root;
   try {
-    root = YAML::LoadFile(path);
-  } catch (const YAML::Exception& e) {
-    throw ScenarioError("campaign file '" + path + "': " + e.what());
+    root = config::load_yaml_file(path, "campaign file");
+  } catch (const config::YamlFileError& e) {
+    throw ScenarioError(e.what());
   }
   if (!root.IsMap()) throw ScenarioError("campaign file '" + path + "': top level must be a map");
   CampaignSpec spec;

@@ -10,10 +10,12 @@
 #include <functional>
 #include <limits>
 #include <numbers>
+#include <set>
 #include <sstream>
 #include <stdexcept>
 #include <type_traits>
 
+#include "diffbot/config/yaml_file.hpp"
 #include "runner/controller_dispatch.hpp"
 #include "scenario/odometry_settings.hpp"
 #include "scenario/target_placement.hpp"
@@ -821,16 +823,21 @@ void set_scenario_key(Scenario& s, const std::string& key, const std::string& va
 }
 
 void load_scenario_file(Scenario& s, const std::string& path) {
-  if (!std::filesystem::is_regular_file(path)) throw ScenarioError("scenario file '" + path + "' not found");
   YAML::Node root;
   try {
-    root = YAML::LoadFile(path);
-  } catch (const YAML::Exception& e) {
-    throw ScenarioError("scenario file '" + path + "': " + e.what());
+    root = config::load_yaml_file(path, "scenario file");
+  } catch (const config::YamlFileError& e) {
+    throw ScenarioError(e.what());
   }
   if (!root.IsMap()) throw ScenarioError("scenario file '" + path + "': top level must be a map of keys");
   std::vector<std::pair<std::string, std::string>> entries;
   flatten(root, "", entries, path);
+  // "plant.R: 1" and "plant: {R: 2}" are one key written twice.
+  std::set<std::string> seen;
+  for (const auto& entry : entries) {
+    if (!seen.insert(entry.first).second)
+      throw ScenarioError(path + ": key '" + entry.first + "' given twice; each key may appear once");
+  }
   for (const auto& [key, value] : entries) {
     try {
       set_scenario_key(s, key, value);
@@ -886,8 +893,11 @@ Eigen::Vector3d parse_vector3(const std::string& what, const std::string& text) 
   return {l[0], l[1], l[2]};
 }
 
-std::uint64_t parse_seed(const std::string& what, const std::string& text) {
-  const std::string range = seed_range();
+namespace {
+
+/// A decimal integer in [lo, hi], surrounding blanks allowed; anything else names `what` and `range`.
+std::uint64_t parse_unsigned(const std::string& what, const std::string& text, std::uint64_t lo,
+                             std::uint64_t hi, const std::string& range) {
   const std::string t = trim(text);
   const bool digits = !t.empty() && t.find_first_not_of("0123456789") == std::string::npos;
   const bool negative =
@@ -899,7 +909,19 @@ std::uint64_t parse_seed(const std::string& what, const std::string& text) {
   if (res.ec == std::errc::result_out_of_range) bad_value(what, text, "is out of range", range);
   if (res.ec != std::errc{} || res.ptr != t.data() + t.size())
     bad_value(what, text, "is not a decimal integer", range);
+  if (v < lo || v > hi) bad_value(what, text, "is out of range", range);
   return v;
+}
+
+}  // namespace
+
+std::uint64_t parse_seed(const std::string& what, const std::string& text) {
+  return parse_unsigned(what, text, 0, std::numeric_limits<std::uint64_t>::max(), seed_range());
+}
+
+unsigned parse_count(const std::string& what, const std::string& text, unsigned lo, unsigned hi) {
+  const std::string range = "an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]";
+  return static_cast<unsigned>(parse_unsigned(what, text, lo, hi, range));
 }
 
 }  // namespace diffbot::sim

@@ -59,4 +59,8 @@ void validate_scenario(const Scenario& s);
 /// a sign, fractions, exponents, other text and overflow throw ScenarioError naming `what` and the range.
 [[nodiscard]] std::uint64_t parse_seed(const std::string& what, const std::string& text);
 
+/// Parses a count: a decimal integer in [lo, hi], with parse_seed's rules and messages.
+[[nodiscard]] unsigned parse_count(const std::string& what, const std::string& text, unsigned lo,
+                                   unsigned hi);
+
 }  // namespace diffbot::sim

@@ -41,6 +41,24 @@ rejects "unknown key" "no.such.key" -- --set no.such.key=1
 rejects "bad number" 'plant\.Ra' -- --set plant.Ra=abc
 rejects "canlog without the bus" '--canlog needs --bus virtual' -- --canlog "$work/x.log"
 
+# Output folders, repeated keys and run counts that used to abort or be taken silently.
+printf 'x\n' >"$work/a_file"
+rejects "figures folder is a file" "--figures '.*/a_file' is a file: it must name a folder" -- \
+  --references truth --duration 0.1 --figures "$work/a_file"
+printf 'T: 0.01\nT: 0.02\n' >"$work/twice.yaml"
+rejects "scenario key twice" "twice\.yaml:2: key 'T' given twice \(first on line 1\)" -- --scenario "$work/twice.yaml"
+printf 'plant:\n  Ra: 2.5\n  La: 0.048\n  Ra: 3\n' >"$work/twice_nested.yaml"
+rejects "nested scenario key twice" "twice_nested\.yaml:4: key 'plant\.Ra' given twice \(first on line 2\)" -- \
+  --scenario "$work/twice_nested.yaml"
+printf 'plant.Ra: 2.5\nplant:\n  Ra: 3\n' >"$work/twice_dotted.yaml"
+rejects "dotted and nested key" "twice_dotted\.yaml: key 'plant\.Ra' given twice" -- --scenario "$work/twice_dotted.yaml"
+printf 'campaign:\n  n: 3\n  n: 4\n' >"$work/twice_campaign.yaml"
+rejects "campaign key twice" "twice_campaign\.yaml:3: key 'campaign\.n' given twice \(first on line 2\)" -- \
+  --campaign "$work/twice_campaign.yaml"
+rejects "zero campaign runs" '--runs = 0 is out of range: an integer in \[1, 1000000\]' -- --campaign "$campaign" --runs 0
+rejects "fractional campaign runs" '--runs = 2\.5 is not a decimal integer' -- --campaign "$campaign" --runs 2.5
+rejects "runs without a campaign" '--runs needs --campaign' -- --runs 5
+
 # A run whose controller is never enabled (every frame lost) reports it and exits 3.
 out=$("$sim" --bus virtual --set bus.loss=1 --references truth --duration 1 --json "$work/never.json" 2>"$work/never.err")
 status=$?
