@@ -14,7 +14,7 @@ struct PlantConfig {
   double payload = 0.0;               ///< extra mass on the body [kg]; scales the body inertia with it
   double u_max = 24.0;                ///< supply voltage [V]
   Integrator integrator = Integrator::kRk4;
-  int substeps = 10;  ///< integration steps per control period
+  int substeps = 10;  ///< integration steps per control period, at least (more where the plant needs them)
 };
 
 class Plant {
@@ -35,6 +35,10 @@ class Plant {
   [[nodiscard]] core::BlockState<double> block_state() const;
   [[nodiscard]] const PlantConfig& config() const { return config_; }
   [[nodiscard]] const core::RobotParams<double>& params() const { return model_.params(); }
+  /// The integration steps one step(T) takes: plant.substeps, or more where the fastest mode needs them.
+  [[nodiscard]] int steps_per_period(double T) const { return model_.steps_for(T, config_.substeps); }
+  /// |lambda| [1/s] of the plant's fastest mode (wheel speeds and currents).
+  [[nodiscard]] double fastest_rate() const { return model_.fastest_rate(); }
   /// The input applied by the last step() after saturation.
   [[nodiscard]] const Vec2& applied_input() const { return u_applied_; }
 

@@ -2,6 +2,10 @@
 /// Model (1) of the electrically driven differential-drive robot, header-only and templated on the scalar,
 /// so the same equations drive the host simulator (double) and the emulated-MCU closed loop.
 /// O(substeps) per step, no allocation, no exceptions.
+///
+/// The step size follows the plant: a step never spans more than kMaxStepPerTimeConstant of the fastest
+/// mode of the wheel and current dynamics, whatever substep count is asked for. Real DC gear motors have
+/// La/Ra of 0.2-5 ms against a 10 ms control period; RK4 at a fixed 10 substeps diverges on them.
 
 #include <cmath>
 
@@ -43,7 +47,19 @@ class PlantModel {
     p_ = p;
     m_inverse_ = m.inverse();
     coriolis_ = core::coriolis_coefficient(p);
+    fastest_rate_ = fastest_mode_rate(p, m);
     return true;
+  }
+
+  /// |lambda| [1/s] of the fastest mode of the wheel-speed and current dynamics, linearised at theta_dot = 0.
+  [[nodiscard]] S fastest_rate() const { return fastest_rate_; }
+
+  /// The steps step() takes over dt when asked for `substeps`: at least that many, and enough that no step is
+  /// longer than kMaxStepPerTimeConstant / fastest_rate().
+  [[nodiscard]] int steps_for(S dt, int substeps) const {
+    const S needed = std::ceil(dt * fastest_rate_ / kMaxStepPerTimeConstant);
+    if (!(needed < S(kMaxSteps))) return kMaxSteps;
+    return needed > S(substeps) ? static_cast<int>(needed) : substeps;
   }
 
   /// chi_dot of model (1) for state x, voltage u and disturbance torque tau_d.
@@ -66,10 +82,11 @@ class PlantModel {
     return dx;
   }
 
-  /// Advances x by T with u and tau_d held, in `substeps` steps of the chosen integrator.
+  /// Advances x by T with u and tau_d held, in steps_for(T, substeps) steps of the chosen integrator.
   void step(State& x, const Vec2& u, const Vec2& tau_d, S T, int substeps, Integrator integrator) const {
-    const S h = T / S(substeps);
-    for (int s = 0; s < substeps; ++s) {
+    const int n = steps_for(T, substeps);
+    const S h = T / S(n);
+    for (int s = 0; s < n; ++s) {
       if (integrator == Integrator::kEuler) {
         x += h * derivative(x, u, tau_d);
       } else {
@@ -84,10 +101,34 @@ class PlantModel {
 
   [[nodiscard]] const core::RobotParams<S>& params() const { return p_; }
 
+  /// A step spans at most this share of the fastest time constant (measured: a voltage step on plants with
+  /// La/Ra 0.1 ms and 50 ms ends 1e-11 m from a 100x finer integration after 1 s, 1e-10 m at 2.0; RK4 is
+  /// stable to about 2.8 on the real axis; plant_test.cpp).
+  static constexpr S kMaxStepPerTimeConstant = S(1.0);
+  /// More steps than this per call are not taken (a plant that needs them is refused by the simulator).
+  static constexpr int kMaxSteps = 100000;
+
  private:
+  /// The two wheel modes of M (sum and difference, eigenvalues m11 +- m12), each a 2x2 system in (nu, i):
+  /// [-d/J, N K_T/J; -N K_E/L_a, -R_a/L_a]; the largest |lambda| of the four, in closed form.
+  [[nodiscard]] static S fastest_mode_rate(const core::RobotParams<S>& p, const core::Mat2<S>& m) {
+    const S d = p.d11 > p.d22 ? p.d11 : p.d22;
+    S fastest = S(0);
+    for (const S J : {m(0, 0) + m(0, 1), m(0, 0) - m(0, 1)}) {
+      const S a = -d / J, b = p.N * p.KT / J, c = -p.N * p.KE / p.La, e = -p.Ra / p.La;
+      const S tr = a + e, det = a * e - b * c;
+      const S disc = tr * tr - S(4) * det;
+      // Real roots: the larger |lambda| is (|tr| + sqrt(disc)) / 2; complex: |lambda| = sqrt(det).
+      const S rate = disc >= S(0) ? S(0.5) * (std::abs(tr) + std::sqrt(disc)) : std::sqrt(det);
+      if (rate > fastest) fastest = rate;
+    }
+    return fastest;
+  }
+
   core::RobotParams<S> p_{};
   core::Mat2<S> m_inverse_ = core::Mat2<S>::Identity();
   S coriolis_ = S(0);
+  S fastest_rate_ = S(0);
 };
 
 }  // namespace diffbot::sim

@@ -112,6 +112,7 @@ Range with_note(Range r, std::string note) {
 constexpr double kMaxTime = 1e6;
 /// At most this many control ticks: kMaxTime at the paper's T = 0.01 s.
 constexpr double kMaxTicks = 1e8;
+constexpr double kMaxSubsteps = 1e4;  // integration steps per control period
 
 Range probability() { return closed(0.0, 1.0, "a probability"); }
 Range time_of_run(std::string what = "a time") { return non_negative(kMaxTime, std::move(what), "s"); }
@@ -464,7 +465,9 @@ Registry build_registry() {
   add_enum<Integrator>(r, "plant.integrator", [](Scenario& s) -> Integrator& { return s.plant.integrator; },
                        {{"rk4", Integrator::kRk4}, {"euler", Integrator::kEuler}});
   {
-    const Range substeps = whole(1.0, 1e4, "a whole number of integration steps per control period");
+    const Range substeps =
+        with_note(whole(1.0, kMaxSubsteps, "a whole number of integration steps per control period"),
+                  "at least: more where the plant's fastest mode needs them");
     r.push_back({"plant.substeps",
                  Key{[substeps](Scenario& s, const std::string& k, const std::string& v) {
                        s.plant.substeps = static_cast<int>(parse_number(k, v, substeps));
@@ -869,6 +872,13 @@ void validate_scenario(const Scenario& s) {
   (void)odometry_settings(s);  // bus.counts_per_rev against reference.wheel_speed_max and T
   try {
     const Plant plant(s.plant);
+    // The integrator follows the plant's fastest mode; one it cannot follow within the substep limit is
+    // refused here rather than left to turn the state into NaN.
+    if (plant.steps_per_period(s.T) > kMaxSubsteps)
+      throw ScenarioError("the plant's fastest mode (" + fmt_number(std::round(plant.fastest_rate())) +
+                          " 1/s, from plant.La, plant.Ra and the motor constants) needs more than " +
+                          fmt_number(kMaxSubsteps) + " integration steps per T = " + fmt_number(s.T) +
+                          " s: it cannot be simulated");
   } catch (const std::invalid_argument& e) {
     throw ScenarioError(std::string("the plant refuses its settings: ") + e.what());
   }

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 
 namespace diffbot::sim {
 namespace {
@@ -130,6 +131,61 @@ TEST(Plant, RejectsInvalidConfiguration) {
   c = PlantConfig{};
   c.robot.La = 0.0;
   EXPECT_THROW(Plant{c}, std::invalid_argument);
+}
+
+/// A small robot's DC gear motors with armature time constant La/Ra = `tau_e` (1.6 kg, 0.033 m wheels).
+PlantConfig small_robot(double tau_e) {
+  PlantConfig c;
+  core::RobotParams<double>& p = c.robot;
+  p.R = 0.08;
+  p.d = 0.01;
+  p.r = 0.033;
+  p.mc = 1.4;
+  p.mw = 0.1;
+  p.Ic = 0.006;
+  p.Iw = 2e-5;
+  p.Im = 1e-5;
+  p.Ra = 2.0;
+  p.La = tau_e * p.Ra;
+  p.KE = p.KT = 0.008;
+  p.N = 30;
+  p.d11 = p.d22 = 1e-4;
+  c.u_max = 12.0;
+  return c;
+}
+
+/// Position after 1 s of a voltage step (unequal wheels: it turns as it goes).
+Eigen::Vector2d step_response_position(PlantConfig c) {
+  Plant p(c);
+  for (int k = 0; k < 100; ++k) p.step({9.0, 6.0}, {0, 0}, 0.01);
+  return p.state().head<2>();
+}
+
+TEST(Plant, FastAndSlowArmaturesIntegrateWithin1umOfAHundredTimesFinerStep) {
+  for (const double tau_e : {0.1e-3, 50e-3}) {
+    PlantConfig c = small_robot(tau_e);
+    const int steps = Plant(c).steps_per_period(0.01);
+    const Eigen::Vector2d x = step_response_position(c);
+    ASSERT_TRUE(x.allFinite()) << "La/Ra " << tau_e;
+    c.substeps = 100 * steps;
+    const Eigen::Vector2d fine = step_response_position(c);
+    std::printf("La/Ra %g s: %d steps per period, %.3g m from the finer integration\n", tau_e, steps,
+                (x - fine).norm());
+    EXPECT_LT((x - fine).norm(), 1e-6) << "La/Ra " << tau_e << " s, " << steps << " steps per period";
+    EXPECT_GT(x.norm(), 0.1) << "it drove";
+  }
+}
+
+TEST(Plant, StepCountFollowsTheFastestModeAndKeepsThePapersRobotAtTheAskedCount) {
+  EXPECT_EQ(make_plant().steps_per_period(0.01), 10) << "the paper's robot (La/Ra 19 ms): as asked";
+  const Plant fast(small_robot(0.1e-3));
+  EXPECT_GT(fast.fastest_rate(), 0.9 / 0.1e-3) << "about the armature's own pole";
+  EXPECT_GE(fast.steps_per_period(0.01),
+            static_cast<int>(0.01 * fast.fastest_rate() / PlantModel<double>::kMaxStepPerTimeConstant));
+  // The step that diverged at a fixed 10 substeps: La/Ra 0.3 ms.
+  PlantConfig c = small_robot(0.3e-3);
+  c.substeps = 10;
+  EXPECT_TRUE(step_response_position(c).allFinite());
 }
 
 }  // namespace

@@ -222,7 +222,7 @@ TEST(ScenarioRanges, SubstepsIsAWholeNumberUpToTenThousand) {
   // Was "is not an integer >= 1" for a value that is one, only too large.
   EXPECT_EQ(set_error("plant.substeps", "100000000"),
             "plant.substeps = 100000000 is out of range: a whole number of integration steps per control "
-            "period in [1, 10000]");
+            "period in [1, 10000] (at least: more where the plant's fastest mode needs them)");
   EXPECT_TRUE(contains(set_error("plant.substeps", "1.5"), "plant.substeps = 1.5 is not a whole number"));
   EXPECT_TRUE(contains(set_error("plant.substeps", "0"), "[1, 10000]"));
   Scenario s;

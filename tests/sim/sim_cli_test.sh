@@ -58,6 +58,8 @@ rejects "campaign key twice" "twice_campaign\.yaml:3: key 'campaign\.n' given tw
 rejects "zero campaign runs" '--runs = 0 is out of range: an integer in \[1, 1000000\]' -- --campaign "$campaign" --runs 0
 rejects "fractional campaign runs" '--runs = 2\.5 is not a decimal integer' -- --campaign "$campaign" --runs 2.5
 rejects "runs without a campaign" '--runs needs --campaign' -- --runs 5
+rejects "plant too stiff to simulate" "the plant's fastest mode .* needs more than 10000 integration steps per T = 0\.01 s: it cannot be simulated" -- \
+  --set plant.La=1e-8
 
 # A run whose controller is never enabled (every frame lost) reports it and exits 3.
 out=$("$sim" --bus virtual --set bus.loss=1 --references truth --duration 1 --json "$work/never.json" 2>"$work/never.err")
