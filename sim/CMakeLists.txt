@@ -21,9 +21,10 @@ add_library(diffbot_sim STATIC
   runner/campaign.cpp
   runner/metrics.cpp
   runner/report.cpp
-  scenario/scenario_keys.cpp)
+  scenario/scenario_keys.cpp
+  scenario/robot_profiles.cpp)
 target_link_libraries(diffbot_sim PUBLIC diffbot_sim_headers diffbot_virtual_can diffbot_camera
-                                  nlohmann_json::nlohmann_json
+                                  nlohmann_json::nlohmann_json diffbot_robot_profile
                                   PRIVATE yaml-cpp diffbot_yaml_file)
 diffbot_host_warnings(diffbot_sim)
 

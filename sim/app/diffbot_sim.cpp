@@ -14,12 +14,14 @@
 #include <string>
 #include <vector>
 
+#include "diffbot/config/robot_profile_file.hpp"
 #include "runner/ablation.hpp"
 #include "runner/campaign.hpp"
 #include "runner/report.hpp"
 #include "runner/run.hpp"
 #include "runner/table1.hpp"
 #include "runner/timing_sweep.hpp"
+#include "scenario/robot_profiles.hpp"
 #include "scenario/scenario_keys.hpp"
 
 namespace {
@@ -30,7 +32,7 @@ constexpr int kUsageError = 2;
 constexpr int kDidNotDrive = 3;
 
 struct Options {
-  std::string scenario_path, goal, csv_path, json_path,
+  std::string scenario_path, robot_path, plant_path, goal, csv_path, json_path,
       bus_mode = "none", canlog_path, figures_dir, references, duration, seed, controller_type, campaign_path;
   std::vector<std::string> overrides;
   bool list_keys = false, quiet = false, table1 = false, timing_sweep = false, ablation = false;
@@ -40,6 +42,11 @@ struct Options {
 
 void define_cli(CLI::App& app, Options& o) {
   app.add_option("--scenario", o.scenario_path, "scenario YAML file (default: built-in paper scenario)");
+  app.add_option("--robot", o.robot_path,
+                 "robot profile YAML: what the firmware believes (the controllers' nominal model, supply, "
+                 "limits, encoder); without --plant also the simulated robot (docs/robot_profile.md)");
+  app.add_option("--plant", o.plant_path,
+                 "robot profile YAML of the simulated robot (the true plant); the controller is not told");
   app.add_option("--goal", o.goal, "desired pose x,y,theta [m, m, rad]");
   app.add_option("--duration", o.duration, "simulated time [s] (sets the duration key)");
   app.add_option("--seed", o.seed, "seed of every random source, an integer in [0, 2^64-1]");
@@ -82,6 +89,20 @@ void define_cli(CLI::App& app, Options& o) {
 Scenario scenario_from(const Options& o) {
   Scenario s;
   if (!o.scenario_path.empty()) load_scenario_file(s, o.scenario_path);
+  // Precedence, lowest first: the scenario file, --robot, --plant, the flags that set keys, --set.
+  const auto load = [](const std::string& path) {
+    try {
+      return diffbot::config::load_robot_profile(path).profile;
+    } catch (const diffbot::config::YamlFileError& e) {
+      throw ScenarioError(e.what());
+    }
+  };
+  if (!o.robot_path.empty()) {
+    const auto robot = load(o.robot_path);
+    apply_robot_profile(s, robot);
+    if (o.plant_path.empty()) apply_plant_profile(s, robot);
+  }
+  if (!o.plant_path.empty()) apply_plant_profile(s, load(o.plant_path));
   if (!o.goal.empty()) s.goal = parse_vector3("--goal", o.goal);
   if (!o.duration.empty()) set_scenario_key(s, "duration", o.duration);
   if (!o.seed.empty()) s.seed = parse_seed("--seed", o.seed);

@@ -82,6 +82,9 @@ template <typename S = float>
   c.reference_timeout_us = static_cast<std::uint32_t>(microseconds(s.vision.reference_timeout));
   c.controller = core::cast_settings<S>(scenario_ionc(s));
   c.limits = core::cast_settings<S>(s.limits);
+  // The limiter converts a twist to wheel speeds with the robot the controller is told about.
+  c.limits.r = static_cast<S>(s.ionc.nominal.r);
+  c.limits.R = static_cast<S>(s.ionc.nominal.R);
   c.odometry = odometry_settings<S>(s);
   return c;
 }

@@ -3,6 +3,7 @@ diffbot_add_gtest(sim_tests
     plant_test.cpp
     run_stats_test.cpp
     scenario_keys_test.cpp
+    robot_profile_test.cpp
   LIBS diffbot_sim)
 
 # Whole closed-loop runs of the paper scenario against the tracking and smoothness bars.

@@ -58,6 +58,10 @@ rejects "campaign key twice" "twice_campaign\.yaml:3: key 'campaign\.n' given tw
 rejects "zero campaign runs" '--runs = 0 is out of range: an integer in \[1, 1000000\]' -- --campaign "$campaign" --runs 0
 rejects "fractional campaign runs" '--runs = 2\.5 is not a decimal integer' -- --campaign "$campaign" --runs 2.5
 rejects "runs without a campaign" '--runs needs --campaign' -- --runs 5
+printf 'schema: 1\nrobot:\n  r: 0.1\n  R: 0.2\n  u_max: 12\n  mc: -3\n' >"$work/negative_mass.yaml"
+rejects "robot profile with a negative mass" "negative_mass\.yaml:6: robot\.mc = -3 is out of range: the body mass in \[0\.1, 2000\] kg" -- \
+  --robot "$work/negative_mass.yaml"
+rejects "plant profile not found" "robot profile '.*/nowhere\.yaml' not found" -- --plant "$work/nowhere.yaml"
 rejects "plant too stiff to simulate" "the plant's fastest mode .* needs more than 10000 integration steps per T = 0\.01 s: it cannot be simulated" -- \
   --set plant.La=1e-8
 
