@@ -62,6 +62,7 @@ class DriveEmulator {
     d.robot = checked.params();
     d.u_max = c.plant.u_max;
     d.integrator = c.plant.integrator;
+    d.imperfections = c.plant.imperfections;
     d.substeps = c.plant.substeps;
     d.counts_per_wheel_rev = c.counts_per_wheel_rev;
     d.speed_noise = c.speed_noise;

@@ -106,6 +106,7 @@ class VescEmulator {
     d.robot = checked.params();
     d.u_max = 3000.0;  // the supply bounds the voltage (|duty| <= 1 x V_in); this only guards the plant
     d.integrator = c.plant.integrator;
+    d.imperfections = c.plant.imperfections;
     d.substeps = c.plant.substeps;
     d.speed_noise = c.speed_noise;
     d.current_noise = c.current_noise;

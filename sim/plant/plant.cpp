@@ -9,6 +9,8 @@ Plant::Plant(const PlantConfig& config) : config_(config) {
   if (config.substeps < 1) throw std::invalid_argument("plant.substeps must be >= 1");
   if (!(config.u_max > 0.0)) throw std::invalid_argument("plant.u_max must be > 0");
   if (!(config.payload > -config.robot.mc)) throw std::invalid_argument("plant.payload must be > -plant.mc");
+  if (!model_.set_imperfections(config.imperfections))
+    throw std::invalid_argument("plant: Coulomb friction must be >= 0, its speed and the motor scales > 0");
   if (!model_.configure(with_payload(config.robot, config.payload)))
     throw std::invalid_argument("plant: mc, La, r, R must be > 0, Ra >= 0 and M positive definite");
 }

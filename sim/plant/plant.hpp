@@ -15,6 +15,7 @@ struct PlantConfig {
   double u_max = 24.0;                ///< supply voltage [V]
   Integrator integrator = Integrator::kRk4;
   int substeps = 10;  ///< integration steps per control period, at least (more where the plant needs them)
+  PlantImperfections<double> imperfections{};  ///< Coulomb friction, motor mismatch (the robot zoo)
 };
 
 class Plant {

@@ -44,6 +44,7 @@ struct PlantDriveConfig {
   double counts_per_wheel_rev = 4096.0 * 62.55;  ///< encoder counts per wheel revolution
   double speed_noise = 0.0;                      ///< std of the wheel-speed measurement [rad/s]
   double current_noise = 0.0;                    ///< std of the current measurement [A]
+  PlantImperfections<double> imperfections{};    ///< Coulomb friction, motor mismatch
 };
 
 template <class Noise = NoSensorNoise>
@@ -56,7 +57,8 @@ class PlantDrive {
   /// Returns false on a plant the model refuses, a supply or encoder resolution that is not positive or
   /// fewer than one substep.
   [[nodiscard]] bool configure(const PlantDriveConfig& c) {
-    if (!(c.u_max > 0.0) || c.substeps < 1 || !(c.counts_per_wheel_rev > 0.0) || !model_.configure(c.robot))
+    if (!(c.u_max > 0.0) || c.substeps < 1 || !(c.counts_per_wheel_rev > 0.0) ||
+        !model_.set_imperfections(c.imperfections) || !model_.configure(c.robot))
       return false;
     config_ = c;
     return true;

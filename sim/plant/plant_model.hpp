@@ -21,6 +21,14 @@ enum class Integrator { kRk4, kEuler };
 template <typename S>
 using PlantState = Eigen::Matrix<S, 7, 1>;
 
+/// What real robots have and model (1) does not. The defaults leave model (1) exact.
+template <typename S>
+struct PlantImperfections {
+  S coulomb = S(0);                                   ///< Coulomb friction torque at each wheel [N m] ...
+  S coulomb_speed = S(0.1);                           ///< ... smoothed as tanh(nu / coulomb_speed) [rad/s]
+  core::Vec2<S> motor_scale = core::Vec2<S>::Ones();  ///< right, left motor: K_T and K_E times this
+};
+
 /// Body parameters with a payload folded in: m_c grows by the payload and I_c in proportion, as for a payload
 /// spread like the body's own mass.
 template <typename S>
@@ -47,7 +55,16 @@ class PlantModel {
     p_ = p;
     m_inverse_ = m.inverse();
     coriolis_ = core::coriolis_coefficient(p);
-    fastest_rate_ = fastest_mode_rate(p, m);
+    fastest_rate_ = fastest_mode_rate(p, m, imperfections_);
+    return true;
+  }
+
+  /// Coulomb friction and motor mismatch; call before configure(). False (nothing changed) on a negative
+  /// friction, a non-positive smoothing speed or motor scale.
+  [[nodiscard]] bool set_imperfections(const PlantImperfections<S>& im) {
+    if (!(im.coulomb >= S(0) && im.coulomb_speed > S(0) && (im.motor_scale.array() > S(0)).all()))
+      return false;
+    imperfections_ = im;
     return true;
   }
 
@@ -76,9 +93,15 @@ class PlantModel {
     core::Mat2<S> c;
     c << S(0), coriolis_ * theta_dot, -coriolis_ * theta_dot, S(0);
     const Vec2 damped(p_.d11 * nu(0), p_.d22 * nu(1));
-    dx.template segment<2>(3) =
-        m_inverse_ * (-(c * nu) - damped - tau_d + (p_.N * p_.KT) * i);         // chi_2 dot  (1)
-    dx.template segment<2>(5) = (u - p_.Ra * i - (p_.N * p_.KE) * nu) / p_.La;  // chi_3 dot  (1)
+    const Vec2& scale = imperfections_.motor_scale;
+    Vec2 torque = (p_.N * p_.KT) * scale.cwiseProduct(i);
+    if (imperfections_.coulomb > S(0)) {
+      for (int j = 0; j < 2; ++j)
+        torque(j) -= imperfections_.coulomb * std::tanh(nu(j) / imperfections_.coulomb_speed);
+    }
+    dx.template segment<2>(3) = m_inverse_ * (-(c * nu) - damped - tau_d + torque);  // chi_2 dot  (1)
+    dx.template segment<2>(5) =
+        (u - p_.Ra * i - (p_.N * p_.KE) * scale.cwiseProduct(nu)) / p_.La;  // chi_3 dot  (1)
     return dx;
   }
 
@@ -111,11 +134,15 @@ class PlantModel {
  private:
   /// The two wheel modes of M (sum and difference, eigenvalues m11 +- m12), each a 2x2 system in (nu, i):
   /// [-d/J, N K_T/J; -N K_E/L_a, -R_a/L_a]; the largest |lambda| of the four, in closed form.
-  [[nodiscard]] static S fastest_mode_rate(const core::RobotParams<S>& p, const core::Mat2<S>& m) {
-    const S d = p.d11 > p.d22 ? p.d11 : p.d22;
+  /// With Coulomb friction the damping is bounded by its steepest slope, coulomb / coulomb_speed; the motor
+  /// constants by the larger scale.
+  [[nodiscard]] static S fastest_mode_rate(const core::RobotParams<S>& p, const core::Mat2<S>& m,
+                                           const PlantImperfections<S>& im) {
+    const S d = (p.d11 > p.d22 ? p.d11 : p.d22) + im.coulomb / im.coulomb_speed;
+    const S k = im.motor_scale.maxCoeff();
     S fastest = S(0);
     for (const S J : {m(0, 0) + m(0, 1), m(0, 0) - m(0, 1)}) {
-      const S a = -d / J, b = p.N * p.KT / J, c = -p.N * p.KE / p.La, e = -p.Ra / p.La;
+      const S a = -d / J, b = k * p.N * p.KT / J, c = -k * p.N * p.KE / p.La, e = -p.Ra / p.La;
       const S tr = a + e, det = a * e - b * c;
       const S disc = tr * tr - S(4) * det;
       // Real roots: the larger |lambda| is (|tr| + sqrt(disc)) / 2; complex: |lambda| = sqrt(det).
@@ -129,6 +156,7 @@ class PlantModel {
   core::Mat2<S> m_inverse_ = core::Mat2<S>::Identity();
   S coriolis_ = S(0);
   S fastest_rate_ = S(0);
+  PlantImperfections<S> imperfections_{};
 };
 
 }  // namespace diffbot::sim

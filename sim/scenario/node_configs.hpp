@@ -97,6 +97,7 @@ template <typename S = float>
   d.robot = checked.params();
   d.u_max = s.plant.u_max;
   d.integrator = s.plant.integrator;
+  d.imperfections = s.plant.imperfections;
   d.substeps = s.plant.substeps;
   d.counts_per_wheel_rev = s.bus.counts_per_rev;
   d.speed_noise = s.noise.wheel_speed;

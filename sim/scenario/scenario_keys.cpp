@@ -462,6 +462,14 @@ Registry build_registry() {
              [](Scenario& s) -> double& { return s.plant.payload; });
   add_number(r, "plant.u_max", positive(1e4, "a supply voltage", "V"),
              [](Scenario& s) -> double& { return s.plant.u_max; });
+  add_number(r, "plant.coulomb", non_negative(1e4, "a Coulomb friction torque at each wheel", "N m"),
+             [](Scenario& s) -> double& { return s.plant.imperfections.coulomb; });
+  add_number(r, "plant.coulomb_speed",
+             positive(1e3, "the wheel speed the friction's sign is smoothed over", "rad/s"),
+             [](Scenario& s) -> double& { return s.plant.imperfections.coulomb_speed; });
+  add_vector<2>(r, "plant.motor_scale",
+                closed(0.5, 2.0, "the right, left motor's K_T and K_E relative to plant.*"),
+                [](Scenario& s) -> Eigen::Vector2d& { return s.plant.imperfections.motor_scale; });
   add_enum<Integrator>(r, "plant.integrator", [](Scenario& s) -> Integrator& { return s.plant.integrator; },
                        {{"rk4", Integrator::kRk4}, {"euler", Integrator::kEuler}});
   {
@@ -524,6 +532,7 @@ Registry build_registry() {
       {{"ours", core::IoncStructure::kOurs}, {"paper", core::IoncStructure::kPaper}});
   add_bool(r, "controller.known_structure",
            [](Scenario& s) -> bool& { return s.ionc.rhonn.known_structure; });
+  add_bool(r, "controller.learning", [](Scenario& s) -> bool& { return s.ionc.rhonn.learning; });
   add_enum<bool>(r, "controller.initial_weights",
                  [](Scenario& s) -> bool& { return s.ionc.rhonn.random_initial_weights; },
                  {{"zero", false}, {"random", true}});

@@ -188,5 +188,25 @@ TEST(Plant, StepCountFollowsTheFastestModeAndKeepsThePapersRobotAtTheAskedCount)
   EXPECT_TRUE(step_response_position(c).allFinite());
 }
 
+TEST(Plant, CoulombFrictionSlowsTheWheelsAndMotorMismatchTurnsOnEqualVoltages) {
+  PlantConfig ideal = small_robot(1e-3);
+  PlantConfig rubbing = ideal;
+  rubbing.imperfections.coulomb = 0.01;
+  PlantConfig mismatched = ideal;
+  mismatched.imperfections.motor_scale = Vec2(1.03, 0.97);
+  Plant a(ideal), b(rubbing), c(mismatched);
+  for (int k = 0; k < 200; ++k) {
+    a.step({6.0, 6.0}, {0, 0}, 0.01);
+    b.step({6.0, 6.0}, {0, 0}, 0.01);
+    c.step({6.0, 6.0}, {0, 0}, 0.01);
+  }
+  EXPECT_LT(b.state()(3), a.state()(3) - 0.1) << "friction costs speed";
+  EXPECT_NEAR(a.state()(2), 0.0, 1e-12) << "the ideal robot drives straight";
+  EXPECT_GT(std::abs(c.state()(2)), 0.01) << "a 3 % mismatch turns the robot";
+  PlantConfig bad = ideal;
+  bad.imperfections.motor_scale = Vec2(0.0, 1.0);
+  EXPECT_THROW(Plant{bad}, std::invalid_argument);
+}
+
 }  // namespace
 }  // namespace diffbot::sim

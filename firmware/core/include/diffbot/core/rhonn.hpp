@@ -160,6 +160,9 @@ struct RhonnSettings {
   /// Keep the known part chi_i,k of (2) in every neuron (docs/ionc_design.md, "Identifier structure");
   /// false: the neurons of (24) as printed, sigmoid terms and w' u only.
   bool known_structure = true;
+  /// false: the EKFs never update, the weights keep their initial values (what learning is worth: the
+  /// robot zoo's geometry mode without it). The identification error is still computed and reported.
+  bool learning = true;
   /// Initial weights: zero, or (the paper: "initialized in a random way") uniform in
   /// [-initial_weight_bound, initial_weight_bound], drawn from weight_seed on every reset.
   bool random_initial_weights = false;
@@ -268,6 +271,7 @@ class Rhonn {
     error_(2) = wrap_angle(error_(2));
     error_.template segment<2>(3) = chi.wheel - predicted_.wheel;
     error_.template segment<2>(5) = chi.current - predicted_.current;
+    if (!settings_.learning) return report;
     const auto phi_p = pose_regressor(last_features_);
     for (int i = 0; i < 3; ++i) count(pose_[static_cast<unsigned>(i)].update(phi_p, error_(i)), report);
     for (int j = 0; j < 2; ++j) {

@@ -18,6 +18,7 @@ template <typename T, typename S>
   o.beta = T(s.beta);
   for (unsigned i = 0; i < o.ekf.size(); ++i) o.ekf[i] = cast_settings<T>(s.ekf[i]);
   o.known_structure = s.known_structure;
+  o.learning = s.learning;
   o.random_initial_weights = s.random_initial_weights;
   o.initial_weight_bound = T(s.initial_weight_bound);
   o.weight_seed = s.weight_seed;
