@@ -19,6 +19,7 @@ add_library(diffbot_sim STATIC
   runner/table1.cpp
   runner/timing_sweep.cpp
   runner/campaign.cpp
+  runner/zoo.cpp
   runner/metrics.cpp
   runner/report.cpp
   scenario/scenario_keys.cpp

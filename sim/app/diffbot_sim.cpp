@@ -21,6 +21,7 @@
 #include "runner/run.hpp"
 #include "runner/table1.hpp"
 #include "runner/timing_sweep.hpp"
+#include "runner/zoo.hpp"
 #include "scenario/robot_profiles.hpp"
 #include "scenario/scenario_keys.hpp"
 
@@ -36,7 +37,7 @@ struct Options {
       bus_mode = "none", canlog_path, figures_dir, references, duration, seed, controller_type, campaign_path;
   std::vector<std::string> overrides;
   bool list_keys = false, quiet = false, table1 = false, timing_sweep = false, ablation = false;
-  std::string runs_text;
+  std::string runs_text, zoo_text;
   unsigned threads = 2;
 };
 
@@ -79,6 +80,10 @@ void define_cli(CLI::App& app, Options& o) {
   app.add_option("--campaign", o.campaign_path, "robustness campaign file (--csv: per run, --json: summary)");
   app.add_option("--runs", o.runs_text,
                  "with --campaign: runs per controller instead of the file's campaign.n, in [1, 1000000]");
+  app.add_option("--zoo", o.zoo_text,
+                 "run every controller on N robots drawn from realistic ranges (--seed: the draw; --json, "
+                 "--csv: every run; --bus virtual: over the bus), told the exact profile or the geometry only "
+                 "(docs/robot_zoo.md)");
   app.add_option("--threads", o.threads, "with --table1 / --ablation / --campaign: worker threads")
       ->check(CLI::Range(1u, 64u));
   app.add_flag("--list-keys", o.list_keys, "print every scenario key with its value and exit");
@@ -108,7 +113,7 @@ Scenario scenario_from(const Options& o) {
   if (!o.seed.empty()) s.seed = parse_seed("--seed", o.seed);
   // Table 1 and the campaign compare controllers on the same references; the planner fed by the true pose
   // keeps them within their time budgets (--references vision runs the camera for every run).
-  if ((o.table1 || o.timing_sweep || !o.campaign_path.empty()) && o.references.empty())
+  if ((o.table1 || o.timing_sweep || !o.campaign_path.empty() || !o.zoo_text.empty()) && o.references.empty())
     set_scenario_key(s, "references", "truth");
   if (!o.references.empty()) set_scenario_key(s, "references", o.references);
   if (!o.controller_type.empty()) set_scenario_key(s, "controller.type", o.controller_type);
@@ -227,6 +232,13 @@ int main(int argc, char** argv) {
     if (o.table1) return run_table1_command(s, o.json_path, o.quiet, o.threads);
     if (o.ablation) return run_ablation_command(s, o.json_path, o.quiet, o.threads);
     if (o.timing_sweep) return run_timing_sweep_command(s, o.json_path, o.quiet, o.threads);
+    if (!o.zoo_text.empty()) {
+      ZooSpec spec;
+      spec.n = parse_count("--zoo", o.zoo_text, 1, 100000);
+      spec.seed = o.seed.empty() ? 1 : s.seed;
+      spec.bus = o.bus_mode == "virtual";
+      return run_zoo_command(s, spec, o.threads, o.csv_path, o.json_path);
+    }
     if (!o.campaign_path.empty()) {
       std::optional<std::uint64_t> seed;
       if (!o.seed.empty()) seed = s.seed;

@@ -33,7 +33,7 @@ diffbot_add_gtest(table1_tests
   LIBS diffbot_sim
   LABELS closed_loop table1)
 diffbot_add_gtest(campaign_tests
-  SOURCES campaign_test.cpp
+  SOURCES campaign_test.cpp zoo_test.cpp
   LIBS diffbot_sim
   LABELS closed_loop campaign)
 if(TARGET campaign_tests)

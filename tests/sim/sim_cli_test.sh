@@ -62,6 +62,7 @@ printf 'schema: 1\nrobot:\n  r: 0.1\n  R: 0.2\n  u_max: 12\n  mc: -3\n' >"$work/
 rejects "robot profile with a negative mass" "negative_mass\.yaml:6: robot\.mc = -3 is out of range: the body mass in \[0\.1, 2000\] kg" -- \
   --robot "$work/negative_mass.yaml"
 rejects "plant profile not found" "robot profile '.*/nowhere\.yaml' not found" -- --plant "$work/nowhere.yaml"
+rejects "empty zoo" '--zoo = 0 is out of range: an integer in \[1, 100000\]' -- --zoo 0
 rejects "plant too stiff to simulate" "the plant's fastest mode .* needs more than 10000 integration steps per T = 0\.01 s: it cannot be simulated" -- \
   --set plant.La=1e-8
 
@@ -92,6 +93,15 @@ if [ "$status" -eq 3 ] && grep -q '"outcome": "stopped"' "$work/stop.json"; then
   echo "ok: stopped run: exit 3"
 else
   fail "stopped run: exit status $status or outcome wrong"
+fi
+
+# A small zoo: the table, every run in the JSON with its outcome and why it failed, the CSV.
+out=$("$sim" --zoo 2 --seed 3 --set duration=5 --json "$work/zoo.json" --csv "$work/zoo.csv" 2>/dev/null)
+if printf '%s\n' "$out" | grep -q '^zoo: 2 robots, seed 3' && grep -q '"outcome"' "$work/zoo.json" &&
+  grep -q '"why"' "$work/zoo.json" && [ "$(wc -l <"$work/zoo.csv")" -eq 37 ]; then
+  echo "ok: zoo"
+else
+  fail "zoo: $(printf '%s\n' "$out" | head -1), $(wc -l <"$work/zoo.csv" 2>/dev/null) CSV lines"
 fi
 
 # --seed reaches the campaign.
