@@ -80,10 +80,11 @@ void define_cli(CLI::App& app, Options& o) {
   app.add_option("--campaign", o.campaign_path, "robustness campaign file (--csv: per run, --json: summary)");
   app.add_option("--runs", o.runs_text,
                  "with --campaign: runs per controller instead of the file's campaign.n, in [1, 1000000]");
-  app.add_option("--zoo", o.zoo_text,
-                 "run every controller on N robots drawn from realistic ranges (--seed: the draw; --json, "
-                 "--csv: every run; --bus virtual: over the bus), told the exact profile or the geometry only "
-                 "(docs/robot_zoo.md)");
+  app.add_option(
+      "--zoo", o.zoo_text,
+      "run every controller on N robots drawn from realistic ranges (--seed: the draw; --json, "
+      "--csv: every run; --bus virtual: over the bus), told the exact profile or the geometry only "
+      "(docs/robot_zoo.md)");
   app.add_option("--threads", o.threads, "with --table1 / --ablation / --campaign: worker threads")
       ->check(CLI::Range(1u, 64u));
   app.add_flag("--list-keys", o.list_keys, "print every scenario key with its value and exit");

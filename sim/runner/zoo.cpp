@@ -107,9 +107,12 @@ std::string fmt(double v) {
 
 const char* to_string(ZooMode m) {
   switch (m) {
-    case ZooMode::kExact: return "exact";
-    case ZooMode::kGeometry: return "geometry";
-    case ZooMode::kGeometryNoLearn: return "geometry_no_learning";
+    case ZooMode::kExact:
+      return "exact";
+    case ZooMode::kGeometry:
+      return "geometry";
+    case ZooMode::kGeometryNoLearn:
+      return "geometry_no_learning";
   }
   return "?";
 }
@@ -120,7 +123,8 @@ ZooRobot draw_zoo_robot(std::uint64_t seed, unsigned index) {
   std::mt19937_64 rng(splitmix(seed ^ splitmix(index)));
   ZooRobot z = draw_once(rng, index);
   // A draw outside the profile's ranges (none seen in 2 x 200 robots) is drawn again from the same stream.
-  for (int tries = 0; tries < 100 && core::first_invalid_field(z.truth) != core::ProfileField::kCount; ++tries)
+  for (int tries = 0; tries < 100 && core::first_invalid_field(z.truth) != core::ProfileField::kCount;
+       ++tries)
     z = draw_once(rng, index);
   return z;
 }
@@ -243,7 +247,8 @@ double ionc_beats_pi(const std::vector<ZooRun>& runs) {
   for (const ZooRun& a : runs) {
     if (a.mode != ZooMode::kExact || a.controller != ControllerType::kIonc) continue;
     for (const ZooRun& b : runs) {
-      if (b.robot != a.robot || b.mode != a.mode || b.scenario != a.scenario || b.controller != ControllerType::kPi)
+      if (b.robot != a.robot || b.mode != a.mode || b.scenario != a.scenario ||
+          b.controller != ControllerType::kPi)
         continue;
       ++n;
       bool win = true;
@@ -335,7 +340,9 @@ nlohmann::ordered_json zoo_json(const ZooSpec& spec, const std::vector<ZooRobot>
     o["final_faults"] = r.result.final_faults;
     o["passed"] = r.verdict.passed();
     o["why"] = r.verdict.reason();
-    const auto num = [](double v) { return std::isfinite(v) ? nlohmann::ordered_json(v) : nlohmann::ordered_json(); };
+    const auto num = [](double v) {
+      return std::isfinite(v) ? nlohmann::ordered_json(v) : nlohmann::ordered_json();
+    };
     o["sigma"] = {num(m.tracking[0].std), num(m.tracking[1].std), num(m.tracking[2].std)};
     o["mean"] = {num(m.tracking[0].mean), num(m.tracking[1].mean), num(m.tracking[2].mean)};
     o["saturation_fraction"] = num(m.saturation_fraction);
@@ -349,41 +356,46 @@ nlohmann::ordered_json zoo_json(const ZooSpec& spec, const std::vector<ZooRobot>
 
 void write_zoo_csv(std::ostream& out, const std::vector<ZooRobot>& robots, const std::vector<ZooRun>& runs) {
   out << "robot,mass,r,R,u_max,tau_e,free_speed,stall_accel,scenario,mode,controller,outcome,final_faults,"
-         "passed,why,sigma_x,sigma_y,sigma_theta,mean_x,mean_y,mean_theta,saturation,mean_abs_du,goal_error\n";
+         "passed,why,sigma_x,sigma_y,sigma_theta,mean_x,mean_y,mean_theta,saturation,mean_abs_du,goal_"
+         "error\n";
   for (const ZooRun& r : runs) {
     const ZooRobot& z = robots[r.robot];
     const RunSummary& m = r.result.summary;
-    out << r.robot << ',' << fmt(z.mass) << ',' << fmt(z.truth.params.r) << ',' << fmt(z.truth.params.R) << ','
-        << fmt(z.truth.u_max) << ',' << fmt(z.tau_e) << ',' << fmt(z.free_speed) << ',' << fmt(z.stall_accel)
-        << ',' << to_string(r.scenario) << ',' << to_string(r.mode) << ',' << controller_name(r.controller) << ','
-        << to_string(r.result.outcome) << ',' << r.result.final_faults << ',' << (r.verdict.passed() ? 1 : 0)
-        << ',' << r.verdict.reason();
+    out << r.robot << ',' << fmt(z.mass) << ',' << fmt(z.truth.params.r) << ',' << fmt(z.truth.params.R)
+        << ',' << fmt(z.truth.u_max) << ',' << fmt(z.tau_e) << ',' << fmt(z.free_speed) << ','
+        << fmt(z.stall_accel) << ',' << to_string(r.scenario) << ',' << to_string(r.mode) << ','
+        << controller_name(r.controller) << ',' << to_string(r.result.outcome) << ',' << r.result.final_faults
+        << ',' << (r.verdict.passed() ? 1 : 0) << ',' << r.verdict.reason();
     for (unsigned k = 0; k < 3; ++k) out << ',' << fmt(m.tracking[k].std);
     for (unsigned k = 0; k < 3; ++k) out << ',' << fmt(m.tracking[k].mean);
     out << ',' << fmt(m.saturation_fraction) << ',' << fmt(m.mean_abs_du) << ',' << fmt(m.goal_error) << '\n';
   }
 }
 
-void print_zoo_table(std::ostream& out, const ZooSpec& spec, const std::vector<ZooRun>& runs, double seconds) {
+void print_zoo_table(std::ostream& out, const ZooSpec& spec, const std::vector<ZooRun>& runs,
+                     double seconds) {
   char line[256];
   std::snprintf(line, sizeof line, "zoo: %u robots, seed %llu, 2 scenarios, %s, %zu runs in %.1f s\n", spec.n,
-                static_cast<unsigned long long>(spec.seed), spec.bus ? "virtual bus" : "in process", runs.size(),
-                seconds);
+                static_cast<unsigned long long>(spec.seed), spec.bus ? "virtual bus" : "in process",
+                runs.size(), seconds);
   out << line;
-  out << "bars: sigma x, y, theta <= 0.004, |mean| <= 0.001, saturated < 1 %, mean |du| <= 0.5 V, goal < 2 cm\n";
-  std::snprintf(line, sizeof line, "%-10s %-22s %9s %8s %8s %9s %12s %12s %9s\n", "controller", "mode", "passed",
-                "rate", "faults", "drive-off", "sigma med", "sigma p90", "sat med");
+  out << "bars: sigma x, y, theta <= 0.004, |mean| <= 0.001, saturated < 1 %, mean |du| <= 0.5 V, goal < 2 "
+         "cm\n";
+  std::snprintf(line, sizeof line, "%-10s %-22s %9s %8s %8s %9s %12s %12s %9s\n", "controller", "mode",
+                "passed", "rate", "faults", "drive-off", "sigma med", "sigma p90", "sat med");
   out << line;
   for (const Group& g : groups()) {
     const nlohmann::ordered_json j = group_json(runs, g);
     std::snprintf(line, sizeof line, "%-10s %-22s %4zu/%-4zu %7.1f%% %8zu %9zu %12.3g %12.3g %8.2f%%\n",
                   controller_name(g.controller), to_string(g.mode), j["passed"].get<std::size_t>(),
-                  j["runs"].get<std::size_t>(), 100.0 * j["pass_rate"].get<double>(), j["stopped"].get<std::size_t>(),
-                  j["drive_offs"].get<std::size_t>(), j["sigma_max_median"].get<double>(),
-                  j["sigma_max_p90"].get<double>(), 100.0 * j["saturation_median"].get<double>());
+                  j["runs"].get<std::size_t>(), 100.0 * j["pass_rate"].get<double>(),
+                  j["stopped"].get<std::size_t>(), j["drive_offs"].get<std::size_t>(),
+                  j["sigma_max_median"].get<double>(), j["sigma_max_p90"].get<double>(),
+                  100.0 * j["saturation_median"].get<double>());
     out << line;
   }
-  std::snprintf(line, sizeof line, "IONC sigma <= PI sigma on x, y and theta (exact profile): %.1f %% of runs\n",
+  std::snprintf(line, sizeof line,
+                "IONC sigma <= PI sigma on x, y and theta (exact profile): %.1f %% of runs\n",
                 100.0 * ionc_beats_pi(runs));
   out << line;
 }

@@ -39,9 +39,9 @@ struct ZooRobot {
 
 /// What the controller is told.
 enum class ZooMode {
-  kExact,             ///< the true profile (without the friction and mismatch model (1) does not have)
-  kGeometry,          ///< r, R, u_max and the encoder resolution; the rest geometry_defaults()
-  kGeometryNoLearn,   ///< the same with the identifier's learning off (IONC only)
+  kExact,            ///< the true profile (without the friction and mismatch model (1) does not have)
+  kGeometry,         ///< r, R, u_max and the encoder resolution; the rest geometry_defaults()
+  kGeometryNoLearn,  ///< the same with the identifier's learning off (IONC only)
 };
 [[nodiscard]] const char* to_string(ZooMode m);
 
