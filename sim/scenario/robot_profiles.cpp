@@ -1,5 +1,7 @@
 #include "scenario/robot_profiles.hpp"
 
+#include "diffbot/core/ionc_tuning.hpp"
+
 namespace diffbot::sim {
 
 void apply_robot_profile(Scenario& s, const core::RobotProfile<double>& p) {
@@ -13,6 +15,7 @@ void apply_robot_profile(Scenario& s, const core::RobotProfile<double>& p) {
   s.drive.vesc.gear_ratio = p.params.N;
   s.drive.vesc.right_sign = p.right_sign;
   s.drive.vesc.left_sign = p.left_sign;
+  core::scale_identifier_to_robot(s.ionc, p);
 }
 
 void apply_plant_profile(Scenario& s, const core::RobotProfile<double>& p) {

@@ -9,7 +9,8 @@ namespace diffbot::sim {
 
 /// What the firmware knows: the controllers' nominal model (controller.nominal.*), the supply
 /// (controller.u_max), the reference limits (reference.*), the encoder resolution (bus.counts_per_rev) and
-/// the VESC link's gear ratio and wheel signs (drive.vesc.*), all from the one profile.
+/// the VESC link's gear ratio and wheel signs (drive.vesc.*), all from the one profile, and IONC's
+/// identifier scaled to the robot (core::scale_identifier_to_robot).
 void apply_robot_profile(Scenario& s, const core::RobotProfile<double>& p);
 
 /// The simulated robot: the true plant (plant.*, plant.u_max) and the emulated VESCs' supply.

@@ -532,6 +532,19 @@ Registry build_registry() {
       {{"ours", core::IoncStructure::kOurs}, {"paper", core::IoncStructure::kPaper}});
   add_bool(r, "controller.known_structure",
            [](Scenario& s) -> bool& { return s.ionc.rhonn.known_structure; });
+  add_enum<core::CurrentBlock>(r, "controller.current_block",
+                               [](Scenario& s) -> core::CurrentBlock& { return s.ionc.current_block; },
+                               {{"auto", core::CurrentBlock::kAuto},
+                                {"full", core::CurrentBlock::kFull},
+                                {"reduced", core::CurrentBlock::kReduced}});
+  add_number(
+      r, "controller.reduced_below",
+      positive(100.0,
+               "the armature time constant, in periods, at and below which auto reduces the current block"),
+      [](Scenario& s) -> double& { return s.ionc.reduced_below; });
+  add_number(r, "controller.reduced_weight",
+             positive(1e6, "the reduced block's input weight relative to 1/2 g^T P g"),
+             [](Scenario& s) -> double& { return s.ionc.reduced_weight; });
   add_bool(r, "controller.learning", [](Scenario& s) -> bool& { return s.ionc.rhonn.learning; });
   add_enum<bool>(r, "controller.initial_weights",
                  [](Scenario& s) -> bool& { return s.ionc.rhonn.random_initial_weights; },

@@ -3,12 +3,14 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <string>
 
 #include "diffbot/config/robot_profile_file.hpp"
 #include "diffbot/core/defaults.hpp"
+#include "diffbot/core/ionc_tuning.hpp"
 #include "diffbot/core/robot_profile.hpp"
 #include "runner/run.hpp"
 #include "scenario/robot_profiles.hpp"
@@ -200,6 +202,51 @@ TEST(RobotProfileScenario, ThePapersProfileRunsThePaperScenarioBitForBit) {
   const RunSummary b = run_closed_loop(with).summary;
   for (unsigned k = 0; k < 3; ++k) EXPECT_EQ(a.tracking[k].std, b.tracking[k].std) << k;
   EXPECT_EQ(a.goal_error, b.goal_error);
+}
+
+TEST(RobotProfileScenario, FastArmaturesRunTheReducedCurrentBlockAndTrackTheirOwnProfile) {
+  // small_indoor: La/Ra = 0.5 ms against T = 10 ms. With the paper's three blocks IONC missed the theta bar
+  // (sigma 1.5e-2 rad); the reduced block meets the tracking bars.
+  const auto small =
+      config::load_robot_profile(std::string(DIFFBOT_SOURCE_DIR) + "/firmware/profiles/small_indoor.yaml");
+  Scenario s;
+  s.references = ReferenceMode::kTruth;
+  apply_robot_profile(s, small.profile);
+  apply_plant_profile(s, small.profile);
+  EXPECT_TRUE(
+      core::uses_reduced_current_block(s.ionc.current_block, s.ionc.nominal, s.T, s.ionc.reduced_below));
+  const RunSummary reduced = run_closed_loop(s).summary;
+  for (unsigned k = 0; k < 3; ++k) {
+    EXPECT_LE(reduced.tracking[k].std, 0.004) << k;
+    EXPECT_LE(std::abs(reduced.tracking[k].mean), 0.001) << k;
+  }
+  EXPECT_LT(reduced.saturation_fraction, 0.01);
+  EXPECT_LT(reduced.goal_error, 0.02);
+  s.ionc.current_block = core::CurrentBlock::kFull;
+  const RunSummary full = run_closed_loop(s).summary;
+  EXPECT_GT(full.tracking[2].std, 5 * reduced.tracking[2].std) << "the full block on a fast armature";
+  // The paper's robot (La/Ra = 19 ms) keeps the three blocks.
+  const Scenario paper;
+  EXPECT_FALSE(core::uses_reduced_current_block(paper.ionc.current_block, paper.ionc.nominal, paper.T,
+                                                paper.ionc.reduced_below));
+}
+
+TEST(RobotProfileScenario, IdentifierNoiseScalesWithTheOdometryQuantumAndLeavesThePapersAlone) {
+  const auto mid =
+      config::load_robot_profile(std::string(DIFFBOT_SOURCE_DIR) + "/firmware/profiles/mid_9kg.yaml");
+  const auto paper =
+      config::load_robot_profile(std::string(DIFFBOT_SOURCE_DIR) + "/firmware/profiles/paper.yaml");
+  Scenario a, b;
+  apply_robot_profile(a, paper.profile);
+  apply_robot_profile(b, mid.profile);
+  const Scenario defaults;
+  const double ratio = core::odometry_quantum(mid.profile) / core::paper_odometry_quantum<double>();
+  for (unsigned i = 0; i < 3; ++i) {
+    EXPECT_EQ(a.ionc.rhonn.ekf[i].r, defaults.ionc.rhonn.ekf[i].r);
+    EXPECT_NEAR(b.ionc.rhonn.ekf[i].r, defaults.ionc.rhonn.ekf[i].r * ratio * ratio,
+                1e-9 * b.ionc.rhonn.ekf[i].r);
+  }
+  EXPECT_EQ(b.ionc.rhonn.ekf[3].r, defaults.ionc.rhonn.ekf[3].r) << "only the pose neurons";
 }
 
 }  // namespace

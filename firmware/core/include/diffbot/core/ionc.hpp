@@ -54,6 +54,16 @@ enum class LookAhead : std::uint8_t { kPredict, kHold };
 /// kOurs: the settings as given. kPaper: the controller of the paper as printed (see the file comment).
 enum class IoncStructure : std::uint8_t { kOurs, kPaper };
 
+/// How the current block of model (1) enters the controller.
+enum class CurrentBlock : std::uint8_t { kAuto, kFull, kReduced };
+
+/// True when IONC with these settings runs the reduced current block.
+template <typename S>
+[[nodiscard]] bool uses_reduced_current_block(CurrentBlock b, const RobotParams<S>& nominal, S T, S below) {
+  if (b == CurrentBlock::kAuto) return nominal.La / nominal.Ra <= below * T;
+  return b == CurrentBlock::kReduced;
+}
+
 template <typename S>
 struct IoncSettings {
   S T = S(0.01);                   ///< sampling time [s]
@@ -70,6 +80,14 @@ struct IoncSettings {
   InputGainModel input_gains = InputGainModel::kEuler;
   bool predict_to_actuation = true;  ///< move the sample forward by its age, see above
   IoncStructure structure = IoncStructure::kOurs;
+  /// The current block (docs/ionc_design.md, "Fast armatures"): full, the paper's three blocks; reduced, the
+  /// wheel block takes the voltage through the static electrical map; auto, reduced when the nominal
+  /// armature time constant L_a / R_a is at most reduced_below times T.
+  CurrentBlock current_block = CurrentBlock::kAuto;
+  S reduced_below = S(0.5);
+  /// Reduced block: the law's input weight R of (33) is reduced_weight * 1/2 g^T P g, so the law contracts
+  /// the wheel-speed error by reduced_weight / (1 + reduced_weight) per tick on any robot.
+  S reduced_weight = S(5);
 };
 
 /// The settings IONC runs with: as given, or with the paper's printed identifier and law (kPaper).
@@ -140,9 +158,18 @@ class Ionc {
     if (!(s.law.P.determinant() > S(0) && s.law.P(0, 0) > S(0)) ||
         !(s.law.R.determinant() > S(0) && s.law.R(0, 0) > S(0)))
       return false;
-    const InputGains<S> g = nominal_input_gains(s.nominal, s.T, s.input_gains);
+    if (s.current_block != CurrentBlock::kAuto && s.current_block != CurrentBlock::kFull &&
+        s.current_block != CurrentBlock::kReduced)
+      return false;
+    if (!(s.reduced_below > S(0)) || !(s.reduced_weight > S(0)) || !std::isfinite(s.reduced_weight))
+      return false;
+    const bool reduced = s.structure == IoncStructure::kOurs &&
+                         uses_reduced_current_block(s.current_block, s.nominal, s.T, s.reduced_below);
+    const InputGains<S> g =
+        reduced ? reduced_current_gains(s.nominal, s.T) : nominal_input_gains(s.nominal, s.T, s.input_gains);
     if (!g.w2.allFinite() || !(g.w3.array() > S(0)).all() || !(std::abs(g.w2.determinant()) > S(0)))
       return false;
+    if (reduced && !(std::abs(g.w2u.determinant()) > S(0) && g.emf.allFinite())) return false;
     RhonnSettings<S> rs = s.rhonn;
     rs.T = s.T;
     if (!rhonn_.configure(rs, g)) return false;
@@ -150,6 +177,12 @@ class Ionc {
     settings_ = s;
     w2_inverse_ = g.w2.inverse();
     g3_ = g.w3.asDiagonal();
+    reduced_ = reduced;
+    if (reduced) {
+      w2u_inverse_ = g.w2u.inverse();
+      reduced_law_.P = s.law.P;
+      reduced_law_.R = s.reduced_weight * S(0.5) * (g.w2u.transpose() * s.law.P * g.w2u);
+    }
     reset();
     return true;
   }
@@ -196,6 +229,8 @@ class Ionc {
     const Mat32<S> w1_next = kinematic_gain(g, next.pose(2));
     const Vec2<S> wheel_des_next =
         desired_wheel_speed(f1_next, w1_next, next.pose, ref[1], ref[2], in.reference_twist.v, T, k);
+
+    if (reduced_) return step_reduced(in, chi, d, f, w1, wheel_des, wheel_des_next, substitute, out);
 
     // Block 2 now.  (29)
     const Vec2<S> current_des =
@@ -259,8 +294,49 @@ class Ionc {
 
   [[nodiscard]] const Rhonn<S>& identifier() const { return rhonn_; }
   [[nodiscard]] const IoncSettings<S>& settings() const { return settings_; }
+  /// True when the reduced current block runs (docs/ionc_design.md, "Fast armatures").
+  [[nodiscard]] bool reduced_current_block() const { return reduced_; }
 
  private:
+  /// The reduced current block: the inverse optimal law (33) on the wheel block, whose input is the voltage.
+  IoncOutput<S>& step_reduced(const IoncInput<S>& in, const BlockState<S>& chi, const NeuralDrift<S>& d,
+                              const Features<S>& f, const Mat32<S>& w1, const Vec2<S>& wheel_des,
+                              const Vec2<S>& wheel_des_next, bool substitute, IoncOutput<S>& out) {
+    const InputGains<S>& g = rhonn_.gains();
+    const Vec2<S> z2 = chi.wheel - wheel_des;
+    Vec2<S> u_eq = Vec2<S>::Zero();
+    Vec2<S> u_bar;
+    if (settings_.feedforward) {
+      const Vec2<S> drift = d.wheel - chi.wheel;  // back-EMF braking and the learned rest, one tick
+      u_eq = w2u_inverse_ * (wheel_des_next - wheel_des - drift);
+      u_bar = inverse_optimal_law<S>(z2, g.w2u, reduced_law_);
+    } else {
+      u_bar = inverse_optimal_law<S>(d.wheel - wheel_des_next, g.w2u, reduced_law_);
+    }
+    const Vec2<S> u = u_eq + u_bar;
+    if (have_previous_ && !substitute) {
+      const Vec2<S> z_now = chi.wheel - prev_current_des_next_;
+      out.clf_margin = clf_margin(z_now, prev_z3_, prev_u_bar_, reduced_law_);
+      out.clf_valid = true;
+    }
+    out.u_unsaturated = u;
+    for (int j = 0; j < 2; ++j) out.u(j) = clamp(u(j), -settings_.u_max, settings_.u_max);
+    out.saturated = (out.u.array().abs() >= settings_.u_max).any();
+    out.valid = true;
+    out.wheel_desired = wheel_des;
+    out.current_desired = g.w3.cwiseProduct(out.u) + g.emf_current * chi.wheel;  // the static map's current
+    out.z1 = pose_error(chi.pose, in.reference[0]);
+    out.z2 = z2;
+    out.z3 = chi.current - out.current_desired;
+    rhonn_.commit(chi, f, d, out.u, w1);
+    prev_current_des_next_ = wheel_des_next;
+    prev_z3_ = z2;
+    prev_u_bar_ = out.u - u_eq;
+    prev_u_ = out.u;
+    have_previous_ = true;
+    return out;
+  }
+
   /// The reference window chi_1delta,k..k+3, with k+2 and k+3 integrated from the predicted twists of k+1 and
   /// k+2 when the input has them and twist_ahead is on (see the file comment).
   std::array<Vec3<S>, kReferenceWindow> reference_ahead(const IoncInput<S>& in, S T) const {
@@ -295,6 +371,9 @@ class Ionc {
   AgePredictor<S> predictor_{};
   Mat2<S> w2_inverse_ = Mat2<S>::Identity();
   Mat2<S> g3_ = Mat2<S>::Identity();
+  bool reduced_ = false;  ///< the reduced current block (chosen at configure)
+  Mat2<S> w2u_inverse_ = Mat2<S>::Identity();
+  InverseOptimalWeights<S> reduced_law_{};
   Vec2<S> prev_current_des_next_ = Vec2<S>::Zero();
   Vec2<S> prev_z3_ = Vec2<S>::Zero();
   Vec2<S> prev_u_bar_ = Vec2<S>::Zero();

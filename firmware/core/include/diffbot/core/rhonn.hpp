@@ -51,6 +51,12 @@ struct InputGains {
   Mat2<S> w2 = Mat2<S>::Zero();  ///< w'_2: wheel speed change per tick per ampere
   Vec2<S> w3 = Vec2<S>::Zero();  ///< diagonal of w'_3: current change per tick per volt
   S turn_sign = S(-1);           ///< sign of the left wheel's heading entry of w'_1 (J(theta): -1/R)
+  /// The reduced current block (reduced_current_gains): the armature current settles within the period, so
+  /// the voltage drives the wheels through the static electrical map i = (u - N K_E nu) / R_a.
+  bool reduced = false;
+  Mat2<S> w2u = Mat2<S>::Zero();  ///< reduced: wheel speed change per tick per volt, T M^-1 N K_T / R_a
+  Mat2<S> emf = Mat2<S>::Zero();  ///< reduced: back-EMF braking per tick, -T M^-1 (N K_T)(N K_E) / R_a
+  S emf_current = S(0);           ///< reduced: current per wheel speed, -N K_E / R_a [A s/rad]
 };
 
 /// How the nominal fixed weights w'_2, w'_3 are derived from the nominal parameters.
@@ -81,6 +87,22 @@ template <typename S>
     g.w2 = zoh.current_to_wheel;
     g.w3 = zoh.voltage_to_current.diagonal();
   }
+  return g;
+}
+
+/// The reduced current block (docs/ionc_design.md, "Fast armatures"): when L_a / R_a is short against T the
+/// current follows the voltage within the tick, i = (u - N K_E nu) / R_a, and the wheel block (2) takes the
+/// voltage as its input: nu_k+1 = nu_k + T M^-1 (N K_T (u - N K_E nu) / R_a - D nu - C nu). w'_3 becomes the
+/// static 1 / R_a of the current's prediction.
+template <typename S>
+[[nodiscard]] InputGains<S> reduced_current_gains(const RobotParams<S>& p, S T) {
+  InputGains<S> g = nominal_input_gains(p, T, InputGainModel::kEuler);
+  const Mat2<S> m_inverse = inertia_matrix(p).inverse();
+  g.reduced = true;
+  g.w2u = (T * p.N * p.KT / p.Ra) * m_inverse;
+  g.emf = (-T * p.N * p.KT * p.N * p.KE / p.Ra) * m_inverse;
+  g.emf_current = -p.N * p.KE / p.Ra;
+  g.w3 = Vec2<S>::Constant(S(1) / p.Ra);
   return g;
 }
 
@@ -228,10 +250,12 @@ class Rhonn {
   }
 
   /// The wheel part f_2 of the drift.
+  /// Reduced current block: the known part carries the back-EMF's braking too.
   [[nodiscard]] Vec2<S> wheel_drift(const Vec2<S>& wheel, const Features<S>& f) const {
     Vec2<S> d;
     for (int j = 0; j < 2; ++j)
       d(j) = known(wheel(j)) + drive_[static_cast<unsigned>(j)].output(drive_regressor(f, j));
+    if (gains_.reduced && settings_.known_structure) d += gains_.emf * wheel;
     return d;
   }
 
@@ -240,9 +264,11 @@ class Rhonn {
     NeuralDrift<S> d;
     d.pose = pose_drift(chi.pose, f);
     d.wheel = wheel_drift(chi.wheel, f);
-    for (int j = 0; j < 2; ++j)
-      d.current(j) =
-          known(chi.current(j)) + drive_[static_cast<unsigned>(j + 2)].output(drive_regressor(f, j));
+    for (int j = 0; j < 2; ++j) {
+      // Reduced: the current does not carry over a tick; its known part is the back-EMF's share.
+      const S carried = gains_.reduced ? known(gains_.emf_current * chi.wheel(j)) : known(chi.current(j));
+      d.current(j) = carried + drive_[static_cast<unsigned>(j + 2)].output(drive_regressor(f, j));
+    }
     return d;
   }
 
@@ -257,7 +283,7 @@ class Rhonn {
                                       const Mat32<S>& w1) const {
     BlockState<S> x;
     x.pose = d.pose + w1 * chi.wheel;
-    x.wheel = d.wheel + gains_.w2 * chi.current;
+    x.wheel = d.wheel + (gains_.reduced ? Vec2<S>(gains_.w2u * u) : Vec2<S>(gains_.w2 * chi.current));
     x.current = d.current + gains_.w3.cwiseProduct(u);
     return x;
   }

@@ -43,6 +43,9 @@ template <typename T, typename S>
   o.input_gains = s.input_gains;
   o.predict_to_actuation = s.predict_to_actuation;
   o.structure = s.structure;
+  o.current_block = s.current_block;
+  o.reduced_below = T(s.reduced_below);
+  o.reduced_weight = T(s.reduced_weight);
   return o;
 }
 
