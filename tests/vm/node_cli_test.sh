@@ -31,6 +31,9 @@ expect 2 "^diffbot-vision: .*CAN interface 'diffbotnone0'" "${vision[@]}" --can 
 expect 2 "^diffbot-vision: permission denied opening CAN interface 'vcan0'" "$bin/deny_can_socket" "${vision[@]}" --can vcan0
 expect 2 "^diffbot-vision: --render-from-can needs --can IFACE" "${vision[@]}"
 expect 2 "^diffbot-fw: --phase-us 10000 must be below --period-us 10000" "$bin/diffbot-fw" --can vcan0 --phase-us 10000
+printf 'schema: 1\nrobot:\n  r: 0.1\n  R: 0.2\n  u_max: 12\n  La: 0\n' >"$tmp.profile.yaml"
+expect 2 "^diffbot-fw: .*profile\.yaml:6: robot\.La = 0 is out of range: the armature inductance in \[1e-06, 10\] H" \
+  "$bin/diffbot-fw" --can vcan0 --robot "$tmp.profile.yaml"
 expect 2 "must be a multiple" "$bin/diffbot-drive-emu" --can vcan0 --feedback-period-us 10000 --step-us 3000
 [ "$failures" -eq 0 ] || { echo "node_cli_test: $failures check(s) failed" >&2; exit 1; }
 echo "node_cli_test: all checks passed"

@@ -25,8 +25,10 @@
 #include "diffbot/bench/lockstep.hpp"
 #include "diffbot/bench/node_cli.hpp"
 #include "diffbot/bench/sim_time.hpp"
+#include "diffbot/config/robot_profile_file.hpp"
 #include "diffbot/hal/stop_signal.hpp"
 #include "scenario/node_configs.hpp"
+#include "scenario/robot_profiles.hpp"
 #include "scenario/scenario_keys.hpp"
 
 namespace {
@@ -131,6 +133,7 @@ class TaskRunner {
 struct Options {
   tools::BusOptions bus;
   std::string scenario_path;
+  std::string robot_path;  ///< robot profile: what the firmware is told about the robot
   std::vector<std::string> overrides;
   std::uint32_t period_us = 10000;
   std::uint32_t phase_us = 2000;
@@ -152,6 +155,10 @@ void define_options(CLI::App& app, Options& o) {
   tools::add_bus_options(app, o.bus, protocol::NodeRole::kController);
   app.add_option("--scenario", o.scenario_path,
                  "scenario YAML: controller.*, limits.*, bus.counts_per_rev keys");
+  app.add_option(
+      "--robot", o.robot_path,
+      "robot profile YAML (docs/robot_profile.md): the controller's nominal model, supply, limits, "
+      "encoder; applied after --scenario, before --set");
   app.add_option("--set", o.overrides, "override a scenario key: key=value (repeatable)");
   app.add_option("--period-us", o.period_us, "control period [us]")
       ->check(CLI::Range(1000u, 1000000u))
@@ -221,6 +228,13 @@ std::optional<Configs> build_task_config(const Options& o) {
   try {
     sim::Scenario s;
     if (!o.scenario_path.empty()) sim::load_scenario_file(s, o.scenario_path);
+    if (!o.robot_path.empty()) {
+      try {
+        sim::apply_robot_profile(s, config::load_robot_profile(o.robot_path).profile);
+      } catch (const config::YamlFileError& e) {
+        throw sim::ScenarioError(e.what());
+      }
+    }
     for (const auto& override_text : o.overrides) sim::apply_override(s, override_text);
     if (!o.drive.empty()) sim::set_scenario_key(s, "drive.protocol", o.drive);
     s.T = static_cast<double>(o.period_us) * 1e-6;  // the task's period, for the odometry check
