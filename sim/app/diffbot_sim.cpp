@@ -123,12 +123,6 @@ Scenario scenario_from(const Options& o) {
   return s;
 }
 
-std::ofstream open_output(const std::string& path) {
-  std::ofstream f(path);
-  if (!f) throw ScenarioError("cannot write '" + path + "'");
-  return f;
-}
-
 /// The folder `dir` (given with `flag`), made if missing; a file of that name, or a folder that cannot be
 /// made, is a usage error named by its flag.
 void make_output_folder(const char* flag, const std::string& dir) {
@@ -163,16 +157,16 @@ int run_single(const Scenario& s, const Options& o) {
   const bool virtual_bus = o.bus_mode == "virtual";
   if (!o.canlog_path.empty() && !virtual_bus) throw ScenarioError("--canlog needs --bus virtual");
   std::ofstream canlog, csv, figures_csv;
-  if (!o.canlog_path.empty()) canlog = open_output(o.canlog_path);
+  if (!o.canlog_path.empty()) canlog = open_output_file(o.canlog_path);
   std::optional<CsvWriter> csv_writer, figures_writer;
   if (!o.csv_path.empty()) {
-    csv = open_output(o.csv_path);
+    csv = open_output_file(o.csv_path);
     csv_writer.emplace(csv);
   }
   const std::string figures_run_csv = o.figures_dir.empty() ? "" : o.figures_dir + "/run.csv";
   if (!o.figures_dir.empty()) {
     make_output_folder("--figures", o.figures_dir);
-    figures_csv = open_output(figures_run_csv);
+    figures_csv = open_output_file(figures_run_csv);
     figures_writer.emplace(figures_csv);
   }
   TickSink sink;
@@ -186,7 +180,7 @@ int run_single(const Scenario& s, const Options& o) {
                                        : run_closed_loop(s, sink);
   const std::string controller = controller_name(s.controller);
   if (!o.json_path.empty()) {
-    auto f = open_output(o.json_path);
+    auto f = open_output_file(o.json_path);
     f << summary_json(s, controller, result).dump(2) << '\n';
   }
   if (!o.quiet) print_summary(std::cout, s, controller, result);

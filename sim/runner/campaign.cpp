@@ -12,6 +12,7 @@
 #include <mutex>
 
 #include "diffbot/config/yaml_file.hpp"
+#include "runner/report.hpp"
 #include "runner/run.hpp"
 #include "runner/run_stats.hpp"
 #include "runner/table1.hpp"
@@ -20,13 +21,7 @@
 namespace diffbot::sim {
 namespace {
 
-/// splitmix64: decorrelates the per-run seeds of consecutive run indices.
-std::uint64_t mix(std::uint64_t x) {
-  x += 0x9e3779b97f4a7c15ULL;
-  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ULL;
-  x = (x ^ (x >> 27)) * 0x94d049bb133111ebULL;
-  return x ^ (x >> 31);
-}
+std::uint64_t mix(std::uint64_t x) { return seed_mix(x); }
 
 std::string fmt(double v) {
   char buf[40];
@@ -104,6 +99,13 @@ bool summary_finite(const RunSummary& m) {
 }
 
 }  // namespace
+
+std::uint64_t seed_mix(std::uint64_t x) {
+  x += 0x9e3779b97f4a7c15ULL;
+  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ULL;
+  x = (x ^ (x >> 27)) * 0x94d049bb133111ebULL;
+  return x ^ (x >> 31);
+}
 
 double Draw::sample(std::mt19937_64& rng) const {
   if (kind == Kind::kUniform) return a == b ? a : std::uniform_real_distribution<double>(a, b)(rng);
@@ -414,15 +416,7 @@ int run_campaign_command(const Scenario& base, const std::string& path, unsigned
   CampaignSpec spec = load_campaign_file(path, base);
   if (runs_override > 0) spec.n = runs_override;
   if (seed_override) spec.seed = *seed_override;
-  std::ofstream csv, json;
-  if (!csv_path.empty()) {
-    csv.open(csv_path);
-    if (!csv) throw ScenarioError("cannot write '" + csv_path + "'");
-  }
-  if (!json_path.empty()) {
-    json.open(json_path);
-    if (!json) throw ScenarioError("cannot write '" + json_path + "'");
-  }
+  std::ofstream csv = open_output_file(csv_path), json = open_output_file(json_path);
   const auto start = std::chrono::steady_clock::now();
   auto elapsed = [&] {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

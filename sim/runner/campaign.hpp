@@ -26,6 +26,9 @@
 
 namespace diffbot::sim {
 
+/// splitmix64: decorrelates the seeds of consecutive run (or robot) indices.
+[[nodiscard]] std::uint64_t seed_mix(std::uint64_t x);
+
 /// A distribution of one scenario value.
 struct Draw {
   enum class Kind { kUniform, kNormal };

@@ -2,6 +2,8 @@
 
 #include <cstdio>
 
+#include "scenario/scenario_keys.hpp"
+
 namespace diffbot::sim {
 namespace {
 
@@ -160,6 +162,14 @@ void print_summary(std::ostream& out, const Scenario& s, const std::string& cont
     out << line;
   }
   out << '\n';
+}
+
+std::ofstream open_output_file(const std::string& path) {
+  std::ofstream f;
+  if (path.empty()) return f;
+  f.open(path);
+  if (!f) throw ScenarioError("cannot write '" + path + "'");
+  return f;
 }
 
 }  // namespace diffbot::sim

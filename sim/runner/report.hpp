@@ -1,6 +1,7 @@
 #pragma once
 /// Outputs of a run: the per-tick CSV, the JSON summary (keys other tools read) and the human summary.
 
+#include <fstream>
 #include <ostream>
 #include <string>
 
@@ -37,6 +38,10 @@ class CsvWriter {
 
 /// The Table-1-style row, the smoothness figures and how the run ended, for a terminal; the bus report
 /// and the controller's state changes for a --bus virtual run.
+/// An output file opened for writing; an empty path gives a closed stream. Throws ScenarioError naming a
+/// path that cannot be written.
+[[nodiscard]] std::ofstream open_output_file(const std::string& path);
+
 void print_summary(std::ostream& out, const Scenario& s, const std::string& controller, const RunResult& r);
 
 }  // namespace diffbot::sim

@@ -10,6 +10,7 @@
 #include <mutex>
 
 #include "runner/campaign.hpp"
+#include "runner/report.hpp"
 #include "runner/table1.hpp"
 #include "scenario/robot_profiles.hpp"
 #include "scenario/scenario_keys.hpp"
@@ -17,13 +18,6 @@
 namespace diffbot::sim {
 
 namespace {
-
-std::uint64_t splitmix(std::uint64_t x) {
-  x += 0x9e3779b97f4a7c15ULL;
-  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ULL;
-  x = (x ^ (x >> 27)) * 0x94d049bb133111ebULL;
-  return x ^ (x >> 31);
-}
 
 double uniform(std::mt19937_64& rng, double lo, double hi) {
   return std::uniform_real_distribution<double>(lo, hi)(rng);
@@ -120,7 +114,7 @@ const char* to_string(ZooMode m) {
 const char* to_string(ZooScenario z) { return z == ZooScenario::kPaper ? "paper" : "fast"; }
 
 ZooRobot draw_zoo_robot(std::uint64_t seed, unsigned index) {
-  std::mt19937_64 rng(splitmix(seed ^ splitmix(index)));
+  std::mt19937_64 rng(seed_mix(seed ^ seed_mix(index)));
   ZooRobot z = draw_once(rng, index);
   // A draw outside the profile's ranges (none seen in 2 x 200 robots) is drawn again from the same stream.
   for (int tries = 0; tries < 100 && core::first_invalid_field(z.truth) != core::ProfileField::kCount;
@@ -402,15 +396,7 @@ void print_zoo_table(std::ostream& out, const ZooSpec& spec, const std::vector<Z
 
 int run_zoo_command(const Scenario& base, const ZooSpec& spec, unsigned threads, const std::string& csv_path,
                     const std::string& json_path) {
-  std::ofstream csv, json;
-  if (!csv_path.empty()) {
-    csv.open(csv_path);
-    if (!csv) throw ScenarioError("cannot write '" + csv_path + "'");
-  }
-  if (!json_path.empty()) {
-    json.open(json_path);
-    if (!json) throw ScenarioError("cannot write '" + json_path + "'");
-  }
+  std::ofstream csv = open_output_file(csv_path), json = open_output_file(json_path);
   const auto t0 = std::chrono::steady_clock::now();
   std::size_t last_percent = 101;
   const auto runs = run_zoo(spec, base, threads, [&](std::size_t done, std::size_t total) {

@@ -265,30 +265,13 @@ class Ionc {
     } else {
       u_bar = inverse_optimal_law<S>(d.current - current_des_next, g3_, settings_.law);
     }
-    const Vec2<S> u = u_eq + u_bar;
-
-    if (have_previous_ && !substitute) {
-      const Vec2<S> z_now = chi.current - prev_current_des_next_;
-      out.clf_margin = clf_margin(z_now, prev_z3_, prev_u_bar_, settings_.law);
-      out.clf_valid = true;
-    }
-
-    out.u_unsaturated = u;
-    for (int j = 0; j < 2; ++j) out.u(j) = clamp(u(j), -settings_.u_max, settings_.u_max);
-    out.saturated = (out.u.array().abs() >= settings_.u_max).any();
-    out.valid = true;
-    out.wheel_desired = wheel_des;
     out.current_desired = current_des;
+    out.z3 = z3;
+    finish(out, u_eq, u_bar, chi.current, z3, current_des_next, settings_.law, substitute);
+    out.wheel_desired = wheel_des;
     out.z1 = pose_error(chi.pose, ref[0]);
     out.z2 = chi.wheel - wheel_des;
-    out.z3 = z3;
-
     rhonn_.commit(chi, f, d, out.u, w1);
-    prev_current_des_next_ = current_des_next;
-    prev_z3_ = z3;
-    prev_u_bar_ = out.u - u_eq;  // the part of the applied input the law chose
-    prev_u_ = out.u;
-    have_previous_ = true;
     return out;
   }
 
@@ -313,28 +296,36 @@ class Ionc {
     } else {
       u_bar = inverse_optimal_law<S>(d.wheel - wheel_des_next, g.w2u, reduced_law_);
     }
-    const Vec2<S> u = u_eq + u_bar;
-    if (have_previous_ && !substitute) {
-      const Vec2<S> z_now = chi.wheel - prev_current_des_next_;
-      out.clf_margin = clf_margin(z_now, prev_z3_, prev_u_bar_, reduced_law_);
-      out.clf_valid = true;
-    }
-    out.u_unsaturated = u;
-    for (int j = 0; j < 2; ++j) out.u(j) = clamp(u(j), -settings_.u_max, settings_.u_max);
-    out.saturated = (out.u.array().abs() >= settings_.u_max).any();
-    out.valid = true;
+    finish(out, u_eq, u_bar, chi.wheel, z2, wheel_des_next, reduced_law_, substitute);
     out.wheel_desired = wheel_des;
     out.current_desired = g.w3.cwiseProduct(out.u) + g.emf_current * chi.wheel;  // the static map's current
     out.z1 = pose_error(chi.pose, in.reference[0]);
     out.z2 = z2;
     out.z3 = chi.current - out.current_desired;
     rhonn_.commit(chi, f, d, out.u, w1);
-    prev_current_des_next_ = wheel_des_next;
-    prev_z3_ = z2;
-    prev_u_bar_ = out.u - u_eq;
+    return out;
+  }
+
+  /// The last block's common tail: the CLF monitor on the block the law acts on (state x, error z, its
+  /// desired value one tick ahead), the saturated voltage, and the history for the next tick.
+  void finish(IoncOutput<S>& out, const Vec2<S>& u_eq, const Vec2<S>& u_bar, const Vec2<S>& x,
+              const Vec2<S>& z, const Vec2<S>& desired_next, const InverseOptimalWeights<S>& law,
+              bool substitute) {
+    const Vec2<S> u = u_eq + u_bar;
+    if (have_previous_ && !substitute) {
+      const Vec2<S> z_now = x - prev_current_des_next_;
+      out.clf_margin = clf_margin(z_now, prev_z3_, prev_u_bar_, law);
+      out.clf_valid = true;
+    }
+    out.u_unsaturated = u;
+    for (int j = 0; j < 2; ++j) out.u(j) = clamp(u(j), -settings_.u_max, settings_.u_max);
+    out.saturated = (out.u.array().abs() >= settings_.u_max).any();
+    out.valid = true;
+    prev_current_des_next_ = desired_next;
+    prev_z3_ = z;
+    prev_u_bar_ = out.u - u_eq;  // the part of the applied input the law chose
     prev_u_ = out.u;
     have_previous_ = true;
-    return out;
   }
 
   /// The reference window chi_1delta,k..k+3, with k+2 and k+3 integrated from the predicted twists of k+1 and
