@@ -265,13 +265,32 @@ class Ionc {
     } else {
       u_bar = inverse_optimal_law<S>(d.current - current_des_next, g3_, settings_.law);
     }
-    out.current_desired = current_des;
-    out.z3 = z3;
-    finish(out, u_eq, u_bar, chi.current, z3, current_des_next, settings_.law, substitute);
+    // Written out rather than through finish(): on the Cortex-M4F the shared tail cost 160-240 instructions
+    // per step (tests/mcu/bench_mcu_tick.sh).
+    const Vec2<S> u = u_eq + u_bar;
+
+    if (have_previous_ && !substitute) {
+      const Vec2<S> z_now = chi.current - prev_current_des_next_;
+      out.clf_margin = clf_margin(z_now, prev_z3_, prev_u_bar_, settings_.law);
+      out.clf_valid = true;
+    }
+
+    out.u_unsaturated = u;
+    for (int j = 0; j < 2; ++j) out.u(j) = clamp(u(j), -settings_.u_max, settings_.u_max);
+    out.saturated = (out.u.array().abs() >= settings_.u_max).any();
+    out.valid = true;
     out.wheel_desired = wheel_des;
+    out.current_desired = current_des;
     out.z1 = pose_error(chi.pose, ref[0]);
     out.z2 = chi.wheel - wheel_des;
+    out.z3 = z3;
+
     rhonn_.commit(chi, f, d, out.u, w1);
+    prev_current_des_next_ = current_des_next;
+    prev_z3_ = z3;
+    prev_u_bar_ = out.u - u_eq;  // the part of the applied input the law chose
+    prev_u_ = out.u;
+    have_previous_ = true;
     return out;
   }
 
@@ -306,8 +325,8 @@ class Ionc {
     return out;
   }
 
-  /// The last block's common tail: the CLF monitor on the block the law acts on (state x, error z, its
-  /// desired value one tick ahead), the saturated voltage, and the history for the next tick.
+  /// The reduced block's tail: the CLF monitor on the wheel block (state x, error z, its desired value one
+  /// tick ahead), the saturated voltage, and the history for the next tick. step() writes the same out.
   void finish(IoncOutput<S>& out, const Vec2<S>& u_eq, const Vec2<S>& u_bar, const Vec2<S>& x,
               const Vec2<S>& z, const Vec2<S>& desired_next, const InverseOptimalWeights<S>& law,
               bool substitute) {

@@ -283,7 +283,11 @@ class Rhonn {
                                       const Mat32<S>& w1) const {
     BlockState<S> x;
     x.pose = d.pose + w1 * chi.wheel;
-    x.wheel = d.wheel + (gains_.reduced ? Vec2<S>(gains_.w2u * u) : Vec2<S>(gains_.w2 * chi.current));
+    if (gains_.reduced) {
+      x.wheel.noalias() = d.wheel + gains_.w2u * u;
+    } else {
+      x.wheel.noalias() = d.wheel + gains_.w2 * chi.current;
+    }
     x.current = d.current + gains_.w3.cwiseProduct(u);
     return x;
   }
