@@ -90,6 +90,8 @@ void flatten_overrides(const YAML::Node& node, const std::string& prefix, std::v
 /// A number of the summary JSON; NaN where it is null (no finite run).
 double number(const nlohmann::ordered_json& v) { return v.is_number() ? v.get<double>() : std::nan(""); }
 
+}  // namespace
+
 bool summary_finite(const RunSummary& m) {
   for (const AxisStats& a : m.tracking) {
     if (!std::isfinite(a.mean) || !std::isfinite(a.std) || !std::isfinite(a.rmse)) return false;
@@ -97,8 +99,6 @@ bool summary_finite(const RunSummary& m) {
   return std::isfinite(m.saturation_fraction) && std::isfinite(m.mean_abs_du) &&
          std::isfinite(m.goal_error) && m.final_pose.allFinite();
 }
-
-}  // namespace
 
 std::uint64_t seed_mix(std::uint64_t x) {
   x += 0x9e3779b97f4a7c15ULL;

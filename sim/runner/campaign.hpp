@@ -26,6 +26,9 @@
 
 namespace diffbot::sim {
 
+/// Every figure of the summary finite (tracking, saturation, |du|, goal error, final pose).
+[[nodiscard]] bool summary_finite(const RunSummary& m);
+
 /// splitmix64: decorrelates the seeds of consecutive run (or robot) indices.
 [[nodiscard]] std::uint64_t seed_mix(std::uint64_t x);
 

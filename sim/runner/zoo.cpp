@@ -85,12 +85,6 @@ double max_sigma(const RunSummary& m) {
   return std::max({m.tracking[0].std, m.tracking[1].std, m.tracking[2].std});
 }
 
-bool finite_summary(const RunSummary& m) {
-  for (const AxisStats& a : m.tracking)
-    if (!std::isfinite(a.mean) || !std::isfinite(a.std)) return false;
-  return std::isfinite(m.saturation_fraction) && std::isfinite(m.mean_abs_du) && std::isfinite(m.goal_error);
-}
-
 std::string fmt(double v) {
   char b[32];
   std::snprintf(b, sizeof b, "%.6g", v);
@@ -145,7 +139,7 @@ ZooVerdict judge_zoo_run(const RunResult& r) {
   const RunSummary& m = r.summary;
   ZooVerdict v;
   v.stopped = r.outcome != RunOutcome::kCompleted;
-  v.non_finite = !finite_summary(m) || m.invalid_ticks > 0;
+  v.non_finite = !summary_finite(m) || m.invalid_ticks > 0;
   for (const AxisStats& a : m.tracking) {
     v.sigma = v.sigma || !(a.std <= 0.004);
     v.mean = v.mean || !(std::abs(a.mean) <= 0.001);
@@ -269,7 +263,7 @@ nlohmann::ordered_json group_json(const std::vector<ZooRun>& runs, const Group& 
       const std::string why = r.verdict.reason();
       reasons[why] = reasons.value(why, 0) + 1;
     }
-    if (finite_summary(r.result.summary)) {
+    if (summary_finite(r.result.summary)) {
       sigma.push_back(max_sigma(r.result.summary));
       saturation.push_back(r.result.summary.saturation_fraction);
     }
