@@ -130,9 +130,8 @@ int main(int argc, char** argv) {
   hb->add_option("--state", state, "boot | idle | running | fault | estop")
       ->check(CLI::IsMember({"boot", "idle", "running", "fault", "estop"}))
       ->capture_default_str();
-  hb->add_option("--faults", faults, "fault bits (0x... accepted)")->check(CLI::Range(0u, 65535u));
-  hb->add_option("--invalid-frames", invalid, "invalid frame count (mod 65536)")
-      ->check(CLI::Range(0u, 65535u));
+  hb->add_option("--faults", faults, "fault bits (0x... accepted)")->check(CLI::Range(0u, 1048575u));
+  hb->add_option("--invalid-frames", invalid, "invalid frame count (mod 4096)")->check(CLI::Range(0u, 4095u));
   hb->add_option("--overruns", overruns, "overrun count (mod 256)")->check(CLI::Range(0u, 255u));
   hb->add_option("--bus-off", bus_off, "bus-off count (mod 256)")->check(CLI::Range(0u, 255u));
   hb->callback([&] {
@@ -142,7 +141,7 @@ int main(int argc, char** argv) {
                                                                    {"fault", protocol::NodeState::kFault},
                                                                    {"estop", protocol::NodeState::kEstop}};
     heartbeat.state = states.at(state);
-    heartbeat.faults = static_cast<std::uint16_t>(faults);
+    heartbeat.faults = static_cast<std::uint32_t>(faults);
     heartbeat.invalid_frames = static_cast<std::uint16_t>(invalid);
     heartbeat.overruns = static_cast<std::uint8_t>(overruns);
     heartbeat.bus_off_count = static_cast<std::uint8_t>(bus_off);

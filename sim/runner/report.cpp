@@ -69,6 +69,8 @@ nlohmann::ordered_json summary_json(const Scenario& s, const std::string& contro
   j["outcome"] = to_string(r.outcome);
   j["final_state"] = r.final_state;
   j["final_faults"] = r.final_faults;
+  j["divergence_peak"] = r.divergence_peak;
+  j["divergence_onset"] = r.divergence_onset;
   j["events"] = nlohmann::ordered_json::array();
   for (const auto& [t, e] : r.events) j["events"].push_back({{"t", t}, {"state", e}});
   if (r.vision_bridged_frames) j["vision"]["bridged_frames"] = *r.vision_bridged_frames;

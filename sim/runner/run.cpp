@@ -198,6 +198,9 @@ class VirtualBusWorld {
   Motors motors_;
 };
 
+/// The share of the divergence bound that counts as the onset of a divergence (RunResult::divergence_onset).
+constexpr double kDivergenceOnset = 0.25;
+
 /// Follows the supervisor through a run: state changes (with their time) and whether it ever ran.
 class OutcomeTracker {
  public:
@@ -205,6 +208,7 @@ class OutcomeTracker {
   void observe(const Status& st, double t) {
     const auto& sv = st.supervisor;
     if (sv.state == protocol::NodeState::kRunning) ran_ = true;
+    if (onset_ < 0.0 && static_cast<double>(st.divergence) >= kDivergenceOnset) onset_ = t;
     if (first_ || sv.state != state_ || sv.faults != faults_) {
       std::string e = protocol::node_state_name(sv.state);
       if (sv.faults != 0) {
@@ -222,6 +226,7 @@ class OutcomeTracker {
   void finish(RunResult& r) const {
     r.final_state = protocol::node_state_name(state_);
     r.final_faults = faults_;
+    r.divergence_onset = onset_;
     r.events = events_;
     if (!ran_) {
       r.outcome = RunOutcome::kNeverEnabled;
@@ -234,7 +239,8 @@ class OutcomeTracker {
   bool first_ = true;
   bool ran_ = false;
   protocol::NodeState state_ = protocol::NodeState::kBoot;
-  std::uint16_t faults_ = 0;
+  std::uint32_t faults_ = 0;
+  double onset_ = -1.0;
   std::vector<std::pair<double, std::string>> events_;
 };
 
@@ -254,6 +260,7 @@ RunResult run_in(const Scenario& s, World& world, const typename C::Settings& se
   RunResult result;
   result.summary = summary.finish(s.goal, controller_covariance_resets(robot->task().controller()));
   outcome.finish(result);
+  result.divergence_peak = static_cast<double>(robot->task().divergence().peak());
   if (const auto* v = robot->references().vision();
       v != nullptr && s.vision.bridge_distance > 0.0 && s.vision.bridge_time > 0.0)
     result.vision_bridged_frames = v->references().bridged_frames();

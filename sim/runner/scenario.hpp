@@ -8,6 +8,7 @@
 
 #include <Eigen/Core>
 
+#include "diffbot/app/divergence.hpp"
 #include "diffbot/app/drive_link.hpp"
 #include "diffbot/core/baseline_defaults.hpp"
 #include "diffbot/core/defaults.hpp"
@@ -178,6 +179,7 @@ struct Scenario {
   core::PiKanayamaSettings<double> pi = core::default_pi_settings<double>();
   core::PlannerSettings<double> planner = core::default_planner_settings<double>();
   core::TwistLimits<double> limits = core::default_twist_limits<double>();
+  app::DivergenceSettings<double> divergence{};  ///< the task's divergence monitor (docs/divergence.md)
   SensorNoise noise{};
   Disturbance disturbance{};
   BusSettings bus{};

@@ -249,7 +249,7 @@ double ionc_beats_pi(const std::vector<ZooRun>& runs) {
 }
 
 nlohmann::ordered_json group_json(const std::vector<ZooRun>& runs, const Group& g) {
-  std::size_t n = 0, passed = 0, stopped = 0, drive_off = 0, non_finite = 0;
+  std::size_t n = 0, passed = 0, stopped = 0, diverged = 0, drive_off = 0, non_finite = 0;
   std::vector<double> sigma, saturation;
   nlohmann::ordered_json reasons = nlohmann::ordered_json::object();
   for (const ZooRun& r : runs) {
@@ -257,6 +257,7 @@ nlohmann::ordered_json group_json(const std::vector<ZooRun>& runs, const Group& 
     ++n;
     passed += r.verdict.passed() ? 1 : 0;
     stopped += r.verdict.stopped ? 1 : 0;
+    diverged += (r.result.final_faults & protocol::kFaultDivergence) != 0 ? 1 : 0;
     drive_off += r.verdict.drive_off ? 1 : 0;
     non_finite += r.verdict.non_finite ? 1 : 0;
     if (!r.verdict.passed()) {
@@ -275,6 +276,7 @@ nlohmann::ordered_json group_json(const std::vector<ZooRun>& runs, const Group& 
   j["passed"] = passed;
   j["pass_rate"] = n ? static_cast<double>(passed) / static_cast<double>(n) : 0.0;
   j["stopped"] = stopped;
+  j["diverged"] = diverged;
   j["drive_offs"] = drive_off;
   j["non_finite"] = non_finite;
   j["sigma_max_median"] = sigma.empty() ? 0.0 : quantile(sigma, 0.5);
@@ -326,6 +328,10 @@ nlohmann::ordered_json zoo_json(const ZooSpec& spec, const std::vector<ZooRobot>
     o["outcome"] = to_string(r.result.outcome);
     o["final_state"] = r.result.final_state;
     o["final_faults"] = r.result.final_faults;
+    o["divergence_peak"] = r.result.divergence_peak;
+    o["divergence_onset"] = r.result.divergence_onset;
+    o["events"] = nlohmann::ordered_json::array();
+    for (const auto& [t, e] : r.result.events) o["events"].push_back({{"t", t}, {"state", e}});
     o["passed"] = r.verdict.passed();
     o["why"] = r.verdict.reason();
     const auto num = [](double v) {
@@ -345,7 +351,7 @@ nlohmann::ordered_json zoo_json(const ZooSpec& spec, const std::vector<ZooRobot>
 void write_zoo_csv(std::ostream& out, const std::vector<ZooRobot>& robots, const std::vector<ZooRun>& runs) {
   out << "robot,mass,r,R,u_max,tau_e,free_speed,stall_accel,scenario,mode,controller,outcome,final_faults,"
          "passed,why,sigma_x,sigma_y,sigma_theta,mean_x,mean_y,mean_theta,saturation,mean_abs_du,goal_"
-         "error\n";
+         "error,divergence_peak\n";
   for (const ZooRun& r : runs) {
     const ZooRobot& z = robots[r.robot];
     const RunSummary& m = r.result.summary;
@@ -356,7 +362,8 @@ void write_zoo_csv(std::ostream& out, const std::vector<ZooRobot>& robots, const
         << ',' << (r.verdict.passed() ? 1 : 0) << ',' << r.verdict.reason();
     for (unsigned k = 0; k < 3; ++k) out << ',' << fmt(m.tracking[k].std);
     for (unsigned k = 0; k < 3; ++k) out << ',' << fmt(m.tracking[k].mean);
-    out << ',' << fmt(m.saturation_fraction) << ',' << fmt(m.mean_abs_du) << ',' << fmt(m.goal_error) << '\n';
+    out << ',' << fmt(m.saturation_fraction) << ',' << fmt(m.mean_abs_du) << ',' << fmt(m.goal_error) << ','
+        << fmt(r.result.divergence_peak) << '\n';
   }
 }
 
@@ -369,17 +376,17 @@ void print_zoo_table(std::ostream& out, const ZooSpec& spec, const std::vector<Z
   out << line;
   out << "bars: sigma x, y, theta <= 0.004, |mean| <= 0.001, saturated < 1 %, mean |du| <= 0.5 V, goal < 2 "
          "cm\n";
-  std::snprintf(line, sizeof line, "%-10s %-22s %9s %8s %8s %9s %12s %12s %9s\n", "controller", "mode",
-                "passed", "rate", "faults", "drive-off", "sigma med", "sigma p90", "sat med");
+  std::snprintf(line, sizeof line, "%-10s %-22s %9s %8s %8s %9s %9s %12s %12s %9s\n", "controller", "mode",
+                "passed", "rate", "faults", "diverged", "drive-off", "sigma med", "sigma p90", "sat med");
   out << line;
   for (const Group& g : groups()) {
     const nlohmann::ordered_json j = group_json(runs, g);
-    std::snprintf(line, sizeof line, "%-10s %-22s %4zu/%-4zu %7.1f%% %8zu %9zu %12.3g %12.3g %8.2f%%\n",
+    std::snprintf(line, sizeof line, "%-10s %-22s %4zu/%-4zu %7.1f%% %8zu %9zu %9zu %12.3g %12.3g %8.2f%%\n",
                   controller_name(g.controller), to_string(g.mode), j["passed"].get<std::size_t>(),
                   j["runs"].get<std::size_t>(), 100.0 * j["pass_rate"].get<double>(),
-                  j["stopped"].get<std::size_t>(), j["drive_offs"].get<std::size_t>(),
-                  j["sigma_max_median"].get<double>(), j["sigma_max_p90"].get<double>(),
-                  100.0 * j["saturation_median"].get<double>());
+                  j["stopped"].get<std::size_t>(), j["diverged"].get<std::size_t>(),
+                  j["drive_offs"].get<std::size_t>(), j["sigma_max_median"].get<double>(),
+                  j["sigma_max_p90"].get<double>(), 100.0 * j["saturation_median"].get<double>());
     out << line;
   }
   std::snprintf(line, sizeof line,

@@ -86,6 +86,9 @@ template <typename S = float>
   c.limits.r = static_cast<S>(s.ionc.nominal.r);
   c.limits.R = static_cast<S>(s.ionc.nominal.R);
   c.odometry = odometry_settings<S>(s);
+  c.divergence =
+      app::DivergenceSettings<S>{static_cast<S>(s.divergence.position), static_cast<S>(s.divergence.heading),
+                                 static_cast<S>(s.divergence.hold), s.divergence.enabled};
   return c;
 }
 

@@ -604,6 +604,14 @@ Registry build_registry() {
   add_number(r, "reference.wheel_accel_max", positive(1e6, "a wheel-acceleration limit", "rad/s^2"),
              [](Scenario& s) -> double& { return s.limits.wheel_accel_max; });
 
+  add_number(r, "divergence.position", positive(1e3, "a pose-error bound", "m"),
+             [](Scenario& s) -> double& { return s.divergence.position; });
+  add_number(r, "divergence.heading", positive(1e3, "a heading-error bound", "rad"),
+             [](Scenario& s) -> double& { return s.divergence.heading; });
+  add_number(r, "divergence.hold", non_negative(kMaxTime, "a time beyond the bound", "s"),
+             [](Scenario& s) -> double& { return s.divergence.hold; });
+  add_bool(r, "divergence.enabled", [](Scenario& s) -> bool& { return s.divergence.enabled; });
+
   add_number(r, "noise.pose", non_negative(100.0, "a standard deviation", "m (x, y) and rad (theta)"),
              [](Scenario& s) -> double& { return s.noise.pose; });
   add_number(r, "noise.wheel_speed", non_negative(1e4, "a standard deviation", "rad/s"),

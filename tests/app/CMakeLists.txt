@@ -1,5 +1,6 @@
 diffbot_add_gtest(app_tests
   SOURCES supervisor_test.cpp odometry_test.cpp control_task_test.cpp board_loop_test.cpp vesc_drives_test.cpp
+          divergence_test.cpp
   LIBS diffbot_app diffbot_virtual_can diffbot_board_common)
 
 # Replaces the global allocation functions, so it is a binary of its own.

@@ -25,7 +25,11 @@ TEST(ControlTaskAllocation, TenThousandTicksAllocateNothing) {
   ControlTask<hal::VirtualCanPort, NativeDrives<hal::VirtualCanPort>> task;
   const protocol::NodeIds ids{};
   ASSERT_TRUE(drives.configure(ids, TaskConfig<>{}.e2e));
-  ASSERT_TRUE(task.configure(TaskConfig<>{}));
+  // The scripted wheels do not follow the reference: over 100 s the pose leaves it, which the divergence
+  // monitor would rightly stop. This test is about the heap, so it tracks on.
+  TaskConfig<> config;
+  config.divergence.enabled = false;
+  ASSERT_TRUE(task.configure(config));
   protocol::AliveCounter fb[2], ref, cmd;
   std::uint16_t enc = 0;
   auto period = [&](int k) {

@@ -47,7 +47,7 @@ struct Rig {
       fb.enabled = true;
       send(frame(fb, feedback_counter[j]));
     }
-    encoder = static_cast<std::uint16_t>(encoder + 400);
+    encoder = static_cast<std::uint16_t>(encoder + encoder_step);
   }
 
   void reference(float v, float omega) { send(frame(protocol::Reference{v, omega}, reference_counter)); }
@@ -90,6 +90,7 @@ struct Rig {
   Task task;
   protocol::AliveCounter feedback_counter[2], reference_counter, command_counter;
   std::uint16_t encoder = 0;
+  std::uint16_t encoder_step = 400;  ///< counts per period: 1.5 mm of wheel travel at the defaults
 };
 
 /// A reference frame with raw signal codes and a valid CRC: what a broken or hostile sender could put on
@@ -340,6 +341,54 @@ TEST(ControlTask, FeedbackTimeoutTurnsTheMotorsOff) {
   EXPECT_TRUE(r.task.status().supervisor.faults & kFaultFeedbackTimeout);
   EXPECT_FALSE(r.task.status().command.enable);
   EXPECT_EQ(r.task.status().command.u1, 0.0f);
+}
+
+TEST(ControlTask, ARobotThatCannotFollowTheReferenceEndsInTheDivergenceFaultWithTheMotorsOff) {
+  // The wheels report no travel (a robot against a wall, or a wrong model): the reference at 0.5 m/s runs
+  // away from the pose, 0.5 m after about 1.1 s; 0.5 s later the task gives up.
+  Rig r;
+  r.encoder_step = 0;
+  int tripped_at = -1;
+  for (int k = 0; k < 300 && tripped_at < 0; ++k) {
+    r.feedback();
+    if (k % 3 == 0) r.reference(0.5f, 0.0f);
+    if (k == 2) r.command(protocol::CommandCode::kEnable);
+    r.tick();
+    if (r.task.status().supervisor.faults & kFaultDivergence) tripped_at = k;
+  }
+  ASSERT_GT(tripped_at, 0) << "never tripped";
+  EXPECT_GT(tripped_at, 100) << "tripped before the error could reach its bound";
+  EXPECT_LT(tripped_at, 200) << "more than 2 s";
+  EXPECT_EQ(r.task.status().supervisor.state, State::kFault);
+  EXPECT_FALSE(r.task.status().command.enable);
+  EXPECT_EQ(r.task.status().command.u1, 0.0f);
+  EXPECT_GT(r.task.divergence().peak(), 1.0f);
+  // The heartbeat names it (bit 16, beyond the old 16-bit field).
+  hal::CanRxFrame rx;
+  while (r.peer.receive(rx)) {
+  }
+  for (int k = 0; k < 10; ++k) r.tick();
+  bool seen = false;
+  while (r.peer.receive(rx)) {
+    protocol::Heartbeat hb;
+    std::uint8_t c = 0;
+    if (protocol::decode(rx.frame, r.ids, hb, c) == protocol::DecodeStatus::kOk)
+      seen = seen || (hb.faults & protocol::kFaultDivergence) != 0;
+  }
+  EXPECT_TRUE(seen);
+  // Cleared: idle, and a new enable tracks again from the pose it is at.
+  r.command(protocol::CommandCode::kClearFaults);
+  r.feedback();
+  r.tick();
+  EXPECT_EQ(r.task.status().supervisor.state, State::kIdle);
+  EXPECT_EQ(r.task.status().supervisor.faults, kFaultNone);
+}
+
+TEST(ControlTask, AHealthyStartIsNotADivergence) {
+  Rig r;
+  r.run_enabled(200, 0.147f);  // the reference the wheels' 400 counts per period follow
+  EXPECT_EQ(r.task.status().supervisor.state, State::kRunning);
+  EXPECT_LT(r.task.divergence().peak(), 0.5f);
 }
 
 TEST(ControlTask, CorruptedFeedbackIsRejectedByTheDrivesAndRaisesTheInvalidFrameBit) {

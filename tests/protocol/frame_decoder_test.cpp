@@ -110,7 +110,8 @@ TEST(FrameDecoder, TableRowAndJsonCarryEverySignalWithUnits) {
   EXPECT_EQ(j["signals"]["counter"], 2.0);
   EXPECT_EQ(j["crc_ok"], true);
   EXPECT_EQ(j["e2e"], "initial");
-  EXPECT_EQ(j["data"].get<std::string>().substr(2), "22210003000001");  // after the CRC byte
+  // After the CRC byte: counter and state, faults 0x21 in bits 16..35, invalid_frames 3 in bits 36..47.
+  EXPECT_EQ(j["data"].get<std::string>().substr(2), "22210030000001");
 }
 
 TEST(FrameDecoder, SyncDecodesToItsCounterAlone) {

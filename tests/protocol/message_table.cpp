@@ -158,12 +158,12 @@ std::vector<Codec> make_codecs() {
   c.push_back(
       Codec{MessageKind::kHeartbeat,
             "Heartbeat",
-            {enum_field("state", 0, 4), int_field("faults", 65535), int_field("invalid_frames", 65535),
+            {enum_field("state", 0, 4), int_field("faults", 1048575), int_field("invalid_frames", 4095),
              int_field("overruns", 255), int_field("bus_off_count", 255)},
             [](const Values& v, std::uint8_t k, const NodeIds& ids, hal::CanFrame& out) {
               Heartbeat m;
               m.state = static_cast<NodeState>(integer<std::uint8_t>(v, "state"));
-              m.faults = integer<std::uint16_t>(v, "faults");
+              m.faults = integer<std::uint32_t>(v, "faults");
               m.invalid_frames = integer<std::uint16_t>(v, "invalid_frames");
               m.overruns = integer<std::uint8_t>(v, "overruns");
               m.bus_off_count = integer<std::uint8_t>(v, "bus_off_count");

@@ -133,9 +133,17 @@ TEST(Campaign, AHugeTorquePulseMakesARunFail) {
   for (const char* o :
        {"disturbance.pulse_start=2", "disturbance.pulse_duration=20", "disturbance.pulse_torque=300,300"})
     apply_override(s, o);
-  const RunVerdict v = classify_run(run_closed_loop(s), {});
+  const RunResult r = run_closed_loop(s);
+  const RunVerdict v = classify_run(r, {});
   EXPECT_TRUE(v.failed());
-  EXPECT_TRUE(v.saturation);
+  // 300 N m on both wheels pushes the robot off its reference: the task stops it with the named fault.
+  EXPECT_TRUE(v.stopped);
+  EXPECT_NE(r.final_faults & protocol::kFaultDivergence, 0u);
+  // With the monitor off the run is driven to the end, saturated.
+  s.divergence.enabled = false;
+  const RunVerdict off = classify_run(run_closed_loop(s), {});
+  EXPECT_TRUE(off.failed());
+  EXPECT_TRUE(off.saturation);
 }
 
 TEST(Campaign, SummaryHasMedianAndP95OfEveryFigureAndTheFailures) {

@@ -133,7 +133,11 @@ TEST(ClosedLoop, PaperStructureRunsToTheEndWithFiniteFigures) {
             "controller.look_ahead=hold", "plant.integrator=euler", "plant.substeps=1"}}) {
     Scenario s;
     s.references = ReferenceMode::kTruth;
+    // The printed law loses the reference (the divergence monitor would stop it, which the next lines
+    // check); here it runs on to show that its figures stay finite.
     for (const auto& o : overrides) apply_override(s, o);
+    EXPECT_NE(run_closed_loop(s).final_faults & protocol::kFaultDivergence, 0u) << overrides.size();
+    s.divergence.enabled = false;
     const RunResult r = run_closed_loop(s);
     EXPECT_EQ(r.outcome, RunOutcome::kCompleted) << overrides.size();
     EXPECT_EQ(r.summary.ticks, 3000u);

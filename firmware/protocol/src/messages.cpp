@@ -113,8 +113,8 @@ static_assert(kX.max() == kMaxPosition && kTheta.max() == kMaxHeading);
 
 namespace heartbeat {
 constexpr Bits kState{12, 4};
-constexpr Bits kFaults{16, 16};
-constexpr Bits kInvalidFrames{32, 16};
+constexpr Bits kFaults{16, 20};
+constexpr Bits kInvalidFrames{36, 12};
 constexpr Bits kOverruns{48, 8};
 constexpr Bits kBusOffCount{56, 8};
 constexpr std::uint64_t kUsed = kHeaderMask | kState.mask() | kFaults.mask() | kInvalidFrames.mask() |
@@ -512,8 +512,10 @@ EncodeStatus encode(const Heartbeat& m, std::uint8_t counter, const NodeIds& ids
   const auto state = static_cast<std::uint8_t>(m.state);
   if (state > static_cast<std::uint8_t>(NodeState::kEstop)) w.refuse(EncodeStatus::kOutOfRange);
   w.put_bits<heartbeat::kState>(std::uint32_t{state});
-  w.put_bits<heartbeat::kFaults>(std::uint32_t{m.faults});
-  w.put_bits<heartbeat::kInvalidFrames>(std::uint32_t{m.invalid_frames});
+  if (m.faults > kMaxHeartbeatFaults) w.refuse(EncodeStatus::kOutOfRange);
+  w.put_bits<heartbeat::kFaults>(m.faults & kMaxHeartbeatFaults);
+  // A wrapping counter: sent modulo the field's span.
+  w.put_bits<heartbeat::kInvalidFrames>(std::uint32_t{m.invalid_frames} % kHeartbeatInvalidFramesModulo);
   w.put_bits<heartbeat::kOverruns>(std::uint32_t{m.overruns});
   w.put_bits<heartbeat::kBusOffCount>(std::uint32_t{m.bus_off_count});
   return finish(MessageKind::kHeartbeat, w, counter, ids, out);
@@ -528,7 +530,7 @@ DecodeStatus decode(const hal::CanFrame& f, const NodeIds& ids, Heartbeat& out, 
   const std::uint32_t state = r.get_bits<heartbeat::kState>();
   if (state > static_cast<std::uint32_t>(NodeState::kEstop)) r.reject(DecodeStatus::kOutOfRange);
   m.state = static_cast<NodeState>(state);
-  m.faults = static_cast<std::uint16_t>(r.get_bits<heartbeat::kFaults>());
+  m.faults = r.get_bits<heartbeat::kFaults>();
   m.invalid_frames = static_cast<std::uint16_t>(r.get_bits<heartbeat::kInvalidFrames>());
   m.overruns = static_cast<std::uint8_t>(r.get_bits<heartbeat::kOverruns>());
   m.bus_off_count = static_cast<std::uint8_t>(r.get_bits<heartbeat::kBusOffCount>());

@@ -43,8 +43,8 @@ std::string ms(std::uint64_t us) {
   return b;
 }
 
-std::string hex16(std::uint16_t v) {
-  char b[8];
+std::string hex_faults(std::uint32_t v) {
+  char b[16];
   std::snprintf(b, sizeof b, "0x%04X", static_cast<unsigned>(v));
   return b;
 }
@@ -77,7 +77,7 @@ class TaskRunner {
     task_.tick(bus, drives_, now);
     const auto& st = task_.status();
     // Saturation is a per-tick fact, not a latched fault: counted, not logged.
-    const auto info = static_cast<std::uint16_t>(st.faults & ~protocol::kFaultSaturation);
+    const auto info = static_cast<std::uint32_t>(st.faults & ~protocol::kFaultSaturation);
     if (st.supervisor.state != last_state_ || st.supervisor.faults != last_latched_) {
       char line[320];
       std::snprintf(
@@ -86,16 +86,15 @@ class TaskRunner {
           "u2 %.3f V %s",
           static_cast<double>(now) * 1e-6, tools::state_name(last_state_),
           tools::state_name(st.supervisor.state), tools::fault_names(st.supervisor.faults).c_str(),
-          hex16(st.supervisor.faults).c_str(), ms(st.reference_age_us).c_str(),
+          hex_faults(st.supervisor.faults).c_str(), ms(st.reference_age_us).c_str(),
           ms(st.feedback_age_us).c_str(), static_cast<double>(st.command.u1),
           static_cast<double>(st.command.u2), st.command.enable ? "enabled" : "disabled");
       tools::log_line(kProgram, line);
     }
     if ((info & ~last_info_) != 0) {
       tools::log_line(kProgram, "t=" + std::to_string(static_cast<double>(now) * 1e-6) +
-                                    " fault bits raised: " +
-                                    tools::fault_names(static_cast<std::uint16_t>(info & ~last_info_)) +
-                                    " (heartbeat faults " + hex16(info) + ")");
+                                    " fault bits raised: " + tools::fault_names(info & ~last_info_) +
+                                    " (heartbeat faults " + hex_faults(info) + ")");
     }
     last_state_ = st.supervisor.state;
     last_latched_ = st.supervisor.faults;
@@ -126,7 +125,7 @@ class TaskRunner {
   std::uint64_t overruns_reported_ = 0;
   protocol::NodeState last_state_ = protocol::NodeState::kBoot;
   std::uint16_t last_latched_ = 0;
-  std::uint16_t last_info_ = 0;
+  std::uint32_t last_info_ = 0;
 };
 
 /// The command line.

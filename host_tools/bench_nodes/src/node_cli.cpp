@@ -76,16 +76,13 @@ std::uint64_t aligned_release(std::uint64_t now_us, std::uint64_t period_us, std
   return t;
 }
 
-std::string fault_names(std::uint16_t faults) {
-  static const char* const kNames[16] = {"reference-timeout", "feedback-timeout", "invalid-frame", "bus-off",
-                                         "ekf-reset",         "saturation",       "estop",         "watchdog",
-                                         "driver-fault",      "tx-dropped",       "rx-overrun",    "sequence",
-                                         "non-finite",        "overcurrent",      "task-overrun",  "config"};
+std::string fault_names(std::uint32_t faults) {
   std::string out;
-  for (unsigned b = 0; b < 16; ++b) {
+  for (unsigned b = 0; b < 32; ++b) {
     if ((faults & (1u << b)) == 0) continue;
     if (!out.empty()) out += '|';
-    out += kNames[b];
+    const char* name = protocol::fault_name(b);
+    out += name != nullptr ? std::string(name) : "bit" + std::to_string(b);
   }
   return out.empty() ? "none" : out;
 }

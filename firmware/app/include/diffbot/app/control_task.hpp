@@ -28,6 +28,7 @@
 #include <cstdint>
 
 #include "diffbot/app/cycle_stats.hpp"
+#include "diffbot/app/divergence.hpp"
 #include "diffbot/app/odometry.hpp"
 #include "diffbot/app/supervisor.hpp"
 #include "diffbot/core/controller.hpp"
@@ -69,6 +70,7 @@ struct TaskConfig {
   core::IoncSettings<S> controller = core::default_ionc_settings<S>();
   core::TwistLimits<S> limits = core::default_twist_limits<S>();
   OdometrySettings<S> odometry{};
+  DivergenceSettings<S> divergence{};
 };
 
 /// Counters of everything the task rejected or missed; the heartbeat carries a summary.
@@ -90,7 +92,7 @@ template <typename S = float>
 struct TaskStatus {
   SupervisorState supervisor{};
   Actuation actuation = Actuation::kOff;
-  std::uint16_t faults = 0;  ///< supervisor faults | informational bits, as in the heartbeat
+  std::uint32_t faults = 0;  ///< supervisor faults | informational bits, as in the heartbeat
   core::Vec3<S> pose = core::Vec3<S>::Zero();       ///< odometry
   core::Vec3<S> reference = core::Vec3<S>::Zero();  ///< chi_1delta,k
   core::Twist<S> twist{};                           ///< limited reference twist
@@ -101,6 +103,7 @@ struct TaskStatus {
   std::uint64_t reference_age_us = 0;  ///< age of the last usable reference
   bool measured = false;  ///< both wheels' samples of this cycle (synchronous) or new ones (free-running)
   bool late = false;      ///< synchronous: released by the deadline without both samples of the cycle
+  S divergence = S(0);    ///< the pose error as a share of its divergence bound (DivergenceMonitor::ratio)
   CycleSummary cycle{};   ///< sample ages and late ticks over the last window of ticks
 };
 
@@ -132,7 +135,8 @@ class ControlTask {
     config_ok_ = protocol::node_ids_valid(c.ids) && c.period_us > 0 && c.reference_timeout_us > 0 &&
                  c.feedback_timeout_us > 0 && c.heartbeat_every_ticks > 0 && c.telemetry_every_ticks > 0 &&
                  c.current_limit > 0.0f && protocol::e2e_config_valid(c.e2e) &&
-                 odometry_settings_valid(c.odometry, c.limits.wheel_speed_max, T);
+                 odometry_settings_valid(c.odometry, c.limits.wheel_speed_max, T) &&
+                 divergence_settings_valid(c.divergence);
     ControllerSettings cs = controller_settings;
     cs.T = T;
     config_ok_ = config_ok_ && controller_.configure(cs);
@@ -142,7 +146,8 @@ class ControlTask {
     status_ = Status{};
     odometry_.reset(core::Vec3<S>::Zero());
     reference_.reset(core::Vec3<S>::Zero());
-    info_faults_ = config_ok_ ? std::uint16_t{0} : std::uint16_t{protocol::kFaultConfig};
+    divergence_ = DivergenceMonitor<S>{};
+    info_faults_ = config_ok_ ? std::uint32_t{0} : std::uint32_t{protocol::kFaultConfig};
     filters_set_ = false;
     return config_ok_;
   }
@@ -203,6 +208,7 @@ class ControlTask {
   [[nodiscard]] const TaskCounters& counters() const { return counters_; }
   [[nodiscard]] const Config& config() const { return config_; }
   [[nodiscard]] const Controller& controller() const { return controller_; }
+  [[nodiscard]] const DivergenceMonitor<S>& divergence() const { return divergence_; }
 
  private:
   struct WheelFeedback {
@@ -376,11 +382,12 @@ class ControlTask {
     in.driver_fault = feedback_[0].value.fault || feedback_[1].value.fault;
     in.controller_valid = controller_valid_;
     in.overrun = overrun_pending_;
+    in.diverged = divergence_.tripped();
     overrun_pending_ = false;
     const SupervisorResult r = supervise(status_.supervisor, in);
     if (r.command_refused) ++counters_.commands_refused;
     if (command_ == Command::kClearFaults && !r.command_refused)
-      info_faults_ = config_ok_ ? std::uint16_t{0} : std::uint16_t{protocol::kFaultConfig};
+      info_faults_ = config_ok_ ? std::uint32_t{0} : std::uint32_t{protocol::kFaultConfig};
     if (r.reset_controller) {
       controller_.reset();
       reference_.reset(odometry_.pose());
@@ -398,6 +405,7 @@ class ControlTask {
     status_.requested = status_.actuation == Actuation::kTrack ? reference_command_ : core::Twist<S>{};
     if (status_.actuation == Actuation::kOff) {
       reference_.reset(odometry_.pose());
+      divergence_.reset();
       status_.control = core::IoncOutput<S>{};
       status_.command = hal::VoltageCommand{};
       controller_valid_ = true;
@@ -419,12 +427,14 @@ class ControlTask {
       if (status_.control.saturated) ++counters_.saturated_ticks;
       if (status_.control.training.resets > 0) raise(protocol::kFaultEkfReset);
       status_.command = voltage_command(status_.control);
+      (void)divergence_.update(odometry_.pose(), reference_.window()[0], config_.divergence, T);
       reference_.advance();
     }
     status_.pose = odometry_.pose();
     status_.feedback_age_us = sample_age_us();
     status_.reference_age_us = now_us_ - reference_last_valid_us_;
     status_.measured = measured;
+    status_.divergence = divergence_.last();
     if (feedback_[0].seen && feedback_[1].seen) cycle_stats_.record(status_.feedback_age_us, status_.late);
     status_.cycle = cycle_stats_.last_window();
     for (auto& f : feedback_) f.fresh = false;
@@ -432,8 +442,9 @@ class ControlTask {
     command_ = Command::kNone;  // acted on: the next tick takes the commands that arrive from now on
     status_.reference = reference_.window()[0];
     status_.twist = reference_.twist();
-    const std::uint16_t saturation = status_.control.saturated ? protocol::kFaultSaturation : 0;
-    status_.faults = static_cast<std::uint16_t>(status_.supervisor.faults | info_faults_ | saturation);
+    const std::uint32_t saturation =
+        status_.control.saturated ? std::uint32_t{protocol::kFaultSaturation} : 0u;
+    status_.faults = status_.supervisor.faults | info_faults_ | saturation;
   }
 
   /// How old the older wheel sample is now [us]: the age of the state the controller acts on.
@@ -534,7 +545,7 @@ class ControlTask {
     send(bus, clf, telemetry_counters_[4]);
   }
 
-  void raise(std::uint16_t bit) { info_faults_ = static_cast<std::uint16_t>(info_faults_ | bit); }
+  void raise(std::uint32_t bit) { info_faults_ |= bit; }
 
   /// Telemetry is diagnostic: a value beyond its signal's range is sent as the range limit.
   static float clamp_tel(float v, float limit) {
@@ -564,7 +575,8 @@ class ControlTask {
   bool controller_valid_ = true;
   bool overrun_pending_ = false;
   bool tick_completed_ = false;
-  std::uint16_t info_faults_ = 0;
+  std::uint32_t info_faults_ = 0;
+  DivergenceMonitor<S> divergence_{};
   std::uint32_t last_rx_overruns_ = 0;
   std::uint64_t now_us_ = 0;
   std::uint64_t rx_time_us_ = 0;

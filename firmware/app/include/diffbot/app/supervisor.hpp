@@ -20,16 +20,17 @@ using State = protocol::NodeState;
 
 /// The fault bits the supervisor latches are the heartbeat's (protocol::FaultBit); the task adds the
 /// informational ones (invalid frames, bus-off, saturation, ...) that do not change the state.
-inline constexpr std::uint16_t kFaultNone = 0;
-inline constexpr std::uint16_t kFaultReferenceTimeout = protocol::kFaultReferenceTimeout;  ///< active brake
-inline constexpr std::uint16_t kFaultFeedbackTimeout = protocol::kFaultFeedbackTimeout;    ///< motors off
-inline constexpr std::uint16_t kFaultControllerInvalid = protocol::kFaultNonFinite;        ///< motors off
-inline constexpr std::uint16_t kFaultDriver = protocol::kFaultDriver;                      ///< motors off
-inline constexpr std::uint16_t kFaultEstop = protocol::kFaultEstop;                        ///< motors off
-inline constexpr std::uint16_t kFaultOverrun = protocol::kFaultTaskOverrun;                ///< motors off
+inline constexpr std::uint32_t kFaultNone = 0;
+inline constexpr std::uint32_t kFaultReferenceTimeout = protocol::kFaultReferenceTimeout;  ///< active brake
+inline constexpr std::uint32_t kFaultFeedbackTimeout = protocol::kFaultFeedbackTimeout;    ///< motors off
+inline constexpr std::uint32_t kFaultControllerInvalid = protocol::kFaultNonFinite;        ///< motors off
+inline constexpr std::uint32_t kFaultDriver = protocol::kFaultDriver;                      ///< motors off
+inline constexpr std::uint32_t kFaultEstop = protocol::kFaultEstop;                        ///< motors off
+inline constexpr std::uint32_t kFaultOverrun = protocol::kFaultTaskOverrun;                ///< motors off
+inline constexpr std::uint32_t kFaultDivergence = protocol::kFaultDivergence;              ///< motors off
 
 /// Faults that only brake; every other bit turns the motors off.
-inline constexpr std::uint16_t kBrakeOnlyFaults = kFaultReferenceTimeout;
+inline constexpr std::uint32_t kBrakeOnlyFaults = kFaultReferenceTimeout;
 
 enum class Command : std::uint8_t { kNone = 0, kEnable = 1, kDisable = 2, kClearFaults = 3, kEstop = 4 };
 
@@ -47,11 +48,12 @@ struct SupervisorInputs {
   bool driver_fault = false;         ///< the driver reports a fault in its feedback
   bool controller_valid = true;      ///< last controller step accepted its input
   bool overrun = false;
+  bool diverged = false;  ///< the divergence monitor tripped this tick (DivergenceMonitor)
 };
 
 struct SupervisorState {
   State state = State::kBoot;
-  std::uint16_t faults = kFaultNone;  ///< latched fault bits
+  std::uint32_t faults = kFaultNone;  ///< latched fault bits
 };
 
 struct SupervisorResult {
@@ -61,14 +63,15 @@ struct SupervisorResult {
 };
 
 /// Active fault conditions this tick, as fault bits.
-[[nodiscard]] constexpr std::uint16_t active_conditions(const SupervisorInputs& in, bool tracking) {
-  std::uint16_t f = kFaultNone;
+[[nodiscard]] constexpr std::uint32_t active_conditions(const SupervisorInputs& in, bool tracking) {
+  std::uint32_t f = kFaultNone;
   if (tracking && !in.reference_fresh) f |= kFaultReferenceTimeout;
   if (tracking && !in.feedback_fresh) f |= kFaultFeedbackTimeout;
   if (tracking && in.driver_fault) f |= kFaultDriver;
   if (tracking && !in.controller_valid) f |= kFaultControllerInvalid;
   if (tracking && in.overrun) f |= kFaultOverrun;
-  return static_cast<std::uint16_t>(f);
+  if (tracking && in.diverged) f |= kFaultDivergence;
+  return static_cast<std::uint32_t>(f);
 }
 
 [[nodiscard]] constexpr SupervisorResult supervise(const SupervisorState& s, const SupervisorInputs& in) {
@@ -76,7 +79,7 @@ struct SupervisorResult {
   r.next = s;
   if (in.command == Command::kEstop) {
     r.next.state = State::kEstop;
-    r.next.faults = static_cast<std::uint16_t>(r.next.faults | kFaultEstop);
+    r.next.faults = static_cast<std::uint32_t>(r.next.faults | kFaultEstop);
     return r;
   }
   switch (s.state) {
@@ -106,17 +109,17 @@ struct SupervisorResult {
       if (in.command == Command::kEnable || in.command == Command::kClearFaults) {
         // already running; nothing to clear
       }
-      const std::uint16_t active = active_conditions(in, true);
+      const std::uint32_t active = active_conditions(in, true);
       if (active != kFaultNone) {
         r.next.state = State::kFault;
-        r.next.faults = static_cast<std::uint16_t>(r.next.faults | active);
+        r.next.faults = static_cast<std::uint32_t>(r.next.faults | active);
       }
       break;
     }
     case State::kFault: {
       // Conditions keep latching while the fault lasts (e.g. feedback lost during a brake).
-      const std::uint16_t active = active_conditions(in, true);
-      r.next.faults = static_cast<std::uint16_t>(r.next.faults | (active & ~kFaultReferenceTimeout));
+      const std::uint32_t active = active_conditions(in, true);
+      r.next.faults = static_cast<std::uint32_t>(r.next.faults | (active & ~kFaultReferenceTimeout));
       if (in.command == Command::kDisable) {
         r.next.state = State::kIdle;
       } else if (in.command == Command::kClearFaults) {

@@ -347,7 +347,7 @@ constexpr const char* node_state_name(NodeState s) {
 }
 
 /// Fault bits of the heartbeat (latched by the controller until cleared, except where noted).
-enum FaultBit : std::uint16_t {
+enum FaultBit : std::uint32_t {
   kFaultReferenceTimeout = 1u << 0,  ///< no usable reference within the timeout: active brake
   kFaultFeedbackTimeout = 1u << 1,   ///< no usable feedback of a wheel within the timeout
   kFaultInvalidFrame = 1u << 2,      ///< at least one frame rejected (CRC, dlc, range, ...)
@@ -364,13 +364,33 @@ enum FaultBit : std::uint16_t {
   kFaultOvercurrent = 1u << 13,      ///< a measured current beyond the configured limit
   kFaultTaskOverrun = 1u << 14,      ///< a control tick missed its deadline
   kFaultConfig = 1u << 15,           ///< invalid configuration: controller stays idle
+  /// The controller cannot track: the pose left the reference by more than the divergence bound for the
+  /// hold time (app::DivergenceMonitor). Motors off, latched.
+  kFaultDivergence = 1u << 16,
 };
+
+/// The short name of fault bit `bit` ("reference-timeout", ...; the tools print them); nullptr for an
+/// unassigned bit.
+constexpr const char* fault_name(unsigned bit) {
+  constexpr const char* kNames[] = {"reference-timeout", "feedback-timeout", "invalid-frame", "bus-off",
+                                    "ekf-reset",         "saturation",       "estop",         "watchdog",
+                                    "driver-fault",      "tx-dropped",       "rx-overrun",    "sequence",
+                                    "non-finite",        "overcurrent",      "task-overrun",  "config",
+                                    "divergence"};
+  return bit < sizeof(kNames) / sizeof(kNames[0]) ? kNames[bit] : nullptr;
+}
+
+/// The heartbeat's fault field is 20 bits wide (bits 17..19 unassigned), its rejected-frame counter 12 bits:
+/// 4096 frames per 100 ms is more than a 1 Mbit/s bus carries, so differences of successive heartbeats
+/// stay unambiguous.
+inline constexpr std::uint32_t kMaxHeartbeatFaults = (1u << 20) - 1u;
+inline constexpr std::uint16_t kHeartbeatInvalidFramesModulo = 4096;
 
 /// Controller status (controller -> all), 10 Hz. The counters wrap (receivers take differences).
 struct Heartbeat {
   NodeState state = NodeState::kBoot;
-  std::uint16_t faults = 0;          ///< FaultBit mask
-  std::uint16_t invalid_frames = 0;  ///< rejected frames, all causes, modulo 2^16
+  std::uint32_t faults = 0;          ///< FaultBit mask, 0..kMaxHeartbeatFaults
+  std::uint16_t invalid_frames = 0;  ///< rejected frames, all causes, sent modulo 2^12
   std::uint8_t overruns = 0;         ///< task overruns, modulo 2^8
   std::uint8_t bus_off_count = 0;    ///< bus-off events, modulo 2^8
 };

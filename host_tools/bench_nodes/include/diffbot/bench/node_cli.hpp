@@ -52,7 +52,7 @@ void log_line(const char* program, const std::string& text);
 
 /// Names of the heartbeat fault bits set in `faults`, joined by '|' ("reference-timeout|invalid-frame"), or
 /// "none".
-[[nodiscard]] std::string fault_names(std::uint16_t faults);
+[[nodiscard]] std::string fault_names(std::uint32_t faults);
 
 /// "boot", "idle", "running", "fault", "estop".
 [[nodiscard]] const char* state_name(protocol::NodeState s);
