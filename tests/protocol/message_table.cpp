@@ -24,6 +24,11 @@ Field scaled(const char* name, float max, double resolution, bool is_signed = tr
   return Field{name, FieldKind::kScaled, is_signed ? -static_cast<double>(max) : 0.0,
                static_cast<double>(max), resolution};
 }
+Field ranged(const char* name, float max, double resolution) {
+  Field fd = scaled(name, max, resolution);
+  fd.ranges = kRangeCount;
+  return fd;
+}
 Field flag_field(const char* name) { return Field{name, FieldKind::kFlag, 0.0, 1.0, 1.0}; }
 Field int_field(const char* name, double max) { return Field{name, FieldKind::kInteger, 0.0, max, 1.0}; }
 Field enum_field(const char* name, double min, double max) {
@@ -113,7 +118,7 @@ std::vector<Codec> make_codecs() {
   c.push_back(
       Codec{MessageKind::kMotorCommand,
             "MotorCommand",
-            {flag_field("enable"), scaled("u1", kMaxVoltage, 0.001), scaled("u2", kMaxVoltage, 0.001)},
+            {flag_field("enable"), ranged("u1", kMaxVoltage, 0.001), ranged("u2", kMaxVoltage, 0.001)},
             [](const Values& v, std::uint8_t k, const NodeIds& ids, hal::CanFrame& out) {
               return encode(MotorCommand{f(v, "u1"), f(v, "u2"), flag(v, "enable")}, k, ids, out);
             },
@@ -124,8 +129,8 @@ std::vector<Codec> make_codecs() {
               return s;
             }});
   const std::vector<Field> feedback_fields{
-      flag_field("enabled"), flag_field("fault"), scaled("wheel_speed", kMaxWheelSpeed, 0.001),
-      scaled("current", kMaxCurrent, 0.0005), int_field("encoder_count", 65535)};
+      flag_field("enabled"), flag_field("fault"), ranged("wheel_speed", kMaxWheelSpeed, 0.001),
+      ranged("current", kMaxCurrent, 0.0005), int_field("encoder_count", 65535)};
   c.push_back(Codec{MessageKind::kMotorFeedbackRight, "MotorFeedbackRight", feedback_fields,
                     [](const Values& v, std::uint8_t k, const NodeIds& ids, hal::CanFrame& out) {
                       return encode(feedback_of(v, Wheel::kRight), k, ids, out);
@@ -282,20 +287,55 @@ std::vector<Codec> make_codecs() {
   return c;
 }
 
-/// A random on-grid value of a field.
-double random_value(const Field& fd, std::mt19937& rng) {
-  const auto steps = static_cast<long long>(std::llround((fd.max - fd.min) / fd.resolution));
+/// A random value on the grid of range k of a field (range 0 for unranged fields).
+double random_value(const Field& fd, std::mt19937& rng, int k = 0) {
+  const double step = fd.resolution_at(k);
+  const auto steps = static_cast<long long>(std::llround((fd.max_at(k) - fd.min_at(k)) / step));
   std::uniform_int_distribution<long long> d(0, steps);
-  return fd.min + static_cast<double>(d(rng)) * fd.resolution;
+  return static_cast<double>(std::llround(fd.min_at(k) / step) + d(rng)) * step;
 }
 
 }  // namespace
+
+double Field::factor(int k) const { return std::pow(10.0, k); }
+
+std::string Field::signal_name(int k) const {
+  return k == 0 ? name : name + "_x" + std::to_string(std::llround(factor(k)));
+}
 
 const Field* Codec::field(const std::string& field_name) const {
   for (const Field& fd : fields) {
     if (fd.name == field_name) return &fd;
   }
   return nullptr;
+}
+
+bool Codec::ranged() const {
+  for (const Field& fd : fields) {
+    if (fd.ranged()) return true;
+  }
+  return false;
+}
+
+int Codec::range_of(const Values& v) const {
+  int range = 0;
+  for (const Field& fd : fields) {
+    if (!fd.ranged()) continue;
+    const double x = std::fabs(at(v, fd.name));
+    int k = 0;
+    // 1e-9 relative: the sample values are doubles on a grid, the limits exact decimal multiples.
+    while (k + 1 < fd.ranges && x > fd.max_at(k) * (1.0 + 1e-9)) ++k;
+    if (k > range) range = k;
+  }
+  return range;
+}
+
+Values Codec::signal_values(const Values& v) const {
+  Values out;
+  const int k = range_of(v);
+  for (const Field& fd : fields) out[fd.ranged() ? fd.signal_name(k) : fd.name] = at(v, fd.name);
+  if (ranged()) out[kRangeSignal] = k;
+  return out;
 }
 
 const std::vector<Codec>& codecs() {
@@ -319,9 +359,29 @@ std::vector<Values> sample_values(const Codec& c, std::mt19937& rng, int random)
     toggle = !toggle;
   }
   out.insert(out.end(), {zero, lo, hi, alt1, alt2});
+  if (c.ranged()) {
+    for (int k = 1; k < kRangeCount; ++k) {
+      // Range k's extremes, and each ranged field alone one range-k step above range k - 1's edge.
+      Values top = zero, bottom = zero;
+      for (const Field& fd : c.fields) {
+        if (!fd.ranged()) continue;
+        top[fd.name] = fd.max_at(k);
+        bottom[fd.name] = fd.min_at(k);
+        Values edge = zero;
+        edge[fd.name] = fd.max_at(k - 1) + fd.resolution_at(k);
+        out.push_back(edge);
+        edge[fd.name] = -edge[fd.name];
+        out.push_back(edge);
+      }
+      out.insert(out.end(), {top, bottom});
+    }
+  }
+  std::uniform_int_distribution<int> range(0, kRangeCount - 1);
   for (int i = 0; i < random; ++i) {
     Values v;
-    for (const Field& fd : c.fields) v[fd.name] = random_value(fd, rng);
+    const int k = c.ranged() ? range(rng) : 0;
+    for (const Field& fd : c.fields)
+      v[fd.name] = fd.ranged() ? random_value(fd, rng, k) : random_value(fd, rng);
     out.push_back(v);
   }
   return out;

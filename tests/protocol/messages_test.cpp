@@ -243,9 +243,12 @@ TEST(MessageRoundTrip, EveryMessageAtItsLimitsAndOnRandomValues) {
         ASSERT_EQ(c.decode(f, NodeIds{}, back, k), DecodeStatus::kOk) << c.name;
         EXPECT_EQ(k, counter);
         ASSERT_EQ(back.size(), v.size());
+        const int range = c.range_of(v);
         for (const auto& fd : c.fields) {
-          const double tol =
-              fd.kind == FieldKind::kScaled ? 0.5 * fd.resolution + 1e-6 * std::fabs(fd.max) : 0.0;
+          const int fk = fd.ranged() ? range : 0;
+          const double tol = fd.kind == FieldKind::kScaled
+                                 ? 0.5 * fd.resolution_at(fk) + 1e-6 * std::fabs(fd.max_at(fk))
+                                 : 0.0;
           EXPECT_NEAR(back.at(fd.name), v.at(fd.name), tol) << c.name << "." << fd.name;
         }
         // Decoded values re-encode to the identical frame: accepted frames and structs map one to one.
@@ -256,7 +259,8 @@ TEST(MessageRoundTrip, EveryMessageAtItsLimitsAndOnRandomValues) {
       }
     }
   }
-  EXPECT_EQ(checked, 15 * 3 * (5 + 32));
+  // Three ranged messages add, per range above 0, both extremes and two edges per ranged field.
+  EXPECT_EQ(checked, 15 * 3 * (5 + 32) + 3 * 3 * 3 * (2 + 2 * 2));
 }
 
 TEST(MessageRoundTrip, ExactLimitsDecodeToTheHeaderConstants) {
@@ -307,6 +311,273 @@ TEST(MessageRoundTrip, SmallValuesKeepTheirResolution) {
   EXPECT_EQ(back.current, 0.0f);
 }
 
+// ---- Range selectors (MotorCommand bits 13..14, MotorFeedback bits 14..15)
+
+/// The range selector of a motor frame, read straight from the bits.
+unsigned command_range(const hal::CanFrame& f) { return (f.data[1] >> 5) & 0x3u; }
+unsigned feedback_range(const hal::CanFrame& f) { return (f.data[1] >> 6) & 0x3u; }
+
+/// The frame the fixed-scaling protocol (before the range selector) sent, computed here from its layout:
+/// 1 mV u1 in bytes 2..3, u2 in bytes 4..5, enable bit 12, counter bits 8..11, CRC over data ID and
+/// bytes 1..7.
+std::array<std::uint8_t, 8> fixed_scaling_command(float u1, float u2, bool enable, std::uint8_t counter) {
+  std::array<std::uint8_t, 8> d{};
+  const auto r1 = static_cast<std::uint16_t>(static_cast<std::int16_t>(std::lround(u1 * 1000.0)));
+  const auto r2 = static_cast<std::uint16_t>(static_cast<std::int16_t>(std::lround(u2 * 1000.0)));
+  d[1] = static_cast<std::uint8_t>(counter | (enable ? 0x10 : 0x00));
+  d[2] = static_cast<std::uint8_t>(r1 & 0xFF);
+  d[3] = static_cast<std::uint8_t>(r1 >> 8);
+  d[4] = static_cast<std::uint8_t>(r2 & 0xFF);
+  d[5] = static_cast<std::uint8_t>(r2 >> 8);
+  const std::uint16_t id = (1u << 11) | 0x041u;
+  std::uint8_t covered[9] = {static_cast<std::uint8_t>(id & 0xFF), static_cast<std::uint8_t>(id >> 8)};
+  for (int i = 1; i < 8; ++i) covered[i + 1] = d[static_cast<std::size_t>(i)];
+  d[0] = crc8_j1850(covered, sizeof covered);
+  return d;
+}
+
+/// The same for the right wheel's feedback: 1 mrad/s in bytes 2..3, 0.5 mA in bytes 4..5, encoder 6..7.
+std::array<std::uint8_t, 8> fixed_scaling_feedback(float speed, float current, std::uint16_t encoder,
+                                                   bool enabled, bool fault, std::uint8_t counter) {
+  std::array<std::uint8_t, 8> d{};
+  const auto rs = static_cast<std::uint16_t>(static_cast<std::int16_t>(std::lround(speed * 1000.0)));
+  const auto ri = static_cast<std::uint16_t>(static_cast<std::int16_t>(std::lround(current * 2000.0)));
+  d[1] = static_cast<std::uint8_t>(counter | (enabled ? 0x10 : 0x00) | (fault ? 0x20 : 0x00));
+  d[2] = static_cast<std::uint8_t>(rs & 0xFF);
+  d[3] = static_cast<std::uint8_t>(rs >> 8);
+  d[4] = static_cast<std::uint8_t>(ri & 0xFF);
+  d[5] = static_cast<std::uint8_t>(ri >> 8);
+  d[6] = static_cast<std::uint8_t>(encoder & 0xFF);
+  d[7] = static_cast<std::uint8_t>(encoder >> 8);
+  const std::uint16_t id = (1u << 11) | 0x052u;
+  std::uint8_t covered[9] = {static_cast<std::uint8_t>(id & 0xFF), static_cast<std::uint8_t>(id >> 8)};
+  for (int i = 1; i < 8; ++i) covered[i + 1] = d[static_cast<std::size_t>(i)];
+  d[0] = crc8_j1850(covered, sizeof covered);
+  return d;
+}
+
+TEST(MessageRange, RangeZeroFramesAreTheFixedScalingFramesBitForBit) {
+  std::mt19937 rng(48);
+  std::uniform_int_distribution<int> u(-32000, 32000), nu(-30000, 30000), i(-30000, 30000);
+  std::vector<std::pair<float, float>> commands{
+      {0.0f, 0.0f}, {32.0f, -32.0f}, {-32.0f, 32.0f}, {1.234f, -1.234f}, {0.0004f, -0.0004f}};
+  std::vector<std::pair<float, float>> feedbacks{
+      {0.0f, 0.0f}, {30.0f, -15.0f}, {-30.0f, 15.0f}, {1.5f, -0.25f}, {0.0004f, 0.0002f}};
+  for (int n = 0; n < 200; ++n) {
+    commands.emplace_back(static_cast<float>(u(rng)) / 1000.0f, static_cast<float>(u(rng)) / 1000.0f);
+    feedbacks.emplace_back(static_cast<float>(nu(rng)) / 1000.0f, static_cast<float>(i(rng)) / 2000.0f);
+  }
+  std::uint8_t counter = 0;
+  for (const auto& [u1, u2] : commands) {
+    hal::CanFrame f;
+    const bool enable = (counter & 1u) != 0u;
+    ASSERT_EQ(encode(MotorCommand{u1, u2, enable}, counter, NodeIds{}, f), EncodeStatus::kOk);
+    EXPECT_EQ(f.data, fixed_scaling_command(u1, u2, enable, counter)) << u1 << " " << u2;
+    EXPECT_EQ(command_range(f), 0u);
+    counter = static_cast<std::uint8_t>((counter + 1) & 0x0F);
+  }
+  for (const auto& [speed, current] : feedbacks) {
+    hal::CanFrame f;
+    const auto encoder = static_cast<std::uint16_t>(counter * 4099u);
+    ASSERT_EQ(encode(MotorFeedback{Wheel::kRight, speed, current, encoder, true, counter > 7}, counter,
+                     NodeIds{}, f),
+              EncodeStatus::kOk);
+    EXPECT_EQ(f.data, fixed_scaling_feedback(speed, current, encoder, true, counter > 7, counter))
+        << speed << " " << current;
+    EXPECT_EQ(feedback_range(f), 0u);
+    counter = static_cast<std::uint8_t>((counter + 1) & 0x0F);
+  }
+}
+
+TEST(MessageRange, EveryRangeRoundTripsAtItsEdges) {
+  for (std::uint8_t k = 0; k < kRangeCount; ++k) {
+    const auto factor = static_cast<float>(range_factor(k));
+    const float u_max = kMaxVoltage * factor;
+    const float u_step = 0.001f * factor;
+    // The largest value of range k, either sign, in either field.
+    for (const MotorCommand m : {MotorCommand{u_max, 0.0f, true}, MotorCommand{0.0f, -u_max, false},
+                                 MotorCommand{-u_max, u_max, true}}) {
+      hal::CanFrame f;
+      ASSERT_EQ(encode(m, 1, NodeIds{}, f), EncodeStatus::kOk) << int{k};
+      EXPECT_EQ(command_range(f), k);
+      MotorCommand back;
+      std::uint8_t counter = 0;
+      ASSERT_EQ(decode(f, NodeIds{}, back, counter), DecodeStatus::kOk);
+      EXPECT_EQ(back.u1, m.u1);
+      EXPECT_EQ(back.u2, m.u2);
+    }
+    const float s_max = kMaxWheelSpeed * factor;
+    const float i_max = kMaxCurrent * factor;
+    for (const MotorFeedback m : {MotorFeedback{Wheel::kLeft, s_max, 0.0f, 7, true, false},
+                                  MotorFeedback{Wheel::kRight, 0.0f, -i_max, 65535, false, true},
+                                  MotorFeedback{Wheel::kRight, -s_max, i_max, 0, true, true}}) {
+      hal::CanFrame f;
+      ASSERT_EQ(encode(m, 2, NodeIds{}, f), EncodeStatus::kOk) << int{k};
+      EXPECT_EQ(feedback_range(f), k);
+      MotorFeedback back;
+      std::uint8_t counter = 0;
+      ASSERT_EQ(decode(f, NodeIds{}, back, counter), DecodeStatus::kOk);
+      EXPECT_EQ(back.wheel_speed, m.wheel_speed);
+      EXPECT_EQ(back.current, m.current);
+      EXPECT_EQ(back.encoder_count, m.encoder_count);
+    }
+    if (k + 1 < kRangeCount) {
+      // The smallest value that needs range k + 1: one of its steps above range k's edge.
+      const float next = u_max + 10.0f * u_step;
+      hal::CanFrame f;
+      ASSERT_EQ(encode(MotorCommand{next, 0.0f, true}, 0, NodeIds{}, f), EncodeStatus::kOk);
+      EXPECT_EQ(command_range(f), k + 1u);
+      MotorCommand back;
+      std::uint8_t counter = 0;
+      ASSERT_EQ(decode(f, NodeIds{}, back, counter), DecodeStatus::kOk);
+      EXPECT_NEAR(back.u1, next, 1e-6f * next);
+      // A value above range k's edge that rounds onto it at range k + 1 is sent at range k: canonical.
+      const float just_above = u_max + 2.0f * u_step;
+      ASSERT_EQ(encode(MotorCommand{-just_above, 0.0f, true}, 0, NodeIds{}, f), EncodeStatus::kOk);
+      EXPECT_EQ(command_range(f), k);
+      ASSERT_EQ(decode(f, NodeIds{}, back, counter), DecodeStatus::kOk);
+      EXPECT_EQ(back.u1, -u_max);
+      const float s_next = s_max + 0.01f * factor;
+      const float i_next = i_max + 0.005f * factor;
+      for (const MotorFeedback m : {MotorFeedback{Wheel::kRight, s_next, 0.0f, 0, false, false},
+                                    MotorFeedback{Wheel::kRight, 0.0f, -i_next, 0, false, false}}) {
+        ASSERT_EQ(encode(m, 0, NodeIds{}, f), EncodeStatus::kOk);
+        EXPECT_EQ(feedback_range(f), k + 1u);
+        MotorFeedback fb;
+        ASSERT_EQ(decode(f, NodeIds{}, fb, counter), DecodeStatus::kOk);
+        EXPECT_NEAR(fb.wheel_speed, m.wheel_speed, 1e-6f * s_next);
+        EXPECT_NEAR(fb.current, m.current, 1e-6f * i_next);
+      }
+    }
+  }
+}
+
+TEST(MessageRange, AFortyEightVoltRobotIsCommandedAtRangeOne) {
+  hal::CanFrame f;
+  ASSERT_EQ(encode(MotorCommand{48.0f, -47.5f, true}, 3, NodeIds{}, f), EncodeStatus::kOk);
+  EXPECT_EQ(command_range(f), 1u);  // 32 V < 48 V <= 320 V, 10 mV steps
+  MotorCommand back;
+  std::uint8_t counter = 0;
+  ASSERT_EQ(decode(f, NodeIds{}, back, counter), DecodeStatus::kOk);
+  EXPECT_EQ(back.u1, 48.0f);
+  EXPECT_EQ(back.u2, -47.5f);
+  EXPECT_TRUE(back.enable);
+  // The other voltage shares the range: 10 mV steps.
+  ASSERT_EQ(encode(MotorCommand{48.0f, 0.123f, true}, 3, NodeIds{}, f), EncodeStatus::kOk);
+  ASSERT_EQ(decode(f, NodeIds{}, back, counter), DecodeStatus::kOk);
+  EXPECT_NEAR(back.u2, 0.12f, 1e-6f);
+}
+
+TEST(MessageRange, FastWheelsAndEightyAmpsAreFedBackAtRangeOne) {
+  hal::CanFrame f;
+  MotorFeedback back;
+  std::uint8_t counter = 0;
+  // A 0.03 m wheel at 2.5 m/s: 83.3 rad/s; an 80 A motor.
+  for (const MotorFeedback m : {MotorFeedback{Wheel::kLeft, 83.33f, 80.0f, 1234, true, false},
+                                MotorFeedback{Wheel::kRight, 83.33f, 0.5f, 0, true, false},
+                                MotorFeedback{Wheel::kRight, -1.0f, -80.0f, 0, true, false}}) {
+    ASSERT_EQ(encode(m, 4, NodeIds{}, f), EncodeStatus::kOk);
+    EXPECT_EQ(feedback_range(f), 1u);  // 10 mrad/s, 5 mA steps
+    ASSERT_EQ(decode(f, NodeIds{}, back, counter), DecodeStatus::kOk);
+    EXPECT_EQ(back.wheel, m.wheel);
+    EXPECT_NEAR(back.wheel_speed, m.wheel_speed, 0.005f + 1e-5f);
+    EXPECT_NEAR(back.current, m.current, 0.0025f + 1e-5f);
+    EXPECT_EQ(back.encoder_count, m.encoder_count);
+  }
+}
+
+TEST(MessageRange, RefusesValuesBeyondRangeThreeAndNonFiniteValues) {
+  hal::CanFrame f;
+  EXPECT_EQ(encode(MotorCommand{kMaxVoltageAnyRange, -kMaxVoltageAnyRange, true}, 0, NodeIds{}, f),
+            EncodeStatus::kOk);
+  EXPECT_EQ(command_range(f), 3u);
+  for (const MotorCommand m :
+       {MotorCommand{kMaxVoltageAnyRange + 1.0f, 0.0f, true},
+        MotorCommand{0.0f, -kMaxVoltageAnyRange - 1.0f, true}, MotorCommand{1e30f, 1.0f, true}}) {
+    EXPECT_EQ(encode(m, 0, NodeIds{}, f), EncodeStatus::kOutOfRange) << m.u1 << " " << m.u2;
+  }
+  EXPECT_EQ(encode(MotorCommand{kNaN, 1.0f, true}, 0, NodeIds{}, f), EncodeStatus::kNotFinite);
+  EXPECT_EQ(encode(MotorCommand{1.0f, -kInf, true}, 0, NodeIds{}, f), EncodeStatus::kNotFinite);
+  // The first refused value decides, as with the other messages.
+  EXPECT_EQ(encode(MotorCommand{1e30f, kNaN, true}, 0, NodeIds{}, f), EncodeStatus::kOutOfRange);
+  EXPECT_EQ(encode(MotorCommand{kNaN, 1e30f, true}, 0, NodeIds{}, f), EncodeStatus::kNotFinite);
+
+  EXPECT_EQ(encode(MotorFeedback{Wheel::kRight, kMaxWheelSpeedAnyRange, -kMaxCurrentAnyRange, 0, true, false},
+                   0, NodeIds{}, f),
+            EncodeStatus::kOk);
+  EXPECT_EQ(feedback_range(f), 3u);
+  EXPECT_EQ(encode(MotorFeedback{Wheel::kRight, kMaxWheelSpeedAnyRange + 1.0f, 0.0f, 0, true, false}, 0,
+                   NodeIds{}, f),
+            EncodeStatus::kOutOfRange);
+  EXPECT_EQ(
+      encode(MotorFeedback{Wheel::kRight, 0.0f, kMaxCurrentAnyRange + 0.5f, 0, true, false}, 0, NodeIds{}, f),
+      EncodeStatus::kOutOfRange);
+  EXPECT_EQ(encode(MotorFeedback{Wheel::kRight, kInf, 0.0f, 0, true, false}, 0, NodeIds{}, f),
+            EncodeStatus::kNotFinite);
+  EXPECT_EQ(encode(MotorFeedback{Wheel::kRight, 0.0f, kNaN, 0, true, false}, 0, NodeIds{}, f),
+            EncodeStatus::kNotFinite);
+}
+
+TEST(MessageRange, DecoderRejectsRangesTheEncoderNeverSendsAndTheBitLeftReserved) {
+  // MotorCommand with u1 = raw code `code` at range `k` (bits 13..14), u2 = 0.
+  const auto command = [](unsigned k, std::int16_t code, bool bit15) {
+    hal::CanFrame f = valid_frame(MessageKind::kMotorCommand, 5);
+    f.data[1] = static_cast<std::uint8_t>((f.data[1] & 0x1F) | (k << 5) | (bit15 ? 0x80 : 0x00));
+    const auto raw = static_cast<std::uint16_t>(code);
+    f.data[2] = static_cast<std::uint8_t>(raw & 0xFF);
+    f.data[3] = static_cast<std::uint8_t>(raw >> 8);
+    fix_crc(f);
+    return f;
+  };
+  struct Case {
+    unsigned k;
+    std::int16_t code;
+    bool bit15;
+    DecodeStatus expected;
+  };
+  for (const Case& c :
+       {Case{1, 3201, false, DecodeStatus::kOk}, Case{3, -3201, false, DecodeStatus::kOk},
+        Case{1, 3200, false, DecodeStatus::kOutOfRange},  // range 0 holds it: non-canonical
+        Case{2, -100, false, DecodeStatus::kOutOfRange}, Case{3, 0, false, DecodeStatus::kOutOfRange},
+        Case{1, 32001, false, DecodeStatus::kOutOfRange}, Case{2, -32768, false, DecodeStatus::kNotFinite},
+        Case{0, 3200, true, DecodeStatus::kReservedBits}, Case{1, 3201, true, DecodeStatus::kReservedBits}}) {
+    const hal::CanFrame f = command(c.k, c.code, c.bit15);
+    MotorCommand m{9.0f, 9.0f, false};
+    std::uint8_t counter = 0;
+    EXPECT_EQ(decode(f, NodeIds{}, m, counter), c.expected) << c.k << " " << c.code << " " << c.bit15;
+    EXPECT_EQ(counter, 5);
+    if (c.expected == DecodeStatus::kOk) {
+      EXPECT_FLOAT_EQ(m.u1, static_cast<float>(c.code) * 0.001f *
+                                static_cast<float>(range_factor(static_cast<std::uint8_t>(c.k))));
+      hal::CanFrame again;
+      ASSERT_EQ(encode(m, 5, NodeIds{}, again), EncodeStatus::kOk);
+      EXPECT_EQ(again.data, f.data);
+    } else {
+      EXPECT_EQ(m.u1, 9.0f);  // untouched
+    }
+  }
+  // Feedback: either field may carry the range; both small at range 1 is non-canonical.
+  const auto feedback = [](unsigned k, std::int16_t speed, std::int16_t current) {
+    hal::CanFrame f = valid_frame(MessageKind::kMotorFeedbackRight, 2);
+    f.data[1] = static_cast<std::uint8_t>((f.data[1] & 0x3F) | (k << 6));
+    f.data[2] = static_cast<std::uint8_t>(static_cast<std::uint16_t>(speed) & 0xFF);
+    f.data[3] = static_cast<std::uint8_t>(static_cast<std::uint16_t>(speed) >> 8);
+    f.data[4] = static_cast<std::uint8_t>(static_cast<std::uint16_t>(current) & 0xFF);
+    f.data[5] = static_cast<std::uint8_t>(static_cast<std::uint16_t>(current) >> 8);
+    fix_crc(f);
+    return f;
+  };
+  MotorFeedback fb;
+  std::uint8_t counter = 0;
+  EXPECT_EQ(decode(feedback(1, 3001, 0), NodeIds{}, fb, counter), DecodeStatus::kOk);
+  EXPECT_EQ(decode(feedback(1, 0, -3001), NodeIds{}, fb, counter), DecodeStatus::kOk);
+  EXPECT_EQ(decode(feedback(1, 3000, 3000), NodeIds{}, fb, counter), DecodeStatus::kOutOfRange);
+  EXPECT_EQ(decode(feedback(3, 30000, 30000), NodeIds{}, fb, counter), DecodeStatus::kOk);
+  EXPECT_EQ(fb.wheel_speed, kMaxWheelSpeedAnyRange);
+  EXPECT_EQ(fb.current, kMaxCurrentAnyRange);
+  EXPECT_EQ(decode(feedback(3, 30001, 0), NodeIds{}, fb, counter), DecodeStatus::kOutOfRange);
+}
+
 // ---- Encode refusals
 
 TEST(MessageEncode, RefusesNanInfAndOutOfRangeInEveryScaledFieldAndCountsThem) {
@@ -317,8 +588,9 @@ TEST(MessageEncode, RefusesNanInfAndOutOfRangeInEveryScaledFieldAndCountsThem) {
     const Values base = testing::sample_values(c, rng, 0).front();
     for (const auto& fd : c.fields) {
       if (fd.kind != FieldKind::kScaled) continue;
-      const double above = fd.max + fd.resolution;
-      const double below = fd.min - fd.resolution;
+      // Ranged fields: beyond the largest range (range 0's limits are in range 1).
+      const double above = fd.top_max() + fd.resolution_at(fd.ranges - 1);
+      const double below = fd.top_min() - fd.resolution_at(fd.ranges - 1);
       const std::vector<std::pair<double, EncodeStatus>> bad{
           {kNaN, EncodeStatus::kNotFinite},   {-kNaN, EncodeStatus::kNotFinite},
           {kInf, EncodeStatus::kNotFinite},   {-kInf, EncodeStatus::kNotFinite},
@@ -500,10 +772,10 @@ TEST(MessageDecode, RejectsEveryReservedBitOfEveryMessage) {
       reserved += s == DecodeStatus::kReservedBits;
     }
   }
-  // Reserved bits per message: Command 44, MotorCommand 19, feedback 2 x 2, Reference 20, poses and errors 4
-  // x 6 (SimTruthPose included), heartbeat 0, ident drive 4, CLF 1, Sync 52 (everything after the counter),
-  // TelemetryCycle 4.
-  EXPECT_EQ(reserved, 44 + 19 + 2 + 2 + 20 + 4 + 0 + 4 + 4 + 4 + 4 + 1 + 4 + 52 + 4);
+  // Reserved bits per message: Command 44, MotorCommand 17 (bit 15 and bits 48..63; 13..14 are the range
+  // selector), feedback 0 (bits 14..15 are the selector), Reference 20, poses and errors 4 x 6 (SimTruthPose
+  // included), heartbeat 0, ident drive 4, CLF 1, Sync 52 (everything after the counter), TelemetryCycle 4.
+  EXPECT_EQ(reserved, 44 + 17 + 0 + 0 + 20 + 4 + 0 + 4 + 4 + 4 + 4 + 1 + 4 + 52 + 4);
 }
 
 TEST(MessageDecode, ValidateAcceptsEveryValidFrameOfEveryKind) {

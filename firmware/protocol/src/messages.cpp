@@ -70,6 +70,24 @@ struct Bits {
   [[nodiscard]] constexpr std::uint64_t mask() const { return bits_mask(start, length); }
 };
 
+/// Two scaled fields sharing a range selector (messages.hpp, "Range selectors"): `a` and `b` are range 0's
+/// layouts; range k divides their inv_scale by 10^k and keeps raw_max, so it spans 10^k times as much.
+struct RangedPair {
+  Scaled a;
+  Scaled b;
+  Bits selector;
+
+  [[nodiscard]] static constexpr Scaled at(Scaled f, std::uint8_t k) {
+    return Scaled{f.start, f.length, f.is_signed, f.inv_scale / range_factor(k), f.raw_max};
+  }
+  /// Every range's inv_scale is an integer and the selector holds every range.
+  [[nodiscard]] constexpr bool valid() const {
+    const std::int32_t top = range_factor(kMaxRange);
+    return a.inv_scale % top == 0 && b.inv_scale % top == 0 && a.raw_max % 10 == 0 && b.raw_max % 10 == 0 &&
+           a.is_signed && b.is_signed && low_mask(selector.length) == kMaxRange;
+  }
+};
+
 // ---- Layouts (diffbot.dbc describes the same; the agreement test checks it)
 
 namespace command {
@@ -79,21 +97,28 @@ constexpr std::uint64_t kUsed = kHeaderMask | kCode.mask();
 
 namespace motor_command {
 constexpr Bits kEnable{12, 1};
+constexpr Bits kRange{13, 2};  // bit 15 stays reserved
 constexpr Scaled kU1{16, 16, true, 1000, 32000};
 constexpr Scaled kU2{32, 16, true, 1000, 32000};
-constexpr std::uint64_t kUsed = kHeaderMask | kEnable.mask() | kU1.mask() | kU2.mask();
-static_assert(kU1.max() == kMaxVoltage);
+constexpr RangedPair kU{kU1, kU2, kRange};
+constexpr std::uint64_t kUsed = kHeaderMask | kEnable.mask() | kRange.mask() | kU1.mask() | kU2.mask();
+static_assert(kU.valid() && kU1.max() == kMaxVoltage);
+static_assert(RangedPair::at(kU1, kMaxRange).max() == kMaxVoltageAnyRange);
 }  // namespace motor_command
 
 namespace motor_feedback {
 constexpr Bits kEnabled{12, 1};
 constexpr Bits kFault{13, 1};
+constexpr Bits kRange{14, 2};
 constexpr Scaled kWheelSpeed{16, 16, true, 1000, 30000};
 constexpr Scaled kCurrent{32, 16, true, 2000, 30000};
-constexpr Bits kEncoderCount{48, 16};
-constexpr std::uint64_t kUsed = kHeaderMask | kEnabled.mask() | kFault.mask() | kWheelSpeed.mask() |
-                                kCurrent.mask() | kEncoderCount.mask();
-static_assert(kWheelSpeed.max() == kMaxWheelSpeed && kCurrent.max() == kMaxCurrent);
+constexpr RangedPair kSpeedCurrent{kWheelSpeed, kCurrent, kRange};
+constexpr Bits kEncoderCount{48, 16};  // a raw position: not range-scaled
+constexpr std::uint64_t kUsed = kHeaderMask | kEnabled.mask() | kFault.mask() | kRange.mask() |
+                                kWheelSpeed.mask() | kCurrent.mask() | kEncoderCount.mask();
+static_assert(kSpeedCurrent.valid() && kWheelSpeed.max() == kMaxWheelSpeed && kCurrent.max() == kMaxCurrent);
+static_assert(RangedPair::at(kWheelSpeed, kMaxRange).max() == kMaxWheelSpeedAnyRange &&
+              RangedPair::at(kCurrent, kMaxRange).max() == kMaxCurrentAnyRange);
 }  // namespace motor_feedback
 
 namespace reference {
@@ -173,6 +198,14 @@ constexpr std::uint64_t kUsed = kHeaderMask;  // no payload: every bit after the
 
 // ---- Packing
 
+/// A finite value inside the field's span (the encoder's range check).
+[[nodiscard]] constexpr bool fits(const Scaled& f, float v) { return v >= f.min() && v <= f.max(); }
+
+/// A code of range k > 0 that range k - 1 also holds (10 |raw| <= raw_max).
+[[nodiscard]] constexpr bool within_lower_range(const Scaled& f, std::int32_t raw) {
+  return (raw < 0 ? -raw : raw) <= f.raw_max / 10;
+}
+
 /// Accumulates a payload; the first refused value fixes the status and later puts are ignored. The layouts
 /// are template arguments, so every shift, mask and limit is a constant in the generated code.
 class Writer {
@@ -196,9 +229,42 @@ class Writer {
     put_bits<Bits{F.start, F.length}>(static_cast<std::uint32_t>(raw));  // two's complement, masked to length
   }
 
+  /// Two fields sharing a range selector: each value is checked in turn like put() (NaN/Inf kNotFinite,
+  /// beyond range 3 kOutOfRange), then both are written at the smallest range whose span holds both, and
+  /// the selector with them. When both codes land within range k - 1's codes (a value just above range
+  /// k - 1's edge rounding onto it), the frame is sent at range k - 1: frames are canonical.
+  template <RangedPair P>
+  void put_ranged(float a, float b) {
+    check(RangedPair::at(P.a, kMaxRange), a);
+    check(RangedPair::at(P.b, kMaxRange), b);
+    if (status_ != EncodeStatus::kOk) return;
+    std::uint8_t k = 0;
+    while (k < kMaxRange && !(fits(RangedPair::at(P.a, k), a) && fits(RangedPair::at(P.b, k), b))) ++k;
+    std::int32_t raw_a = round_to_int32(a * RangedPair::at(P.a, k).scale_inverse());  // |raw| <= raw_max
+    std::int32_t raw_b = round_to_int32(b * RangedPair::at(P.b, k).scale_inverse());
+    if (k > 0 && within_lower_range(P.a, raw_a) && within_lower_range(P.b, raw_b)) {
+      --k;
+      raw_a *= 10;
+      raw_b *= 10;
+    }
+    put_bits<Bits{P.a.start, P.a.length}>(static_cast<std::uint32_t>(raw_a));
+    put_bits<Bits{P.b.start, P.b.length}>(static_cast<std::uint32_t>(raw_b));
+    put_bits<P.selector>(std::uint32_t{k});
+  }
+
   template <Bits F>
   void put_bits(std::uint32_t value) {
     word_ |= static_cast<std::uint64_t>(value & low_mask(F.length)) << F.start;
+  }
+
+  /// put()'s value checks alone: the first refusal fixes the status.
+  void check(const Scaled& f, float v) {
+    if (status_ != EncodeStatus::kOk) return;
+    if (!std::isfinite(v)) {
+      status_ = EncodeStatus::kNotFinite;
+    } else if (!fits(f, v)) {
+      status_ = EncodeStatus::kOutOfRange;
+    }
   }
 
   template <Bits F>
@@ -235,21 +301,25 @@ class Reader {
 
   template <Scaled F>
   [[nodiscard]] float get() {
-    if (status_ != DecodeStatus::kOk) return 0.0f;
-    const std::uint32_t bits = get_bits<Bits{F.start, F.length}>();
-    if (bits == F.invalid_code()) {
-      status_ = DecodeStatus::kNotFinite;
-      return 0.0f;
-    }
-    std::int32_t raw = static_cast<std::int32_t>(bits);
-    if (F.is_signed && (bits & (1u << (F.length - 1u))) != 0u) {
-      raw = static_cast<std::int32_t>(bits | ~low_mask(F.length));  // sign-extend
-    }
-    if (raw > F.raw_max || raw < (F.is_signed ? -F.raw_max : 0)) {
-      status_ = DecodeStatus::kOutOfRange;
-      return 0.0f;
-    }
+    const std::int32_t raw = get_raw<F>();
     return static_cast<float>(raw) / F.scale_inverse();
+  }
+
+  /// Two fields sharing a range selector: each code is checked in turn like get(), then a range k > 0 whose
+  /// codes range k - 1 would hold is rejected as kOutOfRange (the encoder never sends it). Both outputs are
+  /// written only when the status is kOk.
+  template <RangedPair P>
+  void get_ranged(float& a, float& b) {
+    const std::int32_t raw_a = get_raw<P.a>();  // raw_max is the same at every range
+    const std::int32_t raw_b = get_raw<P.b>();
+    const auto k = static_cast<std::uint8_t>(get_bits<P.selector>());
+    if (status_ != DecodeStatus::kOk) return;
+    if (k > 0 && within_lower_range(P.a, raw_a) && within_lower_range(P.b, raw_b)) {
+      status_ = DecodeStatus::kOutOfRange;
+      return;
+    }
+    a = static_cast<float>(raw_a) / RangedPair::at(P.a, k).scale_inverse();
+    b = static_cast<float>(raw_b) / RangedPair::at(P.b, k).scale_inverse();
   }
 
   void reject(DecodeStatus s) {
@@ -259,6 +329,26 @@ class Reader {
   [[nodiscard]] DecodeStatus status() const { return status_; }
 
  private:
+  /// The field's code, sign-extended and range-checked; 0 once the status is not kOk.
+  template <Scaled F>
+  [[nodiscard]] std::int32_t get_raw() {
+    if (status_ != DecodeStatus::kOk) return 0;
+    const std::uint32_t bits = get_bits<Bits{F.start, F.length}>();
+    if (bits == F.invalid_code()) {
+      status_ = DecodeStatus::kNotFinite;
+      return 0;
+    }
+    std::int32_t raw = static_cast<std::int32_t>(bits);
+    if (F.is_signed && (bits & (1u << (F.length - 1u))) != 0u) {
+      raw = static_cast<std::int32_t>(bits | ~low_mask(F.length));  // sign-extend
+    }
+    if (raw > F.raw_max || raw < (F.is_signed ? -F.raw_max : 0)) {
+      status_ = DecodeStatus::kOutOfRange;
+      return 0;
+    }
+    return raw;
+  }
+
   std::uint64_t word_;
   DecodeStatus status_ = DecodeStatus::kOk;
 };
@@ -383,8 +473,7 @@ DecodeStatus decode(const hal::CanFrame& f, const NodeIds& ids, Command& out, st
 
 EncodeStatus encode(const MotorCommand& m, std::uint8_t counter, const NodeIds& ids, hal::CanFrame& out) {
   Writer w;
-  w.put<motor_command::kU1>(m.u1);
-  w.put<motor_command::kU2>(m.u2);
+  w.put_ranged<motor_command::kU>(m.u1, m.u2);
   w.put_flag<motor_command::kEnable>(m.enable);
   return finish(MessageKind::kMotorCommand, w, counter, ids, out);
 }
@@ -395,8 +484,7 @@ DecodeStatus decode(const hal::CanFrame& f, const NodeIds& ids, MotorCommand& ou
   if (s != DecodeStatus::kOk) return s;
   Reader r(word);
   MotorCommand m;
-  m.u1 = r.get<motor_command::kU1>();
-  m.u2 = r.get<motor_command::kU2>();
+  r.get_ranged<motor_command::kU>(m.u1, m.u2);
   m.enable = r.flag<motor_command::kEnable>();
   return deliver(r, m, out);
 }
@@ -406,8 +494,7 @@ DecodeStatus decode(const hal::CanFrame& f, const NodeIds& ids, MotorCommand& ou
 EncodeStatus encode(const MotorFeedback& m, std::uint8_t counter, const NodeIds& ids, hal::CanFrame& out) {
   Writer w;
   if (m.wheel != Wheel::kRight && m.wheel != Wheel::kLeft) w.refuse(EncodeStatus::kOutOfRange);
-  w.put<motor_feedback::kWheelSpeed>(m.wheel_speed);
-  w.put<motor_feedback::kCurrent>(m.current);
+  w.put_ranged<motor_feedback::kSpeedCurrent>(m.wheel_speed, m.current);
   w.put_bits<motor_feedback::kEncoderCount>(std::uint32_t{m.encoder_count});
   w.put_flag<motor_feedback::kEnabled>(m.enabled);
   w.put_flag<motor_feedback::kFault>(m.fault);
@@ -425,8 +512,7 @@ DecodeStatus decode(const hal::CanFrame& f, const NodeIds& ids, MotorFeedback& o
   Reader r(word);
   MotorFeedback m;
   m.wheel = left ? Wheel::kLeft : Wheel::kRight;
-  m.wheel_speed = r.get<motor_feedback::kWheelSpeed>();
-  m.current = r.get<motor_feedback::kCurrent>();
+  r.get_ranged<motor_feedback::kSpeedCurrent>(m.wheel_speed, m.current);
   m.encoder_count = static_cast<std::uint16_t>(r.get_bits<motor_feedback::kEncoderCount>());
   m.enabled = r.flag<motor_feedback::kEnabled>();
   m.fault = r.flag<motor_feedback::kFault>();

@@ -259,13 +259,38 @@ inline constexpr std::size_t kDecodeStatusCount = 8;
 using EncodeCounters = StatusCounters<EncodeStatus, kEncodeStatusCount>;
 using DecodeCounters = StatusCounters<DecodeStatus, kDecodeStatusCount>;
 
+// ---- Range selectors (MotorCommand, MotorFeedback)
+// The motor frames carry a 2-bit range selector k in 0..3 (MotorCommand bits 13..14, MotorFeedback bits
+// 14..15) that multiplies the resolution and the span of the frame's scaled fields by 10^k: u1 and u2 share
+// the command's selector, wheel_speed and current the feedback's. Range 0 is the original fixed scaling, so
+// a frame whose values fit range 0 is bit for bit the frame the protocol sent before the selector existed
+// (the selector bits were reserved, hence zero). The encoder picks, per frame, the smallest range whose span
+// holds every scaled field of the frame; a value beyond range 3 is kOutOfRange, NaN/Inf kNotFinite. Frames
+// are canonical: a range k > 0 whose every code would fit range k - 1 (|raw| <= raw_max / 10) is never sent
+// (a value that rounds onto range k - 1's edge is sent at range k - 1) and is rejected as kOutOfRange, so
+// accepted frames and structs still map one to one. The DBC describes each range as a multiplexed signal.
+
+inline constexpr std::uint8_t kRangeCount = 4;  ///< range selector values 0..3
+inline constexpr std::uint8_t kMaxRange = kRangeCount - 1;
+
+/// 10^k: how much coarser (and wider) range k is than range 0. k must be below kRangeCount.
+[[nodiscard]] constexpr std::int32_t range_factor(std::uint8_t k) {
+  std::int32_t f = 1;
+  for (std::uint8_t i = 0; i < k; ++i) f *= 10;
+  return f;
+}
+
 // ---- Signal limits (physical units)
 // Each is the largest magnitude a signal carries; the resolution is in the comment. The DBC has the same
-// min/max.
+// min/max. For the ranged signals the constant is range 0's; range k carries 10^k times as much at 10^k
+// times the step (kMax...AnyRange: range 3, the largest a frame can carry).
 
-inline constexpr float kMaxVoltage = 32.0f;             ///< u1, u2 [V]; 1 mV
-inline constexpr float kMaxWheelSpeed = 30.0f;          ///< wheel speed [rad/s]; 1 mrad/s
-inline constexpr float kMaxCurrent = 15.0f;             ///< motor current [A]; 0.5 mA
+inline constexpr float kMaxVoltage = 32.0f;     ///< u1, u2 at range 0 [V]; 1 mV
+inline constexpr float kMaxWheelSpeed = 30.0f;  ///< wheel speed at range 0 [rad/s]; 1 mrad/s
+inline constexpr float kMaxCurrent = 15.0f;     ///< motor current at range 0 [A]; 0.5 mA
+inline constexpr float kMaxVoltageAnyRange = kMaxVoltage * static_cast<float>(range_factor(kMaxRange));
+inline constexpr float kMaxWheelSpeedAnyRange = kMaxWheelSpeed * static_cast<float>(range_factor(kMaxRange));
+inline constexpr float kMaxCurrentAnyRange = kMaxCurrent * static_cast<float>(range_factor(kMaxRange));
 inline constexpr float kMaxLinearVelocity = 5.0f;       ///< v_r [m/s]; 1 mm/s
 inline constexpr float kMaxAngularVelocity = 10.0f;     ///< omega_r [rad/s]; 1 mrad/s
 inline constexpr float kMaxPosition = 32.767f;          ///< pose x, y [m]; 1 mm
@@ -295,7 +320,8 @@ struct Command {
   CommandCode code = CommandCode::kDisable;
 };
 
-/// Motor voltages (controller -> driver), 100 Hz. u1 right, u2 left [V].
+/// Motor voltages (controller -> driver), 100 Hz. u1 right, u2 left [V]; up to kMaxVoltageAnyRange, at the
+/// resolution of the frame's range (see "Range selectors").
 struct MotorCommand {
   float u1 = 0.0f;
   float u2 = 0.0f;
@@ -305,13 +331,16 @@ struct MotorCommand {
 enum class Wheel : std::uint8_t { kRight = 0, kLeft = 1 };  ///< 1 = right, 2 = left in the paper's indices
 
 /// Feedback of one wheel (driver -> controller), 100 Hz per wheel: two frames, MotorFeedbackRight/Left.
+/// wheel_speed and current share the frame's range selector (see "Range selectors").
 struct MotorFeedback {
-  Wheel wheel = Wheel::kRight;      ///< selects the frame (encode) / set from the identifier (decode)
-  float wheel_speed = 0.0f;         ///< nu [rad/s]
-  float current = 0.0f;             ///< i [A]
-  std::uint16_t encoder_count = 0;  ///< raw encoder position, wraps modulo 2^16 (differences modulo 2^16)
-  bool enabled = false;             ///< power stage on
-  bool fault = false;               ///< driver-side fault (overcurrent, overtemperature, undervoltage)
+  Wheel wheel = Wheel::kRight;  ///< selects the frame (encode) / set from the identifier (decode)
+  float wheel_speed = 0.0f;     ///< nu [rad/s]
+  float current = 0.0f;         ///< i [A]
+  /// Raw encoder position, wraps modulo 2^16 (differences modulo 2^16); not range-scaled, so the counts of
+  /// one control period must stay below 2^15 (the odometry's configuration check, odometry.hpp, enforces it).
+  std::uint16_t encoder_count = 0;
+  bool enabled = false;  ///< power stage on
+  bool fault = false;    ///< driver-side fault (overcurrent, overtemperature, undervoltage)
 };
 
 /// Velocity reference (vision -> controller), 30 Hz.
