@@ -41,7 +41,11 @@ check "sync follows the controller id" 0 '^08F#[0-9A-F]{2}00000000000000$' -- "$
 check "sync counter 16 refused" 2 '^$' -- "$canframe" sync --counter 16
 check "sync takes no values" 2 '^$' -- "$canframe" sync --v 0.1
 check "NaN refused" 2 '^$' -- "$canframe" reference --v nan --omega 0
-check "out of range refused" 2 '^$' -- "$canframe" motor-command --u1 32.5 --u2 0
+check "out of range refused" 2 '^$' -- "$canframe" reference --v 5.5 --omega 0
+check "beyond range 3 refused" 2 '^$' -- "$canframe" motor-command --u1 32000.5 --u2 0
+check "48 V command at range 1" 0 '^041#[0-9A-F]{2}30C01200000000$' -- "$canframe" motor-command --u1 48 --u2 0 --enable
+check "range 1 -> candecode" 0 'MotorCommand +crc ok #0 initial +enable=1 +range=1 +u1_x10=48.00 V +u2_x10=0.00 V' -- bash -c \
+  "echo \"(1.0) can0 \$('$canframe' motor-command --u1 48 --u2 0 --enable)\" | '$candecode' --dbc '$dbc'"
 check "counter 16 refused" 2 '^$' -- "$canframe" reference --v 0 --omega 0 --counter 16
 check "unknown command refused" 2 '^$' -- "$canframe" command launch
 check "no message" 2 '^$' -- "$canframe"
