@@ -14,6 +14,11 @@
 // would decode every such signal from the wrong bits. candied is therefore given a copy of the DBC with each
 // Motorola start bit moved to its LSB, and the number of signals moved is printed. CANDIED_AS_IS=1 loads the
 // DBC unchanged instead (to see candied's own reading).
+// Multiplexed signals (diffbot.dbc's motor frames: `range M`, `u1 m0`, `u1_x10 m1`, ...): candied 2.2.0 parses
+// the multiplexer indicators (signal.multiplex is 'M' or 'm<n>') but its decode() returns every signal of the
+// message whatever the multiplexer's value. A signal 'm<n>' is taken as present only when the multiplexer's raw
+// value, as candied decodes it, is n (the DBC meaning); the absent ones are dropped before comparing, and their
+// number is printed.
 // Exit status 0 when everything agrees, 1 on a disagreement, 2 on bad usage.
 'use strict';
 const fs = require('fs');
@@ -51,7 +56,26 @@ for (const line of fs.readFileSync(jsonPath, 'utf8').split('\n')) {
   ours.set(j.line, j);
 }
 
-let frames = 0, signals = 0, undecoded = 0, failures = 0;
+let frames = 0, signals = 0, undecoded = 0, failures = 0, multiplexed_absent = 0;
+// The signals of a decoded frame that are present: plain ones, the multiplexer, and 'm<n>' ones whose n is the
+// multiplexer's raw value.
+const presentSignals = (decoded) => {
+  const defs = decoded.boundData.message.signals;
+  let selector = null;
+  for (const [name, def] of defs) {
+    if (def.multiplexer) selector = decoded.boundSignals.get(name).rawValue;
+  }
+  const present = new Map();
+  for (const [name, bound] of decoded.boundSignals) {
+    const m = /^m(\d+)$/.exec(defs.get(name).multiplex || '');
+    if (m && (selector === null || Number(m[1]) !== selector)) {
+      multiplexed_absent++;
+      continue;
+    }
+    present.set(name, bound);
+  }
+  return present;
+};
 const fail = (n, what) => { console.error(`${logPath}:${n}: ${what}`); failures++; };
 const lines = fs.readFileSync(logPath, 'utf8').split('\n');
 lines.forEach((text, index) => {
@@ -72,7 +96,7 @@ lines.forEach((text, index) => {
   frames++;
   if (decoded.name !== mine.message) return fail(n, `message ${decoded.name} vs ${mine.message}`);
   const names = new Set(Object.keys(mine.signals));
-  for (const [name, bound] of decoded.boundSignals) {
+  for (const [name, bound] of presentSignals(decoded)) {
     if (!names.delete(name)) { fail(n, `signal ${name} missing in diffbot-candecode output`); continue; }
     if (mine.out_of_range.includes(name)) continue;
     const a = bound.value, b = mine.signals[name];
@@ -88,5 +112,6 @@ lines.forEach((text, index) => {
 console.log(`candied ${require('candied/package.json').version}: ${dbcPath.split('/').pop()} loaded with 0 errors` +
             (moved ? ` (${moved} Motorola start bits moved to the LSB for candied)` : '') + `, ${data.messages.size} ` +
             `messages; ${frames} frames and ${signals} signal values agree, ${undecoded} frames undecoded by both, ` +
-            `${failures} disagreements`);
+            `${failures} disagreements` +
+            (multiplexed_absent ? ` (${multiplexed_absent} multiplexed signals absent by their multiplexer)` : ''));
 process.exit(failures === 0 ? 0 : 1);

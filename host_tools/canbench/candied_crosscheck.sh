@@ -28,11 +28,17 @@ log=$work/random.log
 t=0
 for ((i = 0; i < per_message; i++)); do
   c=$((i % 16))
+  # The motor frames' range selector: frame i reaches range i mod 4 (spans 32, 320, 3200, 32000 V; 30 ...
+  # 30000 rad/s; 15 ... 15000 A), so every multiplexed signal of diffbot.dbc is exercised.
+  r=$((i % 4))
+  u=$((32 * 10 ** r))
+  nu=$((30 * 10 ** r))
+  i_max=$((15 * 10 ** r))
   cmds=(
     "command $(echo enable disable clear-faults estop | tr ' ' '\n' | sed -n "$((i % 4 + 1))p")"
-    "motor-command --u1 $(uniform -32 32 3) --u2 $(uniform -32 32 3) $(flag --enable)"
-    "motor-feedback --wheel right --speed $(uniform -30 30 3) --current $(uniform -15 15 4) --encoder $((RANDOM * 2 % 65536)) $(flag --enabled) $(flag --fault)"
-    "motor-feedback --wheel left --speed $(uniform -30 30 3) --current $(uniform -15 15 4) --encoder $((RANDOM % 65536)) $(flag --enabled)"
+    "motor-command --u1 $(uniform -$u 32 3) --u2 $(uniform -32 $u 3) $(flag --enable)"
+    "motor-feedback --wheel right --speed $(uniform -$nu $nu 3) --current $(uniform -15 15 4) --encoder $((RANDOM * 2 % 65536)) $(flag --enabled) $(flag --fault)"
+    "motor-feedback --wheel left --speed $(uniform -30 30 3) --current $(uniform -$i_max $i_max 4) --encoder $((RANDOM % 65536)) $(flag --enabled)"
     "reference --v $(uniform -5 5 3) --omega $(uniform -10 10 3)"
     "reference-pose --x $(uniform -32.767 32.767 3) --y $(uniform -32.767 32.767 3) --theta $(uniform -3.1416 3.1416 4)"
     "heartbeat --state $(echo boot idle running fault estop | tr ' ' '\n' | sed -n "$((i % 5 + 1))p") --faults $((RANDOM % 65536)) --invalid-frames $((RANDOM % 65536)) --overruns $((RANDOM % 256)) --bus-off $((RANDOM % 256))"
