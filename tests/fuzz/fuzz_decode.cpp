@@ -37,10 +37,10 @@ bool within(float v, float max) { return std::isfinite(v) && v >= -max && v <= m
          m.code == CommandCode::kClearFaults || m.code == CommandCode::kEstop;
 }
 [[maybe_unused]] bool valid_values(const MotorCommand& m) {
-  return within(m.u1, kMaxVoltage) && within(m.u2, kMaxVoltage);
+  return within(m.u1, kMaxVoltageAnyRange) && within(m.u2, kMaxVoltageAnyRange);
 }
 [[maybe_unused]] bool valid_values(const MotorFeedback& m) {
-  return within(m.wheel_speed, kMaxWheelSpeed) && within(m.current, kMaxCurrent) &&
+  return within(m.wheel_speed, kMaxWheelSpeedAnyRange) && within(m.current, kMaxCurrentAnyRange) &&
          (m.wheel == Wheel::kRight || m.wheel == Wheel::kLeft);
 }
 [[maybe_unused]] bool valid_values(const Reference& m) {
