@@ -1,5 +1,6 @@
 # The paper's robot (section 5.1), with the project's defaults for what the paper does not give: the 24 V
-# supply, the 4096-count encoder on the motor shaft, the reference limits the paper scenario runs with.
+# supply, the 4096-count encoder on the motor shaft, the task's 12 A overcurrent threshold, the reference
+# limits the paper scenario runs with.
 schema: 1
 name: paper
 robot:
@@ -22,7 +23,7 @@ robot:
   counts_per_rev: 256204.8
   right_sign: 1
   left_sign: 1
-  current_limit: 20
+  current_limit: 12
   v_max: 0.5
   omega_max: 1
   wheel_speed_max: 12

@@ -29,7 +29,8 @@ diffbot_add_image(diffbot-nucleo-f446re-bringup LINKER_SCRIPT ${_ld} NO_STDIO)
 
 # The board image with the real control task.
 add_executable(diffbot-nucleo-f446re main.cpp)
-target_link_libraries(diffbot-nucleo-f446re PRIVATE diffbot_board_nucleo_f446re diffbot_board_runtime diffbot_app)
+target_link_libraries(diffbot-nucleo-f446re PRIVATE diffbot_board_nucleo_f446re diffbot_board_runtime diffbot_app
+                      diffbot_build_profile)
 target_compile_options(diffbot-nucleo-f446re PRIVATE ${DIFFBOT_IMAGE_OPTIMIZATION})
 diffbot_firmware_warnings(diffbot-nucleo-f446re)
 diffbot_add_image(diffbot-nucleo-f446re LINKER_SCRIPT ${_ld} NO_STDIO)

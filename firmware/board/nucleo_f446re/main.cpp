@@ -3,9 +3,14 @@
 // the image; the build option DIFFBOT_NUCLEO_DRIVE (native | vesc) picks the one this image configures
 // (docs/drives.md). Native drives run the synchronous cycle: the Sync at each release, the computation once
 // both wheels answered it or at the deadline. VESCs send on their own timers: the task ticks at the release.
+// The robot is the build's profile (DIFFBOT_ROBOT, docs/firmware.md), completed and range-checked at compile
+// time by the firmware's own functions (the host's rules) and turned into the task's and the drives'
+// configuration by app::configure_task/drives.
 #include "board.hpp"
 #include "diffbot/app/control_task.hpp"
 #include "diffbot/app/drive_link.hpp"
+#include "diffbot/app/task_profile.hpp"
+#include "diffbot/robot/build_profile.hpp"
 
 #ifndef DIFFBOT_NUCLEO_DRIVE_VESC
 #define DIFFBOT_NUCLEO_DRIVE_VESC 0
@@ -27,8 +32,11 @@ diffbot::board::BoundTask<Task, nucleo::CanBus, Drives> g_bound(g_task, nucleo::
 
 int main() {
   nucleo::start_board();
+  const auto& robot = diffbot::robot::kRobot<float>;
   app::TaskConfig<> config{};
+  app::configure_task(config, robot);
   app::DriveLinkConfig drives{};
+  app::configure_drives(drives, robot);
   drives.protocol = DIFFBOT_NUCLEO_DRIVE_VESC ? app::DriveProtocol::kVesc : app::DriveProtocol::kNative;
   drives.ids = config.ids;
   drives.e2e = config.e2e;

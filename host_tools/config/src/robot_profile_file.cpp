@@ -92,33 +92,21 @@ RobotProfileFile load_robot_profile(const std::string& path) {
   if (!robot) throw YamlFileError(path + ": robot is missing: the map of the robot's fields");
 
   // Every key known and a number in its range; the given values kept apart until the defaults exist.
-  std::array<double, core::kProfileFields> value{};
-  std::uint32_t given = 0;
+  core::GivenProfile given{};
   for (const auto& kv : robot) {
     const std::string key = kv.first.Scalar();
     const std::string at = where(path, kv.first);
     const ProfileField f = core::profile_field(key.c_str());
     if (f == ProfileField::kCount)
       refuse(at, "unknown key 'robot." + key + "' (docs/robot_profile.md lists them)");
-    value[static_cast<std::size_t>(f)] = read_number(kv.second, "robot." + key, f, at);
-    given |= 1u << static_cast<unsigned>(f);
+    given.value[static_cast<std::size_t>(f)] = read_number(kv.second, "robot." + key, f, at);
+    given.given |= 1u << static_cast<unsigned>(f);
   }
-  for (std::size_t i = 0; i < core::kProfileFields; ++i) {
-    const auto f = static_cast<ProfileField>(i);
-    if (core::field_info(f).required && !((given >> i) & 1u))
-      throw YamlFileError(path + ": robot." + core::field_info(f).name +
-                          " is missing: " + field_range_text(f) + " (required)");
-  }
-  const auto at = [&](ProfileField f) { return value[static_cast<std::size_t>(f)]; };
-  out.profile =
-      core::geometry_defaults(at(ProfileField::kRadius), at(ProfileField::kR), at(ProfileField::kUMax));
-  for (std::size_t i = 0; i < core::kProfileFields; ++i) {
-    if (!((given >> i) & 1u)) continue;
-    const auto f = static_cast<ProfileField>(i);
-    core::profile_value(out.profile, f) = value[i];
-    out.profile.mark(f);
-  }
-  core::derive_limits(out.profile);
+  if (const ProfileField f = core::missing_required_field(given.given); f != ProfileField::kCount)
+    throw YamlFileError(path + ": robot." + core::field_info(f).name + " is missing: " + field_range_text(f) +
+                        " (required)");
+  // The board completes its build-time profile with the same function (docs/firmware.md).
+  out.profile = core::complete_profile<double>(given);
   const ProfileField bad = core::first_invalid_field(out.profile);
   if (bad != ProfileField::kCount)
     throw YamlFileError(path + ": robot." + core::field_info(bad).name +

@@ -45,16 +45,28 @@ template <typename S>
          S(2) * p.Im;  // I = m_c d^2 + 2 m_w R^2 + I_c + 2 I_m  (1)
 }
 
-/// Inertia matrix M of model (1).
+/// The two distinct entries of the inertia matrix M of model (1), M = [[m11, m12], [m12, m11]]; constexpr for
+/// the board's build-time profile (derive_limits).
 template <typename S>
-[[nodiscard]] Eigen::Matrix<S, 2, 2> inertia_matrix(const RobotParams<S>& p) {
+struct InertiaEntries {
+  S m11;
+  S m12;
+};
+
+template <typename S>
+[[nodiscard]] constexpr InertiaEntries<S> inertia_entries(const RobotParams<S>& p) {
   const S m = total_mass(p);
   const S inertia = total_inertia(p);
   const S k = S(0.25) * p.r * p.r / (p.R * p.R);
-  const S m11 = k * (m * p.R * p.R + inertia) + p.Iw;  // (1)
-  const S m12 = k * (m * p.R * p.R - inertia);         // (1)
+  return {k * (m * p.R * p.R + inertia) + p.Iw, k * (m * p.R * p.R - inertia)};  // (1)
+}
+
+/// Inertia matrix M of model (1).
+template <typename S>
+[[nodiscard]] Eigen::Matrix<S, 2, 2> inertia_matrix(const RobotParams<S>& p) {
+  const InertiaEntries<S> e = inertia_entries(p);
   Eigen::Matrix<S, 2, 2> M;
-  M << m11, m12, m12, m11;
+  M << e.m11, e.m12, e.m12, e.m11;
   return M;
 }
 

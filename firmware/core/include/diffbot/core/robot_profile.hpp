@@ -122,19 +122,19 @@ struct RobotProfile {
   S counts_per_rev = S(4096.0 * 62.55);
   S right_sign = S(1);
   S left_sign = S(1);
-  S current_limit = S(20);
+  S current_limit = S(12);  ///< the task's overcurrent threshold (app::TaskConfig's default)
   RobotLimits<S> limits{S(0.5), S(1.0), S(12.0), S(20.0)};
   /// Bit i set: field i was given by the profile; clear: it holds a default (geometry_defaults(), or the
   /// limits derived by derive_limits()).
   std::uint32_t given = 0;
 
-  [[nodiscard]] bool has(ProfileField f) const { return (given >> static_cast<unsigned>(f)) & 1u; }
-  void mark(ProfileField f) { given |= 1u << static_cast<unsigned>(f); }
+  [[nodiscard]] constexpr bool has(ProfileField f) const { return (given >> static_cast<unsigned>(f)) & 1u; }
+  constexpr void mark(ProfileField f) { given |= 1u << static_cast<unsigned>(f); }
 };
 
 /// The value of field f.
 template <typename S>
-[[nodiscard]] S& profile_value(RobotProfile<S>& p, ProfileField f) {
+[[nodiscard]] constexpr S& profile_value(RobotProfile<S>& p, ProfileField f) {
   switch (f) {
     case ProfileField::kR:
       return p.params.R;
@@ -190,21 +190,22 @@ template <typename S>
 }
 
 template <typename S>
-[[nodiscard]] S profile_value(const RobotProfile<S>& p, ProfileField f) {
+[[nodiscard]] constexpr S profile_value(const RobotProfile<S>& p, ProfileField f) {
   return profile_value(const_cast<RobotProfile<S>&>(p), f);
 }
 
 /// True when v is a valid value of field f (finite, inside the table's range; a sign is exactly -1 or +1).
-[[nodiscard]] inline bool in_range(ProfileField f, double v) {
+/// The table's bounds are finite, so the comparisons refuse NaN and the infinities. constexpr: the board's
+/// build-time profile is range-checked with it in static_asserts.
+[[nodiscard]] constexpr bool in_range(ProfileField f, double v) {
   const ProfileFieldInfo& info = field_info(f);
-  if (!std::isfinite(v)) return false;
   if (info.sign) return v == -1.0 || v == 1.0;
   return v >= info.min && v <= info.max;
 }
 
 /// The first field whose value is out of range, or kCount when every field is valid. O(fields).
 template <typename S>
-[[nodiscard]] ProfileField first_invalid_field(const RobotProfile<S>& p) {
+[[nodiscard]] constexpr ProfileField first_invalid_field(const RobotProfile<S>& p) {
   for (std::size_t i = 0; i < kProfileFields; ++i) {
     const auto f = static_cast<ProfileField>(i);
     if (!in_range(f, static_cast<double>(profile_value(p, f)))) return f;
@@ -215,7 +216,7 @@ template <typename S>
 /// Steady wheel speed [rad/s] at the full supply on both wheels, straight ahead: model (1) at rest in
 /// nu and i, 0 = -d nu + N K_T i and 0 = u - R_a i - N K_E nu.
 template <typename S>
-[[nodiscard]] S free_wheel_speed(const RobotProfile<S>& p) {
+[[nodiscard]] constexpr S free_wheel_speed(const RobotProfile<S>& p) {
   const RobotParams<S>& m = p.params;
   const S d = m.d11 > m.d22 ? m.d11 : m.d22;
   return m.N * m.KT * p.u_max / (m.Ra * d + m.N * m.N * m.KT * m.KE);
@@ -224,12 +225,12 @@ template <typename S>
 /// Wheel acceleration [rad/s^2] from rest at the full supply (or the current limit), straight ahead:
 /// (m11 + m12) nu_dot = N K_T i with i = min(u_max / R_a, current_limit).
 template <typename S>
-[[nodiscard]] S stall_wheel_acceleration(const RobotProfile<S>& p) {
+[[nodiscard]] constexpr S stall_wheel_acceleration(const RobotProfile<S>& p) {
   const RobotParams<S>& m = p.params;
-  const Eigen::Matrix<S, 2, 2> M = inertia_matrix(m);
+  const InertiaEntries<S> M = inertia_entries(m);
   const S stall = p.u_max / m.Ra;
   const S i = stall < p.current_limit ? stall : p.current_limit;
-  return m.N * m.KT * i / (M(0, 0) + M(0, 1));
+  return m.N * m.KT * i / (M.m11 + M.m12);
 }
 
 /// Reference limits from the motors and the supply, for the fields the profile does not give
@@ -237,7 +238,7 @@ template <typename S>
 /// headroom), the robot's speed up to 75 % of that and its turn rate to half of it, the wheel acceleration to
 /// half of the stall acceleration.
 template <typename S>
-void derive_limits(RobotProfile<S>& p) {
+constexpr void derive_limits(RobotProfile<S>& p) {
   const S nu_free = free_wheel_speed(p);
   const S wheel = S(0.6) * nu_free;
   if (!p.has(ProfileField::kWheelSpeedMax)) p.limits.wheel_speed_max = wheel;
@@ -253,7 +254,7 @@ void derive_limits(RobotProfile<S>& p) {
 /// K_T = K_E, 10 kg with the body a square of side 2R, the centre of mass on the axle, wheel damping 2 % of
 /// the back-EMF's. Only the three given fields are marked given.
 template <typename S>
-[[nodiscard]] RobotProfile<S> geometry_defaults(S r, S R, S u_max) {
+[[nodiscard]] constexpr RobotProfile<S> geometry_defaults(S r, S R, S u_max) {
   RobotProfile<S> p;
   RobotParams<S>& m = p.params;
   m.r = r;
@@ -282,6 +283,42 @@ template <typename S>
   p.mark(ProfileField::kRadius);
   p.mark(ProfileField::kR);
   p.mark(ProfileField::kUMax);
+  return p;
+}
+
+/// A profile as written: the given fields' values (in table order; a field not given holds 0) and their
+/// bits. What the YAML reader collects before completing it, and what the board's build-time profile holds
+/// (the header CMake generates from DIFFBOT_ROBOT, docs/firmware.md).
+struct GivenProfile {
+  const char* name = "";
+  const char* file = "";
+  std::array<double, kProfileFields> value{};
+  std::uint32_t given = 0;
+};
+
+/// The first required field missing from the given bits, or kCount.
+[[nodiscard]] constexpr ProfileField missing_required_field(std::uint32_t given) {
+  for (std::size_t i = 0; i < kProfileFields; ++i)
+    if (kProfileFieldTable[i].required && !((given >> i) & 1u)) return static_cast<ProfileField>(i);
+  return ProfileField::kCount;
+}
+
+/// The whole profile from the given fields: geometry_defaults() from r, R and u_max, the given fields over
+/// them, derive_limits() for the limits not given. The host's YAML reader runs this same function, and the
+/// board evaluates it at compile time on its build-time profile (diffbot/app/build_profile.hpp); the caller
+/// checks the result with first_invalid_field(). Needs the required fields (missing_required_field()).
+template <typename S>
+[[nodiscard]] constexpr RobotProfile<S> complete_profile(const GivenProfile& g) {
+  const auto at = [&](ProfileField f) { return static_cast<S>(g.value[static_cast<std::size_t>(f)]); };
+  RobotProfile<S> p =
+      geometry_defaults(at(ProfileField::kRadius), at(ProfileField::kR), at(ProfileField::kUMax));
+  for (std::size_t i = 0; i < kProfileFields; ++i) {
+    if (!((g.given >> i) & 1u)) continue;
+    const auto f = static_cast<ProfileField>(i);
+    profile_value(p, f) = at(f);
+    p.mark(f);
+  }
+  derive_limits(p);
   return p;
 }
 
