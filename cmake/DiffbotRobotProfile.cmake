@@ -17,14 +17,13 @@
 # A number is a decimal (optionally signed, with a fraction and an exponent), optionally quoted. The messages
 # start with a blank: CMake prints such a line as it is, unwrapped.
 
-set(DIFFBOT_PROFILE_TABLE_HEADER ${CMAKE_CURRENT_LIST_DIR}/../firmware/core/include/diffbot/core/robot_profile.hpp)
-get_filename_component(DIFFBOT_PROFILE_TABLE_HEADER ${DIFFBOT_PROFILE_TABLE_HEADER} ABSOLUTE)
+get_filename_component(_table ${CMAKE_CURRENT_LIST_DIR}/../firmware/core/include/diffbot/core/robot_profile.hpp
+                       ABSOLUTE)
+set(DIFFBOT_PROFILE_TABLE_HEADER ${_table} CACHE INTERNAL "the robot profile's field table")
 
-# Reads the table once per configure: _diffbot_profile_names, _required, _range (text for messages), schema.
+# Reads the table into the caller's scope: _diffbot_profile_names, _required, _schema, and the fields'
+# ranges (text for the messages) as global properties.
 function(_diffbot_read_profile_table)
-  if(DEFINED _DIFFBOT_PROFILE_TABLE_READ)
-    return()
-  endif()
   file(READ ${DIFFBOT_PROFILE_TABLE_HEADER} src)
   string(REGEX MATCH "kRobotProfileSchema = ([0-9]+);" _ "${src}")
   set(schema ${CMAKE_MATCH_1})
@@ -64,7 +63,6 @@ function(_diffbot_read_profile_table)
     message(FATAL_ERROR " ${DIFFBOT_PROFILE_TABLE_HEADER}: cannot read kProfileFieldTable (${n} entries, ${n_enum} "
                         "fields) or kRobotProfileSchema; cmake/DiffbotRobotProfile.cmake reads it")
   endif()
-  set(_DIFFBOT_PROFILE_TABLE_READ ON PARENT_SCOPE)
   set(_diffbot_profile_names "${names}" PARENT_SCOPE)
   set(_diffbot_profile_required "${required}" PARENT_SCOPE)
   set(_diffbot_profile_schema ${schema} PARENT_SCOPE)

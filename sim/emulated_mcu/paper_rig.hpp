@@ -3,7 +3,8 @@
 /// software plant of model (1) as its drives, the truth-fed planner as its reference node and a bench node
 /// enabling it; the paper scenario at the same defaults as `diffbot-sim --references truth` with no noise
 /// and no disturbance (tests/mcu compares the two). Statically allocated: the task's covariances are too
-/// large for the stack.
+/// large for the stack. The robot, the task's as the plant's, is the build's profile (DIFFBOT_ROBOT,
+/// docs/firmware.md; the paper's by default, as the comparison with diffbot-sim expects).
 
 #include <cstdint>
 
@@ -17,6 +18,12 @@ namespace diffbot::sim::emulated {
 inline constexpr std::uint64_t kTicks = 3000;  // 30 s at T = 0.01 s
 
 using World = InProcessWorld<NoSensorNoise>;
+
+/// The task's configuration for the build's robot profile (app::configure_task, as diffbot-sim --robot), and
+/// the plant of the same robot in double precision (as diffbot-sim --plant); rig_profile.cpp. In a unit of
+/// their own: in the rig's unit the configuration code changed GCC's inlining of the controller step.
+[[nodiscard]] app::TaskConfig<float> profile_task_config();
+[[nodiscard]] PlantDriveConfig profile_plant_config();
 using Task = app::ControlTask<World::Port, World::Motors, core::Ionc<float>>;
 
 struct PaperRig {
@@ -32,11 +39,10 @@ struct PaperRig {
   /// False when a node refuses its default configuration.
   [[nodiscard]] bool configure() {
     schedule.ticks = kTicks;
-    app::TaskConfig<float> config;
-    config.odometry.counts_per_wheel_rev = static_cast<float>(4096.0 * 62.55);  // as the scenario's default
+    app::TaskConfig<float> config = profile_task_config();
     config.feedback_transfer_us = 0;  // in process: sampled and applied as the task ticks
     if (!task.configure(config)) return false;
-    PlantDriveConfig drive;  // the paper's parameters, the 24 V supply, RK4 with 10 substeps
+    const PlantDriveConfig drive = profile_plant_config();  // RK4 with 10 substeps
     return world.configure(drive, PlantState<double>::Zero());
   }
 };

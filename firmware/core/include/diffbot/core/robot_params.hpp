@@ -45,8 +45,9 @@ template <typename S>
          S(2) * p.Im;  // I = m_c d^2 + 2 m_w R^2 + I_c + 2 I_m  (1)
 }
 
-/// The two distinct entries of the inertia matrix M of model (1), M = [[m11, m12], [m12, m11]]; constexpr for
-/// the board's build-time profile (derive_limits).
+/// The two distinct entries of the inertia matrix M of model (1), M = [[m11, m12], [m12, m11]], by the same
+/// expressions as inertia_matrix(); constexpr for the board's build-time profile (derive_limits). Kept apart
+/// from inertia_matrix(): building M from it changed GCC's code for the controller step on the Cortex-M4F.
 template <typename S>
 struct InertiaEntries {
   S m11;
@@ -64,9 +65,13 @@ template <typename S>
 /// Inertia matrix M of model (1).
 template <typename S>
 [[nodiscard]] Eigen::Matrix<S, 2, 2> inertia_matrix(const RobotParams<S>& p) {
-  const InertiaEntries<S> e = inertia_entries(p);
+  const S m = total_mass(p);
+  const S inertia = total_inertia(p);
+  const S k = S(0.25) * p.r * p.r / (p.R * p.R);
+  const S m11 = k * (m * p.R * p.R + inertia) + p.Iw;  // (1)
+  const S m12 = k * (m * p.R * p.R - inertia);         // (1)
   Eigen::Matrix<S, 2, 2> M;
-  M << e.m11, e.m12, e.m12, e.m11;
+  M << m11, m12, m12, m11;
   return M;
 }
 
