@@ -22,7 +22,7 @@ if(TARGET core_tests)
     diffbot_robot_profile_header(${PROJECT_SOURCE_DIR}/firmware/profiles/${stem}.yaml
                                  ${_shipped_dir}/diffbot/robot/shipped/${stem}.hpp diffbot::robot::shipped::${stem})
   endforeach()
-  target_sources(core_tests PRIVATE build_profile_test.cpp)
+  target_sources(core_tests PRIVATE build_profile_test.cpp profile_block_test.cpp)
   target_include_directories(core_tests PRIVATE ${_shipped_dir})
   target_link_libraries(core_tests PRIVATE diffbot_app diffbot_robot_profile)
   target_compile_definitions(core_tests PRIVATE DIFFBOT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

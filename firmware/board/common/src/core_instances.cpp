@@ -3,6 +3,8 @@
 #include "diffbot/core/baseline_defaults.hpp"
 #include "diffbot/core/defaults.hpp"
 #include "diffbot/core/pose_planner.hpp"
+#include "diffbot/core/profile_block.hpp"
+#include "diffbot/core/profile_config.hpp"
 #include "diffbot/core/settings_cast.hpp"
 
 namespace diffbot::core {
@@ -30,5 +32,12 @@ template PiKanayamaSettings<float> default_pi_settings<float>();
 template IoncSettings<float> cast_settings<float, double>(const IoncSettings<double>&);
 template PlannerSettings<float> cast_settings<float, double>(const PlannerSettings<double>&);
 template TwistLimits<float> cast_settings<float, double>(const TwistLimits<double>&);
+
+// The robot profile's completion and configuration (the board's build-time profile runs them at compile
+// time, the host's reader at run time) and its stored block.
+template RobotProfile<float> complete_profile<float>(const GivenProfile&);
+template ProfileField first_invalid_field<float>(const RobotProfile<float>&);
+template void configure_controller<float>(IoncSettings<float>&, const RobotProfile<float>&);
+template void configure_limits<float>(TwistLimits<float>&, const RobotProfile<float>&);
 
 }  // namespace diffbot::core
