@@ -29,7 +29,7 @@ for profile in "$@"; do
   bench="$("$root/tests/mcu/bench_mcu_tick.sh" "$build/bin/diffbot-emulated.elf")"
   median="$(echo "$bench" | awk '$1 == "cost" && $2 == "controller_step" { print $4 }')"
   max="$(echo "$bench" | awk '$1 == "cost" && $2 == "controller_step" { print $8 }')"
-  rows+=("$(printf '| %-13s | %6d B (%4.1f %%) | %6d B (%4.1f %%) | %11s | %8s |' "$name" "$flash" \
+  rows+=("$(printf '| %-13s | %6d B (%5.1f %%)  | %6d B (%5.1f %%)  | %11s | %8s |' "$name" "$flash" \
     "$(echo "100 * $flash / 65536" | bc -l)" "$ram" "$(echo "100 * $ram / 16384" | bc -l)" "$median" "$max")")
 done
 echo "| profile       | flash / 64 KiB      | RAM / 16 KiB        | step median | step max |"
