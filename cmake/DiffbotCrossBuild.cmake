@@ -28,7 +28,7 @@ ExternalProject_Add(diffbot_cortex_m4f
     -DDIFFBOT_BUILD_TESTS=OFF
     -DDIFFBOT_BUILD_BENCHMARKS=OFF
     -DDIFFBOT_WERROR=${DIFFBOT_WERROR}
-    -DDIFFBOT_ROBOT=${DIFFBOT_ROBOT_FILE}
+    -DDIFFBOT_ROBOT=${DIFFBOT_ROBOT}
   # Ninja's no-op is fast, and the nested build tracks the firmware sources itself.
   BUILD_ALWAYS ON
   BUILD_BYPRODUCTS ${DIFFBOT_EMULATED_IMAGE}

@@ -166,7 +166,16 @@ Scenario zoo_scenario(const Scenario& base, const ZooRobot& robot, ZooMode mode,
     apply_robot_profile(s, g);
     if (mode == ZooMode::kGeometryNoLearn) s.ionc.rhonn.learning = false;
   }
-  if (z == ZooScenario::kFast) s.planner.v_nominal = 0.6 * robot.truth.limits.v_max;
+  if (z == ZooScenario::kFast) {
+    // The paper's path at the robot's speed: per metre travelled, the planner's heading law (49)-(51) acts as
+    // at 0.2 m/s, so its turn gains and turn-rate bound scale with the speed (its approach, (52), is already
+    // per metre).
+    const double speedup = 0.6 * robot.truth.limits.v_max / s.planner.v_nominal;
+    s.planner.v_nominal *= speedup;
+    s.planner.k_d *= speedup;
+    s.planner.k_o *= speedup;
+    s.planner.omega_max *= speedup;
+  }
   return s;
 }
 

@@ -25,6 +25,9 @@ SOURCE_SUFFIXES = (".hpp", ".h", ".cpp", ".c")
 # Generated or vendored trees that are not part of any component.
 SKIPPED_PREFIXES = ("tests/fuzz/corpus/",)
 SKIPPED_DIR_NAMES = {".git", "out", "node_modules", "__pycache__"}
+# Headers generated in the build tree, with the source file whose layer they belong to: the robot profile's
+# constants (cmake/DiffbotRobotProfile.cmake) are core's RobotProfile and include nothing else.
+GENERATED_INCLUDES = {"diffbot/robot/": "firmware/core/include/diffbot/core/robot_profile.hpp"}
 ANY = "*"
 
 INCLUDE_RE = re.compile(r'^\s*#\s*include\s*"([^"]*)"')
@@ -251,7 +254,9 @@ def check(root: Path, rule: Rule) -> list[str]:
             if not m:
                 continue
             name = m.group(1)
-            target = resolve(name, here, roots, known)
+            generated = next((src_file for prefix, src_file in GENERATED_INCLUDES.items()
+                              if name.startswith(prefix)), None)
+            target = generated if generated is not None else resolve(name, here, roots, known)
             if isinstance(target, list):
                 problems.append(f"{f}:{lineno}: ambiguous include \"{name}\": {', '.join(target)}")
                 continue

@@ -58,7 +58,12 @@ TEST(Zoo, GeometryModeTellsOnlyRRAndTheSupplyPlusTheEncoder) {
   EXPECT_EQ(geometry.bus.counts_per_rev, z.truth.counts_per_rev);
   EXPECT_TRUE(geometry.ionc.rhonn.learning);
   EXPECT_FALSE(frozen.ionc.rhonn.learning);
-  EXPECT_EQ(geometry.planner.v_nominal, 0.6 * z.truth.limits.v_max);
+  EXPECT_DOUBLE_EQ(geometry.planner.v_nominal, 0.6 * z.truth.limits.v_max);
+  // The same path per metre: the heading law's gains and bound scale with the speed.
+  const double speedup = geometry.planner.v_nominal / base.planner.v_nominal;
+  EXPECT_DOUBLE_EQ(geometry.planner.k_d, base.planner.k_d * speedup);
+  EXPECT_DOUBLE_EQ(geometry.planner.k_o, base.planner.k_o * speedup);
+  EXPECT_DOUBLE_EQ(geometry.planner.omega_max, base.planner.omega_max * speedup);
   EXPECT_EQ(exact.planner.v_nominal, base.planner.v_nominal);
   EXPECT_EQ(exact.plant.imperfections.coulomb, z.imperfections.coulomb);
 }

@@ -87,7 +87,7 @@ struct IoncSettings {
   S reduced_below = S(0.5);
   /// Reduced block: the law's input weight R of (33) is reduced_weight * 1/2 g^T P g, so the law contracts
   /// the wheel-speed error by reduced_weight / (1 + reduced_weight) per tick on any robot.
-  S reduced_weight = S(5);
+  S reduced_weight = S(50);
 };
 
 /// The settings IONC runs with: as given, or with the paper's printed identifier and law (kPaper).
