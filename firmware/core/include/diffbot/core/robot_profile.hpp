@@ -250,7 +250,7 @@ constexpr void derive_limits(RobotProfile<S>& p) {
 
 /// A robot known only by its wheel radius r, half track R and supply u_max (the user's tape measure and
 /// battery label): the rest of model (1) from a design point in the middle of the realistic range
-/// (docs/robot_profile.md): free speed 1.5 m/s and stall acceleration 5 m/s^2 at u_max, La/Ra = 1 ms,
+/// (docs/robot_profile.md): free speed 1.5 m/s and stall acceleration 6.3 m/s^2 at u_max, La/Ra = 1 ms,
 /// K_T = K_E, 10 kg with the body a square of side 2R, the centre of mass on the axle, wheel damping 2 % of
 /// the back-EMF's. Only the three given fields are marked given.
 template <typename S>
@@ -260,7 +260,7 @@ template <typename S>
   m.r = r;
   m.R = R;
   p.u_max = u_max;
-  const S mass = S(10), v_free = S(1.5), a_stall = S(5), tau_e = S(1e-3);
+  const S mass = S(10), v_free = S(1.5), a_stall = S(6.3), tau_e = S(1e-3);
   m.mw = S(0.05) * mass;
   m.mc = mass - S(2) * m.mw;
   m.d = S(0);
