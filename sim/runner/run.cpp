@@ -199,7 +199,7 @@ class VirtualBusWorld {
 };
 
 /// The share of the divergence bound that counts as the onset of a divergence (RunResult::divergence_onset).
-constexpr double kDivergenceOnset = 0.25;
+constexpr double kDivergenceOnset = 0.5;
 
 /// Follows the supervisor through a run: state changes (with their time) and whether it ever ran.
 class OutcomeTracker {

@@ -54,8 +54,8 @@ struct RunResult {
   /// The largest pose error of the run as a share of the divergence bound (app::DivergenceMonitor): above 1
   /// for the hold time trips kFaultDivergence.
   double divergence_peak = 0.0;
-  /// When the pose error first reached a quarter of the divergence bound [s] (3x the largest error of any
-  /// passing zoo or Table 1 run, docs/divergence.md); negative when it never did.
+  /// When the pose error first reached half the divergence bound [s] (3x the largest error of any passing
+  /// zoo or Table 1 run, docs/divergence.md); negative when it never did.
   double divergence_onset = -1.0;
   /// State changes of the controller, with time [s] and the latched fault bits.
   std::vector<std::pair<double, std::string>> events;

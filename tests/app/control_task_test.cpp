@@ -345,7 +345,7 @@ TEST(ControlTask, FeedbackTimeoutTurnsTheMotorsOff) {
 
 TEST(ControlTask, ARobotThatCannotFollowTheReferenceEndsInTheDivergenceFaultWithTheMotorsOff) {
   // The wheels report no travel (a robot against a wall, or a wrong model): the reference at 0.5 m/s runs
-  // away from the pose, 0.5 m after about 1.1 s; 0.5 s later the task gives up.
+  // away from the pose, 0.25 m after about 0.6 s; 0.25 s later the task gives up.
   Rig r;
   r.encoder_step = 0;
   int tripped_at = -1;
@@ -357,7 +357,7 @@ TEST(ControlTask, ARobotThatCannotFollowTheReferenceEndsInTheDivergenceFaultWith
     if (r.task.status().supervisor.faults & kFaultDivergence) tripped_at = k;
   }
   ASSERT_GT(tripped_at, 0) << "never tripped";
-  EXPECT_GT(tripped_at, 100) << "tripped before the error could reach its bound";
+  EXPECT_GT(tripped_at, 60) << "tripped before the error could reach its bound";
   EXPECT_LT(tripped_at, 200) << "more than 2 s";
   EXPECT_EQ(r.task.status().supervisor.state, State::kFault);
   EXPECT_FALSE(r.task.status().command.enable);

@@ -16,9 +16,9 @@ namespace diffbot::app {
 
 template <typename S>
 struct DivergenceSettings {
-  S position = S(0.5);  ///< bound of |(x, y) - (x, y)_delta| [m]
-  S heading = S(1.0);   ///< bound of |theta - theta_delta| [rad]
-  S hold = S(0.5);      ///< the error beyond its bound this long trips [s]
+  S position = S(0.25);  ///< bound of |(x, y) - (x, y)_delta| [m]
+  S heading = S(0.5);    ///< bound of |theta - theta_delta| [rad]
+  S hold = S(0.25);      ///< the error beyond its bound this long trips [s]
   bool enabled = true;
 };
 
