@@ -71,11 +71,16 @@ nlohmann::ordered_json summary_json(const Scenario& s, const std::string& contro
   j["final_faults"] = r.final_faults;
   j["divergence_peak"] = r.divergence_peak;
   j["divergence_onset"] = r.divergence_onset;
-  j["events"] = nlohmann::ordered_json::array();
-  for (const auto& [t, e] : r.events) j["events"].push_back({{"t", t}, {"state", e}});
+  j["events"] = events_json(r);
   if (r.vision_bridged_frames) j["vision"]["bridged_frames"] = *r.vision_bridged_frames;
   if (r.bus) j["bus"] = bus_json(*r.bus);
   return j;
+}
+
+nlohmann::ordered_json events_json(const RunResult& r) {
+  nlohmann::ordered_json events = nlohmann::ordered_json::array();
+  for (const auto& [t, e] : r.events) events.push_back({{"t", t}, {"state", e}});
+  return events;
 }
 
 nlohmann::ordered_json bus_json(const BusReport& b) {

@@ -36,6 +36,9 @@ class CsvWriter {
 /// Bus statistics and the frame counters per node and per fault cause of a --bus virtual run.
 [[nodiscard]] nlohmann::ordered_json bus_json(const BusReport& b);
 
+/// The supervisor's state changes of a run: [{"t": s, "state": "running"}, ...].
+[[nodiscard]] nlohmann::ordered_json events_json(const RunResult& r);
+
 /// The Table-1-style row, the smoothness figures and how the run ended, for a terminal; the bus report
 /// and the controller's state changes for a --bus virtual run.
 /// An output file opened for writing; an empty path gives a closed stream. Throws ScenarioError naming a

@@ -339,8 +339,7 @@ nlohmann::ordered_json zoo_json(const ZooSpec& spec, const std::vector<ZooRobot>
     o["final_faults"] = r.result.final_faults;
     o["divergence_peak"] = r.result.divergence_peak;
     o["divergence_onset"] = r.result.divergence_onset;
-    o["events"] = nlohmann::ordered_json::array();
-    for (const auto& [t, e] : r.result.events) o["events"].push_back({{"t", t}, {"state", e}});
+    o["events"] = events_json(r.result);
     o["passed"] = r.verdict.passed();
     o["why"] = r.verdict.reason();
     const auto num = [](double v) {

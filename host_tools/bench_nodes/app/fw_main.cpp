@@ -77,7 +77,7 @@ class TaskRunner {
     task_.tick(bus, drives_, now);
     const auto& st = task_.status();
     // Saturation is a per-tick fact, not a latched fault: counted, not logged.
-    const auto info = static_cast<std::uint32_t>(st.faults & ~protocol::kFaultSaturation);
+    const std::uint32_t info = st.faults & ~protocol::kFaultSaturation;
     if (st.supervisor.state != last_state_ || st.supervisor.faults != last_latched_) {
       char line[320];
       std::snprintf(

@@ -71,7 +71,7 @@ struct SupervisorResult {
   if (tracking && !in.controller_valid) f |= kFaultControllerInvalid;
   if (tracking && in.overrun) f |= kFaultOverrun;
   if (tracking && in.diverged) f |= kFaultDivergence;
-  return static_cast<std::uint32_t>(f);
+  return f;
 }
 
 [[nodiscard]] constexpr SupervisorResult supervise(const SupervisorState& s, const SupervisorInputs& in) {
@@ -79,7 +79,7 @@ struct SupervisorResult {
   r.next = s;
   if (in.command == Command::kEstop) {
     r.next.state = State::kEstop;
-    r.next.faults = static_cast<std::uint32_t>(r.next.faults | kFaultEstop);
+    r.next.faults |= kFaultEstop;
     return r;
   }
   switch (s.state) {
@@ -112,14 +112,14 @@ struct SupervisorResult {
       const std::uint32_t active = active_conditions(in, true);
       if (active != kFaultNone) {
         r.next.state = State::kFault;
-        r.next.faults = static_cast<std::uint32_t>(r.next.faults | active);
+        r.next.faults |= active;
       }
       break;
     }
     case State::kFault: {
       // Conditions keep latching while the fault lasts (e.g. feedback lost during a brake).
       const std::uint32_t active = active_conditions(in, true);
-      r.next.faults = static_cast<std::uint32_t>(r.next.faults | (active & ~kFaultReferenceTimeout));
+      r.next.faults |= active & ~kFaultReferenceTimeout;
       if (in.command == Command::kDisable) {
         r.next.state = State::kIdle;
       } else if (in.command == Command::kClearFaults) {
