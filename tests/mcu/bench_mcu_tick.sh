@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# Instructions per control tick on the emulated Cortex-M4F (benchmark, not a test).
+# Instructions per control tick on the emulated Cortex-M4F. Exits 1 when the controller step's median is above
+# SPEC's 6 000 (the bound with the delay compensation the flashed step runs; 5 000 without it).
 # SysTick (CLKSOURCE = 1) under `-icount shift=0` counts instructions exactly: 40 per count on mps2-an386,
 # calibrated by the image itself. Prints median, p99, max, min and mean over the ticks of the paper scenario
 # for the controller step alone (Ionc<float>::step, on the ticks that run it), the firmware task's whole tick
@@ -24,4 +25,13 @@ out="$(timeout 300 qemu-system-arm -M mps2-an386 -nographic -icount shift=0 \
 }
 echo "$out" | grep -E '^DIFFBOT (count instructions_per_count|cost)' | sed 's/^DIFFBOT //'
 median="$(echo "$out" | awk '$2 == "cost" && $3 == "controller_step" { print $5 }')"
-echo "controller step: median ${median} instructions (target <= 5000)"
+limit=6000
+echo "controller step: median ${median} instructions (target <= 5000, limit ${limit})"
+if ! [[ "$median" =~ ^[0-9]+$ ]]; then
+  echo "bench_mcu_tick: no controller-step figure in the image's output" >&2
+  exit 1
+fi
+if [ "$median" -gt "$limit" ]; then
+  echo "bench_mcu_tick: the controller step takes ${median} instructions, above the limit of ${limit}" >&2
+  exit 1
+fi

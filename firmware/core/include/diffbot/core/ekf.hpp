@@ -6,7 +6,7 @@
 ///
 /// Numerics: the filter is invariant to a common scale of P, Q and R, so it stores P/R and Q/R. That keeps
 /// the paper's magnitudes (P0 up to 1e8, R up to 5e4, Q up to 5e5) inside a comfortable float32 range.
-/// The covariance update is formed as a symmetric rank-1 downdate and re-symmetrised; a non-finite or
+/// The covariance update is a rank-1 downdate, symmetric in floating point entry by entry; a non-finite or
 /// blown-up covariance (trace above a limit) or a non-positive diagonal resets P to P0 and counts the reset,
 /// and non-finite weights are zeroed. Non-finite inputs skip the update.
 ///
@@ -74,8 +74,9 @@ class EkfNeuron {
     const Vector ph = p_ * h;
     const S m = S(1) / (S(1) + h.dot(ph));  // M = (R + H^T P H)^-1, scaled by R  (18)
     w_ += (eta_ * e * m) * ph;              // w <- w + eta K e, K = P H M  (17)
-    p_ -= (ph * ph.transpose()) * m;        // P <- P - K H^T P  (17)
-    p_ = S(0.5) * (p_ + p_.transpose());
+    // Entries (i, j) and (j, i) of the downdate are the same products, so P stays exactly symmetric from the
+    // diagonal P0 without a re-symmetrisation (ekf_test: CovarianceStaysSymmetric...).
+    p_ -= (ph * ph.transpose()) * m;     // P <- P - K H^T P  (17)
     p_.diagonal().array() += q_scaled_;  // + Q  (17)
     if (!w_.allFinite()) w_.setZero();
     if (!p_.allFinite() || p_.trace() > trace_limit_scaled_ || p_.diagonal().minCoeff() <= S(0)) {
