@@ -13,6 +13,7 @@ target_link_libraries(diffbot_sim_headers INTERFACE diffbot_core diffbot_app)
 add_library(diffbot_sim STATIC
   plant/plant.cpp
   runner/run.cpp
+  runner/run_virtual_bus.cpp
   runner/vision_references.cpp
   runner/controller_dispatch.cpp
   runner/ablation.cpp
