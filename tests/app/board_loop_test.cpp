@@ -181,6 +181,19 @@ TEST(BoardLoopSync, ComputesAtTheDeadlineOnASilentBus) {
   EXPECT_TRUE(r.feed_watchdog);
 }
 
+TEST(BoardLoopSync, AWakeUpAfterTheReleaseCountsTheDeadlineFromTheRelease) {
+  // A Linux process (diffbot-fw) wakes 400 us after its timer's release: the Sync carries the release and
+  // the deadline counts from it, not from the wake-up.
+  Loop l;
+  l.clock.now = 60400;
+  const std::uint64_t due = await_sync_due(l.task, l.clock, l.waiter, 60000);
+  ASSERT_EQ(l.task.begun.size(), 1u);
+  EXPECT_EQ(l.task.begun[0], 60000u);
+  EXPECT_EQ(l.task.polled.front(), 60400u) << "the first poll is at the wake-up";
+  for (const std::uint64_t d : l.waiter.deadlines) EXPECT_EQ(d, 60000u + kDeadlineUs);
+  EXPECT_EQ(due, 60000u + kDeadlineUs);
+}
+
 TEST(BoardLoopSync, ReportsAnOverrunWhenTheNextReleaseIsPendingAfterTheTick) {
   Loop l;
   l.task.tick_cost_us = kPeriodUs - kDeadlineUs - 1;  // ends 1 us before the next release

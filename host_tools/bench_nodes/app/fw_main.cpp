@@ -25,6 +25,7 @@
 #include "diffbot/bench/lockstep.hpp"
 #include "diffbot/bench/node_cli.hpp"
 #include "diffbot/bench/sim_time.hpp"
+#include "diffbot/board/control_loop.hpp"
 #include "diffbot/config/robot_profile_file.hpp"
 #include "diffbot/hal/stop_signal.hpp"
 #include "scenario/node_configs.hpp"
@@ -288,6 +289,28 @@ void log_start(const Options& o, const Configs& c, const tools::ScaledTime& time
   tools::log_line(kProgram, start);
 }
 
+/// The synchronous period of board/control_loop.hpp on SocketCAN: the runner and its bus as the loop's task,
+/// the scaled monotonic time as its clock, and a wait on the socket (until a frame, or the deadline) as its
+/// interrupt wait.
+template <class Runner, class TaskBus>
+struct SyncPeriod {
+  Runner& runner;
+  TaskBus& bus;
+  const app::TaskConfig<>& config;
+  const tools::ScaledTime& time;
+
+  void begin_period(std::uint64_t now_us) { runner.begin_period(now_us); }
+  bool poll(std::uint64_t now_us) { return runner.poll(bus, now_us); }
+  [[nodiscard]] bool sync() const { return config.sync; }
+  [[nodiscard]] std::uint32_t sync_deadline_us() const { return config.sync_deadline_us; }
+  [[nodiscard]] std::uint64_t now_us() const { return time.now_us(); }
+  void wait_until(std::uint64_t deadline_us) {
+    const std::uint64_t now = time.now_us();
+    const std::uint64_t left_us = deadline_us > now ? deadline_us - now : 0;
+    (void)bus.inner().wait_readable(static_cast<int>(time.to_wall(left_us) / 1000 + 1));
+  }
+};
+
 /// Lock-step: one tick per SimTruthPose of the driver emulator (lockstep.hpp), at its time plus the phase.
 int run_lockstep(hal::SocketCanBus& socket, const Configs& c, const Options& o) {
   const app::TaskConfig<>& config = c.task;
@@ -331,18 +354,12 @@ int run_timer_released(hal::SocketCanBus& socket, const Configs& c, const tools:
   }
   const std::uint64_t end_us =
       o.bus.duration_s > 0.0 ? time.now_us() + static_cast<std::uint64_t>(o.bus.duration_s * 1e6) : 0;
+  SyncPeriod<TaskRunner<Bus>, Bus> period{runner, bus, config, time};
   while (loop->wait()) {
     if (config.sync) {
       // The Sync goes out at the release; the computation follows both wheels' samples of this cycle, or
-      // the deadline, waiting on the socket in between.
-      runner.begin_period(loop->release_us());
-      const std::uint64_t deadline = loop->release_us() + config.sync_deadline_us;
-      while (!runner.poll(bus, time.now_us())) {
-        const std::uint64_t now = time.now_us();
-        const std::uint64_t left_us = deadline > now ? deadline - now : 0;
-        (void)bus.inner().wait_readable(static_cast<int>(time.to_wall(left_us) / 1000 + 1));
-      }
-      runner.tick(bus, time.now_us(), loop->missed());
+      // the deadline, waiting on the socket in between: the board's period (board/control_loop.hpp).
+      runner.tick(bus, board::await_sync_due(period, period, period, loop->release_us()), loop->missed());
     } else {
       runner.tick(bus, loop->release_us(), loop->missed());
     }

@@ -77,9 +77,10 @@ PeriodResult run_period(Task& task, const Timer& timer, std::uint64_t now_us) {
 /// `clock.now_us()`: the firmware's monotonic time; `waiter.wait_until(deadline_us)`: sleeps until any
 /// interrupt (a received frame, the compare at deadline_us) and may return early, but must not sleep past
 /// deadline_us. Ends at the latest at the deadline, where poll() says due.
+/// `release_us`: the period's start, for a loop that knows it better than the time it woke up at (a Linux
+/// process's timer); the deadline counts from it.
 template <SyncPeriodTask Task, class Clock, class Waiter>
-std::uint64_t await_sync_due(Task& task, const Clock& clock, Waiter& waiter) {
-  const std::uint64_t release_us = clock.now_us();
+std::uint64_t await_sync_due(Task& task, const Clock& clock, Waiter& waiter, std::uint64_t release_us) {
   const std::uint64_t deadline_us = release_us + static_cast<std::uint64_t>(task.sync_deadline_us());
   task.begin_period(release_us);
   std::uint64_t now_us = clock.now_us();
@@ -88,6 +89,12 @@ std::uint64_t await_sync_due(Task& task, const Clock& clock, Waiter& waiter) {
     now_us = clock.now_us();
   }
   return now_us;
+}
+
+/// The same, the period starting now.
+template <SyncPeriodTask Task, class Clock, class Waiter>
+std::uint64_t await_sync_due(Task& task, const Clock& clock, Waiter& waiter) {
+  return await_sync_due(task, clock, waiter, clock.now_us());
 }
 
 /// One synchronous period, called at the release: await_sync_due(), then one tick at the time it returned,
