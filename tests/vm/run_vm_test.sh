@@ -277,9 +277,27 @@ chmod +x "$root/init"
 (cd "$root" && find . | cpio -o -H newc -R 0:0 --quiet | gzip -1 >"$work/initrd.gz") || fail 3 "cannot build the initramfs"
 
 # --- (c) boot -----------------------------------------------------------------------------------------
+# A /dev/kvm that opens is not always one that runs a guest (seen: nested virtualisation where a KVM guest
+# never prints a line). Probe it once per host boot: the bare kernel prints its banner within a second under
+# a working KVM, then panics for want of a root file system and QEMU exits (-no-reboot).
+kvm_runs_guests() {
+  [ -w /dev/kvm ] || return 1
+  local stamp="$cache_dir/kvm-probe-$(cat /proc/sys/kernel/random/boot_id 2>/dev/null || echo unknown)"
+  if [ ! -f "$stamp" ]; then
+    timeout -k 2 15 qemu-system-x86_64 -accel kvm -cpu host -m 256 -display none -no-reboot -nic none \
+      -kernel "$kdir/vmlinuz" -append "console=ttyS0 panic=-1" -serial "file:$work/kvm-probe.log" \
+      -monitor none </dev/null >/dev/null 2>&1 || true
+    if grep -q "Linux version" "$work/kvm-probe.log" 2>/dev/null; then echo yes >"$stamp"; else echo no >"$stamp"; fi
+  fi
+  [ "$(cat "$stamp")" = yes ]
+}
 accel=(-accel tcg)
 if [ -n "$cpu" ]; then accel+=(-cpu "$cpu"); fi
-if [ -w /dev/kvm ]; then accel=(-accel kvm -cpu host); fi
+if kvm_runs_guests; then
+  accel=(-accel kvm -cpu host)
+elif [ -w /dev/kvm ]; then
+  log "/dev/kvm opens but its guest printed nothing in 15 s: running under TCG"
+fi
 log "booting $kernel_pkg ($(du -h "$work/initrd.gz" | cut -f1) initramfs, modules: ${kCanModules[*]}${extra_modules[*]+ ${extra_modules[*]}}, timeout ${timeout_s}s)"
 start_s=$(date +%s)
 set +e
