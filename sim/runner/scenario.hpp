@@ -53,8 +53,9 @@ struct BusSettings {
   double clear_at = 0.0;                   ///< [s] the bench node sends clear-faults; 0: never
   double estop_at = 0.0;                   ///< [s] the bench node sends e-stop; 0: never
   double counts_per_rev = 4096.0 * 62.55;  ///< encoder counts per wheel revolution
-  double micro_step_us = 500;              ///< resolution of the event loop
-  double controller_phase_us = 500;        ///< the controller's period starts this long after the drive's
+  bool sub_count = true;       ///< odometry.sub_count: the task's odometry resolves a wheel within its count
+  double micro_step_us = 500;  ///< resolution of the event loop
+  double controller_phase_us = 500;  ///< the controller's period starts this long after the drive's
   /// Synchronous cycle: the task computes when both wheels' samples of its Sync are in, or this long after
   /// it. The default is the round trip on this bus (Sync out, feedback back, on the micro step's grid), so
   /// the task computes at the same point of every period: IONC tracks a regular actuation better than a

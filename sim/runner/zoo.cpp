@@ -121,7 +121,7 @@ std::string ZooVerdict::reason() const {
   std::string s;
   const auto add = [&](bool b, const char* what) {
     if (!b) return;
-    if (!s.empty()) s += ',';
+    if (!s.empty()) s += '+';  // not ',': the reason is one field of the CSV
     s += what;
   };
   add(stopped, "stopped");

@@ -24,7 +24,7 @@ template <typename S = float>
   const double counts =
       vesc ? static_cast<double>(app::vesc_counts_per_wheel_rev(link)) : s.bus.counts_per_rev;
   const app::OdometrySettings<S> o{static_cast<S>(counts), static_cast<S>(s.ionc.nominal.r),
-                                   static_cast<S>(s.ionc.nominal.R)};
+                                   static_cast<S>(s.ionc.nominal.R), s.bus.sub_count};
   if (!app::odometry_settings_valid(o, static_cast<S>(s.limits.wheel_speed_max), static_cast<S>(s.T))) {
     const double per_period = counts * s.limits.wheel_speed_max * s.T / (2.0 * M_PI);
     const char* key =

@@ -699,6 +699,8 @@ Registry build_registry() {
              [](Scenario& s) -> double& { return s.bus.estop_at; });
   add_number(r, "bus.counts_per_rev", positive(1e9, "an encoder resolution", "counts per wheel revolution"),
              [](Scenario& s) -> double& { return s.bus.counts_per_rev; });
+  // The task's odometry resolves a coarse count by the drive's wheel speed (docs/drives.md, "Odometry").
+  add_bool(r, "odometry.sub_count", [](Scenario& s) -> bool& { return s.bus.sub_count; });
   // The event loop counts whole microseconds.
   add_number(r, "bus.micro_step_us", whole(1.0, 1e6, "a whole number of microseconds", "us"),
              [](Scenario& s) -> double& { return s.bus.micro_step_us; });

@@ -3,9 +3,14 @@
 
 #include "runner/zoo.hpp"
 
+#include "runner/run.hpp"
+
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <sstream>
+#include <string>
 
 namespace diffbot::sim {
 namespace {
@@ -90,6 +95,41 @@ TEST(Zoo, SmallZooIsDeterministicAcrossThreadCountsAndNamesWhyRunsFail) {
   EXPECT_TRUE(j["runs"][0].contains("final_faults"));
   EXPECT_TRUE(j["runs"][0].contains("why"));
   EXPECT_EQ(j["summary"].size(), 9u);
+  // Every CSV row has the header's columns, whatever the reasons a run failed for.
+  std::ostringstream csv;
+  write_zoo_csv(csv, robots, one);
+  std::istringstream lines(csv.str());
+  std::string line;
+  std::getline(lines, line);
+  const auto columns = std::count(line.begin(), line.end(), ',');
+  std::size_t rows = 0, multiple = 0;
+  while (std::getline(lines, line)) {
+    EXPECT_EQ(std::count(line.begin(), line.end(), ','), columns) << line;
+    std::istringstream fields(line);
+    std::string why;
+    for (int k = 0; k <= 14; ++k) std::getline(fields, why, ',');  // robot, ..., passed, why
+    multiple += why.find('+') != std::string::npos;
+    ++rows;
+  }
+  EXPECT_EQ(rows, one.size());
+  EXPECT_GT(multiple, 0u) << "some run of this zoo misses more than one bar";
+}
+
+// Robot 153 of seed 1: 138 kg, 48 V, a 48-count encoder on a 40:1 gear (0.65 mm of travel per count). On
+// the counts alone its pose is a staircase, and IONC's voltage jumps by volts every tick.
+TEST(Zoo, ACoarseEncodersCountIsResolvedByTheWheelSpeed) {
+  const ZooRobot z = draw_zoo_robot(1, 153);
+  ASSERT_LT(z.truth.counts_per_rev, 2000.0);
+  Scenario base;
+  base.references = ReferenceMode::kTruth;
+  Scenario s = zoo_scenario(base, z, ZooMode::kExact, ZooScenario::kPaper);
+  s.controller = ControllerType::kIonc;
+  const RunResult resolved = run_closed_loop(s);
+  s.bus.sub_count = false;
+  const RunResult counts = run_closed_loop(s);
+  EXPECT_LT(resolved.summary.mean_abs_du, 0.2);
+  EXPECT_GT(counts.summary.mean_abs_du, 0.5) << "the bar, missed on the counts alone";
+  EXPECT_TRUE(judge_zoo_run(resolved).passed()) << judge_zoo_run(resolved).reason();
 }
 
 }  // namespace

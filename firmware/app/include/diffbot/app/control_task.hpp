@@ -26,6 +26,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 
 #include "diffbot/app/cycle_stats.hpp"
 #include "diffbot/app/divergence.hpp"
@@ -145,6 +146,8 @@ class ControlTask {
     config_ = c;
     status_ = Status{};
     odometry_.reset(core::Vec3<S>::Zero());
+    ticks_since_counts_ = 0;
+    sub_count_ = sub_count_helps(c.odometry, static_cast<S>(c.limits.wheel_accel_max), T);
     reference_.reset(core::Vec3<S>::Zero());
     divergence_ = DivergenceMonitor<S>{};
     info_faults_ = config_ok_ ? std::uint32_t{0} : std::uint32_t{protocol::kFaultConfig};
@@ -372,8 +375,18 @@ class ControlTask {
     // The controller measures only when both wheels were sampled at one instant: the same cycle.
     const bool measured = config_.sync ? cycle_complete() : feedback_[0].fresh && feedback_[1].fresh;
     status_.late = config_.sync && !measured;
-    if (measured)
-      odometry_.update(feedback_[0].value.encoder_count, feedback_[1].value.encoder_count, config_.odometry);
+    ++ticks_since_counts_;
+    if (measured) {
+      const S none = std::numeric_limits<S>::quiet_NaN();
+      const bool sub = sub_count_;
+      const core::Vec2<S> speed{sub ? S(feedback_[0].value.speed) : none,
+                                sub ? S(feedback_[1].value.speed) : none};
+      // The drives sample once per period: the interval is the periods since the last counts.
+      const S dt = static_cast<S>(config_.period_us) * S(1e-6) * static_cast<S>(ticks_since_counts_);
+      odometry_.update(feedback_[0].value.encoder_count, feedback_[1].value.encoder_count, speed, dt,
+                       config_.odometry);
+      ticks_since_counts_ = 0;
+    }
 
     SupervisorInputs in;
     in.command = config_ok_ ? command_ : (command_ == Command::kEstop ? Command::kEstop : Command::kNone);
@@ -559,6 +572,8 @@ class ControlTask {
   S u_max_ = S(24);
   core::ReferenceGenerator<S> reference_{};
   Odometry<S> odometry_{};
+  std::uint32_t ticks_since_counts_ = 0;
+  bool sub_count_ = false;  ///< the odometry resolves the wheels within their counts (sub_count_helps)
   static constexpr std::uint64_t kCommandRepeatWindowUs = 100000;
   protocol::E2eReceiver e2e_reference_{};
   hal::CanFrame last_command_{};
