@@ -71,11 +71,20 @@ TEST(RobotProfile, DerivedLimitsFollowTheMotorsAndKeepGivenOnes) {
   EXPECT_NEAR(p.limits.wheel_speed_max, 0.6 * nu_free, 1e-12);
   EXPECT_NEAR(p.limits.v_max, 0.75 * 0.1 * 0.6 * nu_free, 1e-12);
   EXPECT_NEAR(p.limits.omega_max, 0.5 * 0.1 * 0.6 * nu_free / 0.2, 1e-12);
-  EXPECT_NEAR(p.limits.wheel_accel_max, 0.5 * core::stall_wheel_acceleration(p), 1e-12);
+  // Motors the profile does not describe accelerate as the weakest plausible ones: 2 m/s^2 at stall, not
+  // the defaults' 6.3.
+  EXPECT_NEAR(p.limits.wheel_accel_max, 0.5 * core::stall_wheel_acceleration(p) * 2.0 / 6.3, 1e-12);
   p.limits.v_max = 0.3;
   p.mark(ProfileField::kVMax);
   core::derive_limits(p);
   EXPECT_EQ(p.limits.v_max, 0.3);
+  // Given R_a and K_T, the stall acceleration is the motors' own.
+  p.mark(ProfileField::kRa);
+  core::derive_limits(p);
+  EXPECT_NEAR(p.limits.wheel_accel_max, 0.5 * core::stall_wheel_acceleration(p) * 2.0 / 6.3, 1e-12);
+  p.mark(ProfileField::kKT);
+  core::derive_limits(p);
+  EXPECT_NEAR(p.limits.wheel_accel_max, 0.5 * core::stall_wheel_acceleration(p), 1e-12);
 }
 
 TEST(RobotProfile, ThePapersProfileIsTheDefaultRobotAndTheDefaultLimits) {

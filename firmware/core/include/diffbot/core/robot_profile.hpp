@@ -233,10 +233,16 @@ template <typename S>
   return m.N * m.KT * i / (M.m11 + M.m12);
 }
 
+/// The stall acceleration straight ahead at u_max [m/s^2] that geometry_defaults() assume (the geometric
+/// middle of real robots' 2-20 m/s^2), and the weakest of that range.
+inline constexpr double kDesignStallAcceleration = 6.3;
+inline constexpr double kWeakestStallAcceleration = 2.0;
+
 /// Reference limits from the motors and the supply, for the fields the profile does not give
 /// (docs/robot_profile.md): the wheels up to 60 % of their free speed (the rest is the controller's
 /// headroom), the robot's speed up to 75 % of that and its turn rate to half of it, the wheel acceleration to
-/// half of the stall acceleration.
+/// half of the stall acceleration. A profile that gives no R_a or no K_T does not say how strong its motors
+/// are: its wheel acceleration is limited as for the weakest plausible ones, which any robot can follow.
 template <typename S>
 constexpr void derive_limits(RobotProfile<S>& p) {
   const S nu_free = free_wheel_speed(p);
@@ -245,7 +251,10 @@ constexpr void derive_limits(RobotProfile<S>& p) {
   const S nu = p.limits.wheel_speed_max;
   if (!p.has(ProfileField::kVMax)) p.limits.v_max = S(0.75) * p.params.r * nu;
   if (!p.has(ProfileField::kOmegaMax)) p.limits.omega_max = S(0.5) * p.params.r * nu / p.params.R;
-  if (!p.has(ProfileField::kWheelAccelMax)) p.limits.wheel_accel_max = S(0.5) * stall_wheel_acceleration(p);
+  const bool motor_known = p.has(ProfileField::kRa) && p.has(ProfileField::kKT);
+  const S strength = motor_known ? S(1) : S(kWeakestStallAcceleration / kDesignStallAcceleration);
+  if (!p.has(ProfileField::kWheelAccelMax))
+    p.limits.wheel_accel_max = S(0.5) * strength * stall_wheel_acceleration(p);
 }
 
 /// A robot known only by its wheel radius r, half track R and supply u_max (the user's tape measure and
@@ -260,7 +269,7 @@ template <typename S>
   m.r = r;
   m.R = R;
   p.u_max = u_max;
-  const S mass = S(10), v_free = S(1.5), a_stall = S(6.3), tau_e = S(1e-3);
+  const S mass = S(10), v_free = S(1.5), a_stall = S(kDesignStallAcceleration), tau_e = S(1e-3);
   m.mw = S(0.05) * mass;
   m.mc = mass - S(2) * m.mw;
   m.d = S(0);
