@@ -68,14 +68,14 @@ class Robot {
   using Task = app::ControlTask<typename World::TaskPort, typename World::Motors, C>;
 
   /// Throws ScenarioError or std::invalid_argument on settings a node refuses.
-  Robot(const Scenario& s, World& world, const typename C::Settings& settings, bool virtual_bus)
+  Robot(const Scenario& s, World& world, const typename C::Settings& settings)
       : scenario_(s),
         world_(world),
-        schedule_(loop_schedule(s, virtual_bus)),
+        schedule_(loop_schedule(s, World::kVirtualBus)),
         bench_(bench_schedule(s), protocol::NodeIds{}),
         references_(s),
         torque_rng_(s.seed ^ 0x9e3779b97f4a7c15ULL) {
-    if (!task_.configure(task_config<S>(s, virtual_bus), settings))
+    if (!task_.configure(task_config<S>(s, World::kVirtualBus), settings))
       throw std::invalid_argument("the control task refused its configuration (controller.* keys)");
   }
 

@@ -63,6 +63,7 @@ class InProcessWorld {
   using Port = Bus::Port;
   using TaskPort = Port;
   using Motors = PlantDrive<Noise>;
+  static constexpr bool kVirtualBus = false;  ///< the task's schedule and configuration for an ideal bus
 
   explicit InProcessWorld(Noise noise = Noise{}) : drive_(noise) {}
 

@@ -34,7 +34,7 @@ RunResult run_closed_loop(const Scenario& s, const TickSink& sink) {
   check_times(s);
   return dispatch_scalar(s, [&]<class C>(std::type_identity<C>, const typename C::Settings& cs) {
     const auto world = in_process_world(s);
-    return run_in<C>(s, *world, cs, sink, false);
+    return run_in<C>(s, *world, cs, sink);
   });
 }
 

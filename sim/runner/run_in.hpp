@@ -6,7 +6,6 @@
 #include <memory>
 #include <stdexcept>
 #include <string>
-#include <type_traits>
 #include <utility>
 #include <vector>
 
@@ -15,8 +14,6 @@
 #include "runner/run.hpp"
 
 namespace diffbot::sim {
-
-class VirtualBusWorld;
 
 /// The share of the divergence bound that counts as the onset of a divergence (RunResult::divergence_onset).
 inline constexpr double kDivergenceOnset = 0.5;
@@ -66,10 +63,10 @@ class OutcomeTracker {
 
 /// One run of controller C with the world W.
 template <class C, class World>
-RunResult run_in(const Scenario& s, World& world, const typename C::Settings& settings, const TickSink& sink,
-                 bool virtual_bus) {
+RunResult run_in(const Scenario& s, World& world, const typename C::Settings& settings,
+                 const TickSink& sink) {
   using R = Robot<C, World>;
-  auto robot = std::make_unique<R>(s, world, settings, virtual_bus);  // large: not on the stack
+  auto robot = std::make_unique<R>(s, world, settings);  // large: not on the stack
   SummaryBuilder summary;
   OutcomeTracker outcome;
   robot->run([&](const TickRecord& r, const typename R::Task& t) {
@@ -84,7 +81,7 @@ RunResult run_in(const Scenario& s, World& world, const typename C::Settings& se
   if (const auto* v = robot->references().vision();
       v != nullptr && s.vision.bridge_distance > 0.0 && s.vision.bridge_time > 0.0)
     result.vision_bridged_frames = v->references().bridged_frames();
-  if constexpr (std::is_same_v<World, VirtualBusWorld>) {
+  if constexpr (World::kVirtualBus) {
     result.bus =
         world.report(robot->task(), robot->schedule().ticks * robot->schedule().period_us,
                      robot->references().sent(), robot->references().vision(), robot->bench().sent());

@@ -13,10 +13,11 @@ RunResult run_virtual_bus(const Scenario& s, std::ostream* canlog, const TickSin
   check_times(s);
   if (!(s.bus.reference_rate > 0.0)) throw std::invalid_argument("bus.reference_rate must be > 0");
   return dispatch_scalar(s, [&]<class C>(std::type_identity<C>, const typename C::Settings& cs) {
-    auto world = std::make_unique<VirtualBusWorld>(s, canlog, loop_schedule(s, true).controller);
-    if (!world->configure(task_config<float>(s, true)))
+    constexpr bool bus = VirtualBusWorld::kVirtualBus;
+    auto world = std::make_unique<VirtualBusWorld>(s, canlog, loop_schedule(s, bus).controller);
+    if (!world->configure(task_config<float>(s, bus)))
       throw std::invalid_argument("the drives refused their configuration");
-    return run_in<C>(s, *world, cs, sink, true);
+    return run_in<C>(s, *world, cs, sink);
   });
 }
 

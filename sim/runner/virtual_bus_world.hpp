@@ -22,6 +22,7 @@ class VirtualBusWorld {
   using Port = hal::VirtualCanPort;
   using TaskPort = LocalTimePort<Port>;  // the controller stamps frames on its own clock
   using Motors = app::DriveLink<TaskPort>;
+  static constexpr bool kVirtualBus = true;  ///< the task's schedule and configuration for a real bus
 
   VirtualBusWorld(const Scenario& s, std::ostream* canlog, const NodeClock& controller_clock)
       : bus_(clock_, faults(s), s.seed ^ 0x5bd1e995ULL),

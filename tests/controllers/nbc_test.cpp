@@ -29,7 +29,7 @@ TEST(Nbc, LearnsTheKinematicInverseOfTheRobot) {
   const sim::Scenario s = sim::test::scenario("nbc", {"duration=10"});
   const auto world = sim::in_process_world(s);
   using Robot = sim::Robot<Nbc<double>, sim::InProcessWorld<sim::GaussianNoise>>;
-  const auto robot = std::make_unique<Robot>(s, *world, sim::nbc_settings<double>(s), false);
+  const auto robot = std::make_unique<Robot>(s, *world, sim::nbc_settings<double>(s));
   robot->run([](const sim::TickRecord&, const Robot::Task&) {});
   const Nbc<double>& c = robot->task().controller();
   for (unsigned j = 0; j < 2; ++j) {
