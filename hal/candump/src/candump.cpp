@@ -2,6 +2,10 @@
 
 #include <cctype>
 #include <cstdio>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
 
 namespace diffbot::hal {
 
@@ -37,140 +41,138 @@ std::string_view trim(std::string_view s) {
 
 bool blank_line(std::string_view line) { return trim(line).empty(); }
 
-std::optional<CandumpRecord> parse_candump_line(std::string_view line, std::string& error) {
-  line = trim(line);
-  CandumpRecord r;
-  // (seconds.fraction)
-  if (line.empty() || line.front() != '(') {
-    error = "expected '(' and a timestamp";
-    return std::nullopt;
-  }
+namespace {
+
+/// Fails with `error`: the parsers below return false after setting it.
+bool fail(std::string& error, std::string what) {
+  error = std::move(what);
+  return false;
+}
+
+/// "(seconds.fraction)" at the start of the line; `rest` is what follows it.
+bool parse_timestamp(std::string_view line, CandumpRecord& r, std::string_view& rest, std::string& error) {
+  if (line.empty() || line.front() != '(') return fail(error, "expected '(' and a timestamp");
   const std::size_t close = line.find(')');
-  if (close == std::string_view::npos) {
-    error = "timestamp without ')'";
-    return std::nullopt;
-  }
+  if (close == std::string_view::npos) return fail(error, "timestamp without ')'");
   const std::string_view ts = line.substr(1, close - 1);
   const std::size_t dot = ts.find('.');
   bool ts_ok = !ts.empty() && dot != std::string_view::npos && dot > 0 && dot + 1 < ts.size();
   for (std::size_t i = 0; ts_ok && i < ts.size(); ++i) {
     ts_ok = i == dot || std::isdigit(static_cast<unsigned char>(ts[i]));
   }
-  if (!ts_ok) {
-    error = "bad timestamp '" + std::string(ts) + "' (expected seconds.fraction)";
-    return std::nullopt;
-  }
+  if (!ts_ok) return fail(error, "bad timestamp '" + std::string(ts) + "' (expected seconds.fraction)");
   r.timestamp = std::string(ts);
-  std::string_view rest = trim(line.substr(close + 1));
-  // interface
+  rest = trim(line.substr(close + 1));
+  return true;
+}
+
+/// "interface frame": the interface name, printable ASCII, and the one word of the frame after it.
+bool parse_interface(std::string_view rest, CandumpRecord& r, std::string_view& frame, std::string& error) {
   const std::size_t space = rest.find_first_of(" \t");
-  if (space == std::string_view::npos) {
-    error = "expected an interface name and a frame after the timestamp";
-    return std::nullopt;
-  }
+  if (space == std::string_view::npos)
+    return fail(error, "expected an interface name and a frame after the timestamp");
   r.interface = std::string(rest.substr(0, space));
   for (const char c : r.interface) {
-    if (static_cast<unsigned char>(c) < 0x21 || static_cast<unsigned char>(c) > 0x7E) {
-      error = "interface name is not printable ASCII";
-      return std::nullopt;
-    }
+    if (static_cast<unsigned char>(c) < 0x21 || static_cast<unsigned char>(c) > 0x7E)
+      return fail(error, "interface name is not printable ASCII");
   }
-  std::string_view frame = trim(rest.substr(space));
-  if (frame.find_first_of(" \t") != std::string_view::npos) {
-    error = "unexpected text after the frame";
-    return std::nullopt;
-  }
-  const std::size_t hash = frame.find('#');
-  if (hash == std::string_view::npos) {
-    error = "frame '" + std::string(frame) + "' has no '#'";
-    return std::nullopt;
-  }
-  // identifier
-  const std::string_view id_text = frame.substr(0, hash);
-  if (id_text.size() != 3 && id_text.size() != 8) {
-    error = "identifier '" + std::string(id_text) + "' must have 3 (standard) or 8 (extended) hex digits";
-    return std::nullopt;
-  }
+  frame = trim(rest.substr(space));
+  if (frame.find_first_of(" \t") != std::string_view::npos)
+    return fail(error, "unexpected text after the frame");
+  return true;
+}
+
+/// 3 hex digits (standard) or 8 (extended, or an error frame with CAN_ERR_FLAG).
+bool parse_identifier(std::string_view id_text, CandumpRecord& r, std::string& error) {
+  if (id_text.size() != 3 && id_text.size() != 8)
+    return fail(
+        error, "identifier '" + std::string(id_text) + "' must have 3 (standard) or 8 (extended) hex digits");
   std::uint32_t id = 0;
   for (const char c : id_text) {
     const int d = hex_digit(c);
-    if (d < 0) {
-      error = "identifier '" + std::string(id_text) + "' is not hex";
-      return std::nullopt;
-    }
+    if (d < 0) return fail(error, "identifier '" + std::string(id_text) + "' is not hex");
     id = id * 16u + static_cast<std::uint32_t>(d);
   }
   if (id_text.size() == 3) {
-    if (id > kCanStandardIdMask) {
-      error = "standard identifier " + std::string(id_text) + " above 7FF";
-      return std::nullopt;
-    }
+    if (id > kCanStandardIdMask)
+      return fail(error, "standard identifier " + std::string(id_text) + " above 7FF");
   } else {
     r.error_frame = (id & kCanErrFlag) != 0;
-    if (!r.error_frame && id > kCanExtendedIdMask) {
-      error = "extended identifier " + std::string(id_text) + " above 1FFFFFFF";
-      return std::nullopt;
-    }
+    if (!r.error_frame && id > kCanExtendedIdMask)
+      return fail(error, "extended identifier " + std::string(id_text) + " above 1FFFFFFF");
     r.frame.flags = kCanFlagExtended;
   }
   r.frame.id = r.error_frame ? (id & kCanExtendedIdMask) : id;
-  std::string_view payload = frame.substr(hash + 1);
-  // CAN FD: ##<flags nibble><data>
-  if (!payload.empty() && payload.front() == '#') {
-    payload.remove_prefix(1);
-    if (payload.empty() || hex_digit(payload.front()) < 0) {
-      error = "CAN FD frame without a flags digit";
-      return std::nullopt;
-    }
-    payload.remove_prefix(1);
-    if (!parse_hex_bytes(payload, r.fd_data) || r.fd_data.size() > 64) {
-      error = "bad CAN FD data '" + std::string(payload) + "'";
-      return std::nullopt;
-    }
-    r.fd = true;
-    return r;
+  return true;
+}
+
+/// CAN FD, after "##": a flags digit and up to 64 data bytes.
+bool parse_fd_payload(std::string_view payload, CandumpRecord& r, std::string& error) {
+  if (payload.empty() || hex_digit(payload.front()) < 0)
+    return fail(error, "CAN FD frame without a flags digit");
+  payload.remove_prefix(1);
+  if (!parse_hex_bytes(payload, r.fd_data) || r.fd_data.size() > 64)
+    return fail(error, "bad CAN FD data '" + std::string(payload) + "'");
+  r.fd = true;
+  return true;
+}
+
+/// A remote frame, after "#R": an optional length digit 0..8.
+bool parse_remote_payload(std::string_view length, CandumpRecord& r, std::string& error) {
+  r.frame.flags = static_cast<std::uint8_t>(r.frame.flags | kCanFlagRemote);
+  if (length.size() == 1 && std::isdigit(static_cast<unsigned char>(length.front())) &&
+      length.front() <= '8') {
+    r.frame.dlc = static_cast<std::uint8_t>(length.front() - '0');
+  } else if (!length.empty()) {
+    return fail(error, "bad remote frame length '" + std::string(length) + "'");
   }
-  // remote frame: R[dlc]
-  if (!payload.empty() && (payload.front() == 'R' || payload.front() == 'r')) {
-    r.frame.flags = static_cast<std::uint8_t>(r.frame.flags | kCanFlagRemote);
-    payload.remove_prefix(1);
-    if (payload.size() == 1 && std::isdigit(static_cast<unsigned char>(payload.front())) &&
-        payload.front() <= '8') {
-      r.frame.dlc = static_cast<std::uint8_t>(payload.front() - '0');
-    } else if (!payload.empty()) {
-      error = "bad remote frame length '" + std::string(payload) + "'";
-      return std::nullopt;
-    }
-    return r;
-  }
-  // data, optional _<raw dlc>
+  return true;
+}
+
+/// Classic data: up to 8 bytes, and with 8 an optional "_<raw dlc>" of 9..F.
+bool parse_data_payload(std::string_view payload, CandumpRecord& r, std::string& error) {
   std::optional<int> raw_dlc;
   const std::size_t underscore = payload.find('_');
   if (underscore != std::string_view::npos) {
     const std::string_view d = payload.substr(underscore + 1);
     const int v = d.size() == 1 ? hex_digit(d.front()) : -1;
-    if (v < 9) {
-      error = "bad dlc suffix '_" + std::string(d) + "' (9..F)";
-      return std::nullopt;
-    }
+    if (v < 9) return fail(error, "bad dlc suffix '_" + std::string(d) + "' (9..F)");
     raw_dlc = v;
     payload = payload.substr(0, underscore);
   }
   std::vector<std::uint8_t> bytes;
-  if (!parse_hex_bytes(payload, bytes)) {
-    error = "data '" + std::string(payload) + "' is not an even number of hex digits";
-    return std::nullopt;
-  }
-  if (bytes.size() > kCanMaxDlc) {
-    error = "more than 8 data bytes (" + std::to_string(bytes.size()) + ")";
-    return std::nullopt;
-  }
-  if (raw_dlc && bytes.size() != kCanMaxDlc) {
-    error = "dlc suffix needs 8 data bytes";
-    return std::nullopt;
-  }
+  if (!parse_hex_bytes(payload, bytes))
+    return fail(error, "data '" + std::string(payload) + "' is not an even number of hex digits");
+  if (bytes.size() > kCanMaxDlc)
+    return fail(error, "more than 8 data bytes (" + std::to_string(bytes.size()) + ")");
+  if (raw_dlc && bytes.size() != kCanMaxDlc) return fail(error, "dlc suffix needs 8 data bytes");
   for (std::size_t i = 0; i < bytes.size(); ++i) r.frame.data[i] = bytes[i];
   r.frame.dlc = static_cast<std::uint8_t>(raw_dlc ? *raw_dlc : static_cast<int>(bytes.size()));
+  return true;
+}
+
+}  // namespace
+
+std::optional<CandumpRecord> parse_candump_line(std::string_view line, std::string& error) {
+  CandumpRecord r;
+  std::string_view rest, frame;
+  if (!parse_timestamp(trim(line), r, rest, error) || !parse_interface(rest, r, frame, error))
+    return std::nullopt;
+  const std::size_t hash = frame.find('#');
+  if (hash == std::string_view::npos) {
+    error = "frame '" + std::string(frame) + "' has no '#'";
+    return std::nullopt;
+  }
+  if (!parse_identifier(frame.substr(0, hash), r, error)) return std::nullopt;
+  const std::string_view payload = frame.substr(hash + 1);
+  bool ok = false;
+  if (!payload.empty() && payload.front() == '#')
+    ok = parse_fd_payload(payload.substr(1), r, error);
+  else if (!payload.empty() && (payload.front() == 'R' || payload.front() == 'r'))
+    ok = parse_remote_payload(payload.substr(1), r, error);
+  else
+    ok = parse_data_payload(payload, r, error);
+  if (!ok) return std::nullopt;
   return r;
 }
 
