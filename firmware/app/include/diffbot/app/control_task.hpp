@@ -370,24 +370,24 @@ class ControlTask {
     return reference_seen_ && now_us_ - reference_last_valid_us_ <= config_.reference_timeout_us;
   }
 
-  template <typename Probe>
-  void update(Probe& probe) {
-    // The controller measures only when both wheels were sampled at one instant: the same cycle.
-    const bool measured = config_.sync ? cycle_complete() : feedback_[0].fresh && feedback_[1].fresh;
-    status_.late = config_.sync && !measured;
+  /// The odometry takes the counts of a measured cycle, resolved within a count where that helps.
+  void update_odometry(bool measured) {
     ++ticks_since_counts_;
-    if (measured) {
-      const S none = std::numeric_limits<S>::quiet_NaN();
-      const bool sub = sub_count_;
-      const core::Vec2<S> speed{sub ? S(feedback_[0].value.speed) : none,
-                                sub ? S(feedback_[1].value.speed) : none};
-      // The drives sample once per period: the interval is the periods since the last counts.
-      const S dt = static_cast<S>(config_.period_us) * S(1e-6) * static_cast<S>(ticks_since_counts_);
-      odometry_.update(feedback_[0].value.encoder_count, feedback_[1].value.encoder_count, speed, dt,
-                       config_.odometry);
-      ticks_since_counts_ = 0;
-    }
+    if (!measured) return;
+    const S none = std::numeric_limits<S>::quiet_NaN();
+    const bool sub = sub_count_;
+    const core::Vec2<S> speed{sub ? S(feedback_[0].value.speed) : none,
+                              sub ? S(feedback_[1].value.speed) : none};
+    // The drives sample once per period: the interval is the periods since the last counts.
+    const S dt = static_cast<S>(config_.period_us) * S(1e-6) * static_cast<S>(ticks_since_counts_);
+    odometry_.update(feedback_[0].value.encoder_count, feedback_[1].value.encoder_count, speed, dt,
+                     config_.odometry);
+    ticks_since_counts_ = 0;
+  }
 
+  /// The supervisor's step on this tick's command, freshness, faults and divergence: the state and what
+  /// the motors do.
+  void update_supervisor() {
     SupervisorInputs in;
     in.command = config_ok_ ? command_ : (command_ == Command::kEstop ? Command::kEstop : Command::kNone);
     in.reference_fresh = reference_fresh();
@@ -407,6 +407,15 @@ class ControlTask {
     }
     status_.supervisor = r.next;
     status_.actuation = actuation(r.next);
+  }
+
+  template <typename Probe>
+  void update(Probe& probe) {
+    // The controller measures only when both wheels were sampled at one instant: the same cycle.
+    const bool measured = config_.sync ? cycle_complete() : feedback_[0].fresh && feedback_[1].fresh;
+    status_.late = config_.sync && !measured;
+    update_odometry(measured);
+    update_supervisor();
 
     core::BlockState<S> chi;
     chi.pose = odometry_.pose();
