@@ -31,18 +31,16 @@
 
 namespace {
 
+using namespace diffbot;
+namespace dbc = diffbot::tools::dbc;
+
 /// The repository's file when run from its root, else the one of the build's source tree.
 std::string default_path(const std::string& relative, const char* built_in) {
   if (std::filesystem::exists(relative)) return relative;
   return built_in;
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
-  using namespace diffbot;
-  namespace dbc = diffbot::tools::dbc;
-  CLI::App app{"Decode a candump -L log with the diffbot DBC (and VESC frames with the VESC DBC)"};
+struct Options {
   std::string dbc_path = default_path("firmware/protocol/diffbot.dbc", DIFFBOT_DEFAULT_DBC);
   std::string vesc_dbc_path = default_path("firmware/protocol/vesc.dbc", DIFFBOT_DEFAULT_VESC_DBC);
   bool no_vesc = false;
@@ -51,17 +49,82 @@ int main(int argc, char** argv) {
   std::optional<unsigned> controller_id;
   std::optional<unsigned> driver_id;
   std::optional<unsigned> vision_id;
-  app.add_option("log", log_path, "candump -L log file ('-' or none: standard input)");
-  app.add_option("--dbc", dbc_path, "DBC file")->capture_default_str();
-  app.add_option("--vesc-dbc", vesc_dbc_path, "DBC of the VESC frames (extended identifiers not in --dbc)")
+
+  /// The node ids given on the command line; none: the DBC's identifiers.
+  [[nodiscard]] std::optional<protocol::NodeIds> ids() const {
+    if (!controller_id && !driver_id && !vision_id) return std::nullopt;
+    protocol::NodeIds n;
+    if (controller_id) n.controller = static_cast<std::uint8_t>(*controller_id);
+    if (driver_id) n.driver = static_cast<std::uint8_t>(*driver_id);
+    if (vision_id) n.vision = static_cast<std::uint8_t>(*vision_id);
+    return n;
+  }
+};
+
+void define_cli(CLI::App& app, Options& o) {
+  app.add_option("log", o.log_path, "candump -L log file ('-' or none: standard input)");
+  app.add_option("--dbc", o.dbc_path, "DBC file")->capture_default_str();
+  app.add_option("--vesc-dbc", o.vesc_dbc_path, "DBC of the VESC frames (extended identifiers not in --dbc)")
       ->capture_default_str();
-  app.add_flag("--no-vesc", no_vesc, "decode with --dbc alone")->excludes("--vesc-dbc");
-  app.add_flag("--json", json, "one JSON object per frame instead of the table");
-  app.add_option("--controller-id", controller_id,
+  app.add_flag("--no-vesc", o.no_vesc, "decode with --dbc alone")->excludes("--vesc-dbc");
+  app.add_flag("--json", o.json, "one JSON object per frame instead of the table");
+  app.add_option("--controller-id", o.controller_id,
                  "controller node id (0..15); default: the DBC's identifiers")
       ->check(CLI::Range(0u, 15u));
-  app.add_option("--driver-id", driver_id, "driver node id (0..15)")->check(CLI::Range(0u, 15u));
-  app.add_option("--vision-id", vision_id, "vision node id (0..15)")->check(CLI::Range(0u, 15u));
+  app.add_option("--driver-id", o.driver_id, "driver node id (0..15)")->check(CLI::Range(0u, 15u));
+  app.add_option("--vision-id", o.vision_id, "vision node id (0..15)")->check(CLI::Range(0u, 15u));
+}
+
+/// Decodes every line of `in` and prints it; 0 all decoded, 1 some lines malformed, 2 a read error.
+int decode_log(std::istream& in, const Options& o, const dbc::Database& db,
+               const std::optional<dbc::Database>& vesc_db) {
+  tools::FrameDecoder decoder(db, o.ids());
+  std::optional<tools::FrameDecoder> vesc_decoder;
+  if (vesc_db) vesc_decoder.emplace(*vesc_db);
+  // The diffbot DBC first: it keeps its meaning for every frame it names; the VESC DBC only adds names
+  // for extended frames it does not know.
+  const auto decode = [&](const hal::CanFrame& f) {
+    tools::DecodedFrame d = decoder.decode(f);
+    if (d.message == nullptr && vesc_decoder && (f.flags & hal::kCanFlagExtended))
+      d = vesc_decoder->decode(f);
+    return d;
+  };
+  if (!o.json) std::printf("%s\n", tools::table_header().c_str());
+  std::string line;
+  std::size_t number = 0;
+  std::size_t bad = 0;
+  while (std::getline(in, line)) {
+    ++number;
+    if (hal::blank_line(line)) continue;
+    std::string error;
+    const auto record = hal::parse_candump_line(line, error);
+    if (!record) {
+      ++bad;
+      std::fprintf(stderr, "%s:%zu: %s\n", o.log_path == "-" ? "<stdin>" : o.log_path.c_str(), number,
+                   error.c_str());
+      continue;
+    }
+    const tools::DecodedFrame decoded =
+        (record->fd || record->error_frame) ? tools::DecodedFrame{} : decode(record->frame);
+    if (o.json) {
+      std::printf("%s\n", tools::dump_line(tools::to_json(number, *record, decoded)).c_str());
+    } else {
+      std::printf("%s\n", tools::table_row(*record, decoded).c_str());
+    }
+  }
+  if (in.bad()) {
+    std::fprintf(stderr, "diffbot-candecode: read error in %s\n", o.log_path.c_str());
+    return 2;
+  }
+  return bad == 0 ? 0 : 1;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"Decode a candump -L log with the diffbot DBC (and VESC frames with the VESC DBC)"};
+  Options o;
+  define_cli(app, o);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -74,73 +137,25 @@ int main(int argc, char** argv) {
   dbc::Database db;
   std::optional<dbc::Database> vesc_db;
   try {
-    db = dbc::parse_file(dbc_path);
-    if (!no_vesc) vesc_db = dbc::parse_file(vesc_dbc_path);
+    db = dbc::parse_file(o.dbc_path);
+    if (!o.no_vesc) vesc_db = dbc::parse_file(o.vesc_dbc_path);
   } catch (const dbc::DbcError& e) {
     std::fprintf(stderr, "diffbot-candecode: DBC %s\n", e.what());
     return 2;
   }
 
-  std::optional<protocol::NodeIds> ids;
-  if (controller_id || driver_id || vision_id) {
-    protocol::NodeIds n;
-    if (controller_id) n.controller = static_cast<std::uint8_t>(*controller_id);
-    if (driver_id) n.driver = static_cast<std::uint8_t>(*driver_id);
-    if (vision_id) n.vision = static_cast<std::uint8_t>(*vision_id);
-    ids = n;
-  }
-
   std::ifstream file;
   std::istream* in = &std::cin;
-  if (log_path != "-") {
-    file.open(log_path);
+  if (o.log_path != "-") {
+    file.open(o.log_path);
     if (!file) {
-      std::fprintf(stderr, "diffbot-candecode: cannot read log %s\n", log_path.c_str());
+      std::fprintf(stderr, "diffbot-candecode: cannot read log %s\n", o.log_path.c_str());
       return 2;
     }
     in = &file;
   }
-
   try {
-    tools::FrameDecoder decoder(db, ids);
-    std::optional<tools::FrameDecoder> vesc_decoder;
-    if (vesc_db) vesc_decoder.emplace(*vesc_db);
-    // The diffbot DBC first: it keeps its meaning for every frame it names; the VESC DBC only adds names
-    // for extended frames it does not know.
-    const auto decode = [&](const hal::CanFrame& f) {
-      tools::DecodedFrame d = decoder.decode(f);
-      if (d.message == nullptr && vesc_decoder && (f.flags & hal::kCanFlagExtended))
-        d = vesc_decoder->decode(f);
-      return d;
-    };
-    if (!json) std::printf("%s\n", tools::table_header().c_str());
-    std::string line;
-    std::size_t number = 0;
-    std::size_t bad = 0;
-    while (std::getline(*in, line)) {
-      ++number;
-      if (hal::blank_line(line)) continue;
-      std::string error;
-      const auto record = hal::parse_candump_line(line, error);
-      if (!record) {
-        ++bad;
-        std::fprintf(stderr, "%s:%zu: %s\n", log_path == "-" ? "<stdin>" : log_path.c_str(), number,
-                     error.c_str());
-        continue;
-      }
-      const tools::DecodedFrame decoded =
-          (record->fd || record->error_frame) ? tools::DecodedFrame{} : decode(record->frame);
-      if (json) {
-        std::printf("%s\n", tools::dump_line(tools::to_json(number, *record, decoded)).c_str());
-      } else {
-        std::printf("%s\n", tools::table_row(*record, decoded).c_str());
-      }
-    }
-    if (in->bad()) {
-      std::fprintf(stderr, "diffbot-candecode: read error in %s\n", log_path.c_str());
-      return 2;
-    }
-    return bad == 0 ? 0 : 1;
+    return decode_log(*in, o, db, vesc_db);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "diffbot-candecode: %s\n", e.what());
     return 2;
