@@ -117,6 +117,67 @@ double Draw::sample(std::mt19937_64& rng) const {
   }
 }
 
+namespace {
+
+/// The campaign file's `campaign:` section: runs, seed, bus, controllers and the failure thresholds.
+void parse_campaign_section(const YAML::Node& node, const std::string& path, CampaignSpec& spec) {
+  for (const auto& e : node) {
+    const std::string k = e.first.as<std::string>();
+    const YAML::Node& v = e.second;
+    if (k == "n") {
+      const long long n = v.as<long long>();
+      if (n < 1 || n > 1000000) throw ScenarioError(path + ": campaign.n must be in 1..1000000");
+      spec.n = static_cast<unsigned>(n);
+    } else if (k == "seed") {
+      spec.seed = v.as<std::uint64_t>();
+    } else if (k == "bus") {
+      const std::string b = v.as<std::string>();
+      if (b != "virtual" && b != "none") throw ScenarioError(path + ": campaign.bus must be virtual|none");
+      spec.bus = b == "virtual";
+    } else if (k == "controllers") {
+      spec.controllers.clear();
+      for (const auto& c : v) {
+        const auto t = controller_from_name(c.as<std::string>());
+        if (!t) throw ScenarioError(path + ": unknown controller '" + c.as<std::string>() + "'");
+        spec.controllers.push_back(*t);
+      }
+      if (spec.controllers.empty()) throw ScenarioError(path + ": campaign.controllers is empty");
+    } else if (k == "failure") {
+      for (const auto& f : v) {
+        const std::string fk = f.first.as<std::string>();
+        if (fk == "goal_error") {
+          spec.failure.goal_error = f.second.as<double>();
+        } else if (fk == "saturation") {
+          spec.failure.saturation = f.second.as<double>();
+        } else {
+          throw ScenarioError(path + ": unknown key 'campaign.failure." + fk + "'");
+        }
+      }
+    } else {
+      throw ScenarioError(path + ": unknown key 'campaign." + k + "'");
+    }
+  }
+}
+
+/// The `draws:` section: a distribution per scenario key, each key resolved against the base scenario.
+void parse_draws_section(const YAML::Node& node, const std::string& path, const Scenario& base,
+                         CampaignSpec& spec) {
+  if (!node.IsMap()) throw ScenarioError(path + ": 'draws' must map scenario keys to distributions");
+  for (const auto& e : node) {
+    DrawnKey d;
+    d.key = e.first.as<std::string>();
+    d.draw = parse_draw(e.second, path + ": draws." + d.key);
+    try {
+      d.components = key_components(base, d.key);
+    } catch (const ScenarioError& err) {
+      throw ScenarioError(path + ": draws: " + err.what());
+    }
+    spec.draws.push_back(d);
+  }
+}
+
+}  // namespace
+
 CampaignSpec load_campaign_file(const std::string& path, const Scenario& base) {
   YAML::Node root;
   try {
@@ -129,60 +190,12 @@ CampaignSpec load_campaign_file(const std::string& path, const Scenario& base) {
   try {
     for (const auto& kv : root) {
       const std::string section = kv.first.as<std::string>();
-      const YAML::Node& node = kv.second;
       if (section == "campaign") {
-        for (const auto& e : node) {
-          const std::string k = e.first.as<std::string>();
-          const YAML::Node& v = e.second;
-          if (k == "n") {
-            const long long n = v.as<long long>();
-            if (n < 1 || n > 1000000) throw ScenarioError(path + ": campaign.n must be in 1..1000000");
-            spec.n = static_cast<unsigned>(n);
-          } else if (k == "seed") {
-            spec.seed = v.as<std::uint64_t>();
-          } else if (k == "bus") {
-            const std::string b = v.as<std::string>();
-            if (b != "virtual" && b != "none")
-              throw ScenarioError(path + ": campaign.bus must be virtual|none");
-            spec.bus = b == "virtual";
-          } else if (k == "controllers") {
-            spec.controllers.clear();
-            for (const auto& c : v) {
-              const auto t = controller_from_name(c.as<std::string>());
-              if (!t) throw ScenarioError(path + ": unknown controller '" + c.as<std::string>() + "'");
-              spec.controllers.push_back(*t);
-            }
-            if (spec.controllers.empty()) throw ScenarioError(path + ": campaign.controllers is empty");
-          } else if (k == "failure") {
-            for (const auto& f : v) {
-              const std::string fk = f.first.as<std::string>();
-              if (fk == "goal_error") {
-                spec.failure.goal_error = f.second.as<double>();
-              } else if (fk == "saturation") {
-                spec.failure.saturation = f.second.as<double>();
-              } else {
-                throw ScenarioError(path + ": unknown key 'campaign.failure." + fk + "'");
-              }
-            }
-          } else {
-            throw ScenarioError(path + ": unknown key 'campaign." + k + "'");
-          }
-        }
+        parse_campaign_section(kv.second, path, spec);
       } else if (section == "scenario") {
-        flatten_overrides(node, "", spec.overrides, path);
+        flatten_overrides(kv.second, "", spec.overrides, path);
       } else if (section == "draws") {
-        if (!node.IsMap()) throw ScenarioError(path + ": 'draws' must map scenario keys to distributions");
-        for (const auto& e : node) {
-          DrawnKey d;
-          d.key = e.first.as<std::string>();
-          d.draw = parse_draw(e.second, path + ": draws." + d.key);
-          try {
-            d.components = key_components(base, d.key);
-          } catch (const ScenarioError& err) {
-            throw ScenarioError(path + ": draws: " + err.what());
-          }
-          spec.draws.push_back(d);
-        }
+        parse_draws_section(kv.second, path, base, spec);
       } else {
         throw ScenarioError(path + ": unknown section '" + section + "' (campaign|scenario|draws)");
       }
