@@ -80,56 +80,27 @@ bool bench_requested() {
 sim::emulated::PaperRig g_rig;
 CostSamples g_costs;
 
-}  // namespace
-
-int main() {
-  const bool bench = bench_requested();
-  board::InstructionCounter counter;
-  counter.start();
-  std::uint32_t per_count = 0;
-  std::uint32_t overhead = 0;
-  if (bench) {
-    per_count = counter.calibrate();
-    if (per_count == 0) return static_cast<int>(board::emulated::kExitNoCounter);
-    const std::uint32_t a = counter.now();
-    const std::uint32_t b = counter.now();
-    overhead = board::InstructionCounter::elapsed(a, b);
-  }
-  if (!g_rig.configure()) return static_cast<int>(board::emulated::kExitBadConfig);
-
-  board::semihosting::write("DIFFBOT begin paper-scenario scalar float32 plant double ticks 3000\n");
-  sim::emulated::RigStatistics stats;
-  board::emulated::StageCounts counts;
+/// The loop's and the task's stage probe: the stages of step k are complete when step k + 1 starts, and
+/// at the very end.
+struct CostProbe {
+  board::emulated::StageTimer timer;
+  board::emulated::StageCounts& counts;
   unsigned k = 0;
-  const auto sink = [&](const sim::TickRecord& r, const sim::emulated::Task& task) { stats(r, task); };
-  if (bench) {
-    // The stages of step k are complete when step k + 1 starts, and at the very end.
-    struct Probe {
-      board::emulated::StageTimer timer;
-      board::emulated::StageCounts& counts;
-      unsigned& k;
-      void operator()(sim::LoopStage s) {
-        if (s == sim::LoopStage::kStepEnd) {
-          timer(s);
-          if (k < kTicks) {
-            g_costs.controller[k] = counts.controller;
-            g_costs.task_tick[k] = counts.task_tick;
-            g_costs.loop_step[k] = counts.loop_step;
-          }
-          ++k;
-          return;
-        }
-        timer(s);
-      }
-      void operator()(diffbot::app::TaskStage s) { timer(s); }
-    } probe{board::emulated::StageTimer(counter, counts), counts, k};
-    sim::run_robot(g_rig.world, g_rig.task, g_rig.references, g_rig.bench, g_rig.schedule,
-                   sim::emulated::NoDisturbance{}, sink, probe);
-  } else {
-    sim::run_robot(g_rig.world, g_rig.task, g_rig.references, g_rig.bench, g_rig.schedule,
-                   sim::emulated::NoDisturbance{}, sink);
+  void operator()(sim::LoopStage s) {
+    timer(s);
+    if (s != sim::LoopStage::kStepEnd) return;
+    if (k < kTicks) {
+      g_costs.controller[k] = counts.controller;
+      g_costs.task_tick[k] = counts.task_tick;
+      g_costs.loop_step[k] = counts.loop_step;
+    }
+    ++k;
   }
+  void operator()(diffbot::app::TaskStage s) { timer(s); }
+};
 
+/// The run's figures, one DIFFBOT line each, as the host summary names them.
+void print_figures(const sim::emulated::RigStatistics& stats) {
   const char* const axis_names[3][3] = {{"x_mean", "x_std", "x_rmse"},
                                         {"y_mean", "y_std", "y_rmse"},
                                         {"theta_mean", "theta_std", "theta_rmse"}};
@@ -154,6 +125,38 @@ int main() {
   print_count("invalid_ticks", stats.invalid_ticks);
   print_count("covariance_resets", g_rig.task.controller().identifier().covariance_resets());
   print_count("running", g_rig.task.status().supervisor.state == diffbot::protocol::NodeState::kRunning);
+}
+
+}  // namespace
+
+int main() {
+  const bool bench = bench_requested();
+  board::InstructionCounter counter;
+  counter.start();
+  std::uint32_t per_count = 0;
+  std::uint32_t overhead = 0;
+  if (bench) {
+    per_count = counter.calibrate();
+    if (per_count == 0) return static_cast<int>(board::emulated::kExitNoCounter);
+    const std::uint32_t a = counter.now();
+    const std::uint32_t b = counter.now();
+    overhead = board::InstructionCounter::elapsed(a, b);
+  }
+  if (!g_rig.configure()) return static_cast<int>(board::emulated::kExitBadConfig);
+
+  board::semihosting::write("DIFFBOT begin paper-scenario scalar float32 plant double ticks 3000\n");
+  sim::emulated::RigStatistics stats;
+  board::emulated::StageCounts counts;
+  const auto sink = [&](const sim::TickRecord& r, const sim::emulated::Task& task) { stats(r, task); };
+  if (bench) {
+    CostProbe probe{board::emulated::StageTimer(counter, counts), counts};
+    sim::run_robot(g_rig.world, g_rig.task, g_rig.references, g_rig.bench, g_rig.schedule,
+                   sim::emulated::NoDisturbance{}, sink, probe);
+  } else {
+    sim::run_robot(g_rig.world, g_rig.task, g_rig.references, g_rig.bench, g_rig.schedule,
+                   sim::emulated::NoDisturbance{}, sink);
+  }
+  print_figures(stats);
 
   if (bench) {
     print_count("instructions_per_count", per_count);
