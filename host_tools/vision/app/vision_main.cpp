@@ -109,6 +109,28 @@ struct CanRun {
   diffbot::vision::OdometryBridge bridge{};  ///< fed by the controller's TelemetryPose
 };
 
+/// What arrived on the bus: the true pose (simulation), and the controller's odometry for the node.
+template <class Bus, class Node>
+void take_bus_frames(Bus& bus, const diffbot::protocol::NodeIds& ids,
+                     diffbot::tools::TruthPoseReceiver& truth, Node& node) {
+  diffbot::hal::CanRxFrame rx;
+  while (bus.receive(rx)) {
+    (void)truth.on_frame(rx);
+    diffbot::protocol::TelemetryPose odometry;
+    std::uint8_t counter = 0;
+    if (diffbot::protocol::decode(rx.frame, ids, odometry, counter) == diffbot::protocol::DecodeStatus::kOk)
+      node.odometry(odometry.x, odometry.y, odometry.theta);
+  }
+}
+
+/// The log's words for what a processed frame gave.
+template <class Report>
+std::string frame_condition(const Report& report) {
+  if (report.estimate.ok) return "estimates ok, references sent";
+  return std::string("no estimate (") + diffbot::vision::to_string(report.estimate.reason) +
+         (report.bridged ? "): bridged with odometry, reference sent" : "): no reference sent");
+}
+
 template <class Bus, class WaitStep, class StepDone>
 int can_loop(const CanRun& o, Bus& bus, WaitStep wait_step, StepDone step_done,
              diffbot::sim::StereoCamera& cam, diffbot::vision::StereoPipeline pipeline,
@@ -139,15 +161,7 @@ int can_loop(const CanRun& o, Bus& bus, WaitStep wait_step, StepDone step_done,
   while (wait_step(now)) {
     if (!start_us) start_us = now;
     const std::uint64_t wall_start = diffbot::hal::LinuxMonotonicClock{}.now_us();
-    diffbot::hal::CanRxFrame rx;
-    while (bus.receive(rx)) {
-      (void)truth.on_frame(rx);
-      diffbot::protocol::TelemetryPose odometry;
-      std::uint8_t counter = 0;
-      if (diffbot::protocol::decode(rx.frame, o.bus.ids, odometry, counter) ==
-          diffbot::protocol::DecodeStatus::kOk)
-        node.odometry(odometry.x, odometry.y, odometry.theta);
-    }
+    take_bus_frames(bus, o.bus.ids, truth, node);
     if (next_frame_us && now < *next_frame_us) {  // no camera frame due in this step
       step_done();
       continue;
@@ -178,17 +192,8 @@ int can_loop(const CanRun& o, Bus& bus, WaitStep wait_step, StepDone step_done,
       std::cout << (o.json ? diffbot::vision::format_json(report, "can")
                            : diffbot::vision::format_text(report))
                 << '\n';
-      if (report.estimate.ok) {
-        condition = "estimates ok, references sent";
-      } else if (report.bridged) {
-        condition = std::string("no estimate (") + diffbot::vision::to_string(report.estimate.reason) +
-                    "): bridged with odometry, reference sent";
-        ++no_estimate;
-      } else {
-        condition = std::string("no estimate (") + diffbot::vision::to_string(report.estimate.reason) +
-                    "): no reference sent";
-        ++no_estimate;
-      }
+      condition = frame_condition(report);
+      if (!report.estimate.ok) ++no_estimate;
     }
     if (condition != last_condition)
       tools::log_line(kProgram, "t=" + std::to_string(static_cast<double>(now) * 1e-6) + " " + condition);
@@ -310,6 +315,43 @@ CLI::Option* define_capture_cli(CLI::App& app, Options& o) {
   return stereo;
 }
 
+/// The rendered camera's flags.
+void add_camera_options(CLI::App& app, diffbot::sim::StereoCameraConfig& camera) {
+  app.add_option("--width", camera.width, "rendered image width [px]")->check(CLI::PositiveNumber);
+  app.add_option("--height", camera.height, "rendered image height [px]")->check(CLI::PositiveNumber);
+  app.add_option("--supersampling", camera.supersampling, "rendered samples per axis on circle edges")
+      ->check(CLI::PositiveNumber);
+  app.add_option("--baseline", camera.baseline, "stereo baseline b [m]")->check(CLI::PositiveNumber);
+  app.add_option("--focal", camera.focal_px, "focal length f [px]")->check(CLI::PositiveNumber);
+  app.add_option("--cx", camera.cx, "principal point x [px]");
+  app.add_option("--cy", camera.cy, "principal point y [px]");
+  app.add_option("--mount-forward", camera.mount_forward, "rig centre ahead of the axle [m]");
+  app.add_option("--mount-left", camera.mount_left, "rig centre left of the axle [m]");
+  app.add_option("--noise", camera.noise_std, "rendered image noise, std [grey levels]")
+      ->check(CLI::NonNegativeNumber);
+  app.add_option("--gain", camera.gain, "rendered brightness gain")->check(CLI::PositiveNumber);
+  app.add_option("--seed", camera.seed, "rendered noise seed");
+}
+
+/// The planner's flags: the gains of (47)-(52) and the planner type.
+void add_planner_options(CLI::App& app, diffbot::core::PlannerSettings<double>& planner) {
+  app.add_option("--kd", planner.k_d, "planner K_d (49)");
+  app.add_option("--ko", planner.k_o, "planner K_o (50)");
+  app.add_option("--v-nominal", planner.v_nominal, "planner v_r far from the goal [m/s]");
+  app.add_option("--kappa-v", planner.kappa_v, "planner kappa_v (52)");
+  app.add_option("--omega-max", planner.omega_max, "|omega_r| bound [rad/s]");
+  app.add_option("--goal-tolerance", planner.goal_tolerance, "arrival radius [m]");
+  app.add_option_function<std::string>(
+         "--planner",
+         [&planner](const std::string& v) {
+           planner.type =
+               v == "pose" ? diffbot::core::PlannerType::kPose : diffbot::core::PlannerType::kPaper;
+         },
+         "paper (default): the line follower (47)-(52), which stops at the goal's normal line; pose: the "
+         "polar pose controller of Aicardi et al. 1995 (docs/planner.md), which reaches any pose")
+      ->check(CLI::IsMember({"paper", "pose"}));
+}
+
 /// The flags, in the order --help lists them, and the combinations CLI11 rejects by itself.
 void define_cli(CLI::App& app, Options& o) {
   auto* o_left =
@@ -336,37 +378,8 @@ void define_cli(CLI::App& app, Options& o) {
       ->check(CLI::IsMember({"points", "images"}));
   app.add_flag("--render-lens-example", o.lens_example,
                "render through the distorted, misaligned example rig of diffbot-calibrate --render-dir");
-  diffbot::sim::StereoCameraConfig& camera = o.camera;
-  app.add_option("--width", camera.width, "rendered image width [px]")->check(CLI::PositiveNumber);
-  app.add_option("--height", camera.height, "rendered image height [px]")->check(CLI::PositiveNumber);
-  app.add_option("--supersampling", camera.supersampling, "rendered samples per axis on circle edges")
-      ->check(CLI::PositiveNumber);
-  app.add_option("--baseline", camera.baseline, "stereo baseline b [m]")->check(CLI::PositiveNumber);
-  app.add_option("--focal", camera.focal_px, "focal length f [px]")->check(CLI::PositiveNumber);
-  app.add_option("--cx", camera.cx, "principal point x [px]");
-  app.add_option("--cy", camera.cy, "principal point y [px]");
-  app.add_option("--mount-forward", camera.mount_forward, "rig centre ahead of the axle [m]");
-  app.add_option("--mount-left", camera.mount_left, "rig centre left of the axle [m]");
-  app.add_option("--noise", camera.noise_std, "rendered image noise, std [grey levels]")
-      ->check(CLI::NonNegativeNumber);
-  app.add_option("--gain", camera.gain, "rendered brightness gain")->check(CLI::PositiveNumber);
-  app.add_option("--seed", camera.seed, "rendered noise seed");
-  diffbot::core::PlannerSettings<double>& planner = o.planner;
-  app.add_option("--kd", planner.k_d, "planner K_d (49)");
-  app.add_option("--ko", planner.k_o, "planner K_o (50)");
-  app.add_option("--v-nominal", planner.v_nominal, "planner v_r far from the goal [m/s]");
-  app.add_option("--kappa-v", planner.kappa_v, "planner kappa_v (52)");
-  app.add_option("--omega-max", planner.omega_max, "|omega_r| bound [rad/s]");
-  app.add_option("--goal-tolerance", planner.goal_tolerance, "arrival radius [m]");
-  app.add_option_function<std::string>(
-         "--planner",
-         [&planner](const std::string& v) {
-           planner.type =
-               v == "pose" ? diffbot::core::PlannerType::kPose : diffbot::core::PlannerType::kPaper;
-         },
-         "paper (default): the line follower (47)-(52), which stops at the goal's normal line; pose: the "
-         "polar pose controller of Aicardi et al. 1995 (docs/planner.md), which reaches any pose")
-      ->check(CLI::IsMember({"paper", "pose"}));
+  add_camera_options(app, o.camera);
+  add_planner_options(app, o.planner);
   diffbot::tools::add_bus_options(app, o.bus, diffbot::protocol::NodeRole::kVision, false);
   auto* o_from_can = app.add_flag("--render-from-can", o.render_from_can,
                                   "with --can: render each pair at the true pose the driver emulator sends "
