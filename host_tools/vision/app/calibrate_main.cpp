@@ -135,6 +135,49 @@ int render_pairs(const Options& o, const diffbot::vision::ChessboardSpec& spec) 
 
 double angle_deg(const Eigen::Matrix3d& R) { return Eigen::AngleAxisd(R).angle() * 180.0 / std::numbers::pi; }
 
+/// The calibration's figures: per pair, the RMS errors, both cameras, the baseline and the rectified rig.
+template <class Result>
+void print_calibration(const Options& o, const std::vector<std::string>& names, const Result& result) {
+  const auto& c = result.calibration;
+  const auto rig = c.rectified_rig();
+  if (o.json) {
+    nlohmann::json pairs = nlohmann::json::array();
+    for (std::size_t k = 0; k < names.size(); ++k)
+      pairs.push_back({{"pair", names[k]}, {"rms_px", result.pair_rms[k]}});
+    const nlohmann::json j = {
+        {"pairs", pairs},
+        {"rms_px", c.rms},
+        {"left_rms_px", result.left_rms},
+        {"right_rms_px", result.right_rms},
+        {"left",
+         {{"fx", c.K1(0, 0)}, {"fy", c.K1(1, 1)}, {"cx", c.K1(0, 2)}, {"cy", c.K1(1, 2)}, {"D", c.D1}}},
+        {"right",
+         {{"fx", c.K2(0, 0)}, {"fy", c.K2(1, 1)}, {"cx", c.K2(0, 2)}, {"cy", c.K2(1, 2)}, {"D", c.D2}}},
+        {"baseline_m", c.T.norm()},
+        {"rotation_deg", angle_deg(c.R)},
+        {"rectified",
+         {{"focal_px", rig.focal_px},
+          {"cx", rig.cx - 0.5},
+          {"cy", rig.cy - 0.5},
+          {"baseline_m", rig.baseline}}},
+        {"output", o.out},
+    };
+    std::cout << j.dump() << '\n';
+    return;
+  }
+  for (std::size_t k = 0; k < names.size(); ++k) {
+    std::printf("pair %zu %s: rms %.4f px\n", k, names[k].c_str(), result.pair_rms[k]);
+  }
+  std::printf("pairs %zu, RMS reprojection error %.4f px (single-camera: left %.4f, right %.4f)\n",
+              names.size(), c.rms, result.left_rms, result.right_rms);
+  std::printf("left  f = %.3f %.3f px, c = %.3f %.3f px\n", c.K1(0, 0), c.K1(1, 1), c.K1(0, 2), c.K1(1, 2));
+  std::printf("right f = %.3f %.3f px, c = %.3f %.3f px\n", c.K2(0, 0), c.K2(1, 1), c.K2(0, 2), c.K2(1, 2));
+  std::printf("baseline |T| = %.5f m, right camera turned by %.4f deg\n", c.T.norm(), angle_deg(c.R));
+  std::printf("rectified f = %.3f px, c = %.3f %.3f px, baseline %.5f m\n", rig.focal_px, rig.cx - 0.5,
+              rig.cy - 0.5, rig.baseline);
+  std::printf("written %s\n", o.out.c_str());
+}
+
 /// Files: every pair must show the board. Live: pairs without the board in both images are skipped, and
 /// capture stops after capture_count pairs with it; with --save-dir they are written there.
 int calibrate(const Options& o, const diffbot::vision::ChessboardSpec& spec,
@@ -194,51 +237,12 @@ int calibrate(const Options& o, const diffbot::vision::ChessboardSpec& spec,
   const auto result = diffbot::vision::calibrate_stereo(left, right, spec, width, height, o.alpha, o.fix_k3);
   const auto& c = result.calibration;
   diffbot::vision::write_calibration(o.out, c);
-  const auto rig = c.rectified_rig();
-  if (o.json) {
-    nlohmann::json pairs = nlohmann::json::array();
-    for (std::size_t k = 0; k < names.size(); ++k)
-      pairs.push_back({{"pair", names[k]}, {"rms_px", result.pair_rms[k]}});
-    const nlohmann::json j = {
-        {"pairs", pairs},
-        {"rms_px", c.rms},
-        {"left_rms_px", result.left_rms},
-        {"right_rms_px", result.right_rms},
-        {"left",
-         {{"fx", c.K1(0, 0)}, {"fy", c.K1(1, 1)}, {"cx", c.K1(0, 2)}, {"cy", c.K1(1, 2)}, {"D", c.D1}}},
-        {"right",
-         {{"fx", c.K2(0, 0)}, {"fy", c.K2(1, 1)}, {"cx", c.K2(0, 2)}, {"cy", c.K2(1, 2)}, {"D", c.D2}}},
-        {"baseline_m", c.T.norm()},
-        {"rotation_deg", angle_deg(c.R)},
-        {"rectified",
-         {{"focal_px", rig.focal_px},
-          {"cx", rig.cx - 0.5},
-          {"cy", rig.cy - 0.5},
-          {"baseline_m", rig.baseline}}},
-        {"output", o.out},
-    };
-    std::cout << j.dump() << '\n';
-    return 0;
-  }
-  for (std::size_t k = 0; k < names.size(); ++k) {
-    std::printf("pair %zu %s: rms %.4f px\n", k, names[k].c_str(), result.pair_rms[k]);
-  }
-  std::printf("pairs %zu, RMS reprojection error %.4f px (single-camera: left %.4f, right %.4f)\n",
-              names.size(), c.rms, result.left_rms, result.right_rms);
-  std::printf("left  f = %.3f %.3f px, c = %.3f %.3f px\n", c.K1(0, 0), c.K1(1, 1), c.K1(0, 2), c.K1(1, 2));
-  std::printf("right f = %.3f %.3f px, c = %.3f %.3f px\n", c.K2(0, 0), c.K2(1, 1), c.K2(0, 2), c.K2(1, 2));
-  std::printf("baseline |T| = %.5f m, right camera turned by %.4f deg\n", c.T.norm(), angle_deg(c.R));
-  std::printf("rectified f = %.3f px, c = %.3f %.3f px, baseline %.5f m\n", rig.focal_px, rig.cx - 0.5,
-              rig.cy - 0.5, rig.baseline);
-  std::printf("written %s\n", o.out.c_str());
+  print_calibration(o, names, result);
   return 0;
 }
 
-int run(int argc, char** argv) {
-  CLI::App app{
-      "diffbot stereo calibration: chessboard pairs -> OpenCV YAML (intrinsics, distortion, R, T, "
-      "rectification)"};
-  Options o;
+/// The flags, in the order --help lists them, and the combinations CLI11 rejects by itself.
+void define_cli(CLI::App& app, Options& o) {
   auto* o_left = app.add_option("--left", o.left,
                                 "left images, a glob pattern (quote it), sorted by name; or a /dev/ camera");
   auto* o_right =
@@ -281,6 +285,41 @@ int run(int argc, char** argv) {
   o_dir->excludes(o_left);
   o_stereo->excludes(o_left)->excludes(o_dir);
   o_render->excludes(o_left)->excludes(o_dir)->excludes(o_out)->excludes(o_stereo);
+}
+
+/// Live capture from the V4L2 cameras of --left/--right or --stereo, then the calibration.
+int calibrate_live(const Options& o, const diffbot::vision::ChessboardSpec& spec) {
+  if (!o.save_dir.empty()) fs::create_directories(o.save_dir);
+  diffbot::vision::LivePairSourceConfig c;
+  c.capture.left = o.stereo.empty() ? o.left : "";
+  c.capture.right = o.stereo.empty() ? o.right : "";
+  c.capture.stereo = o.stereo;
+  c.capture.settings.width = o.width;
+  c.capture.settings.height = o.height;
+  c.capture.settings.fps = o.fps;
+  c.capture.settings.format =
+      o.format == "mjpeg" ? diffbot::vision::PixelFormat::kMjpeg : diffbot::vision::PixelFormat::kYuyv;
+  c.capture.max_skew_ms = o.max_skew_ms;
+  c.interval_s = o.capture_interval;
+  std::optional<diffbot::vision::LivePairSource> camera;
+  try {
+    camera.emplace(c);
+  } catch (const diffbot::vision::CaptureError& e) {
+    throw UsageError(e.what());
+  }
+  if (!diffbot::hal::install_stop_signal_handlers())
+    throw std::runtime_error("cannot install signal handlers");
+  for (const std::string& line : camera->capture().describe())
+    std::fprintf(stderr, "diffbot-calibrate: %s\n", line.c_str());
+  return calibrate(o, spec, *camera, true);
+}
+
+int run(int argc, char** argv) {
+  CLI::App app{
+      "diffbot stereo calibration: chessboard pairs -> OpenCV YAML (intrinsics, distortion, R, T, "
+      "rectification)"};
+  Options o;
+  define_cli(app, o);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -296,31 +335,7 @@ int run(int argc, char** argv) {
     throw UsageError("--left and --right: two /dev/ cameras or two glob patterns");
   if (o.out.empty() && !(live && !o.save_dir.empty()))
     throw UsageError("give --out FILE (or, capturing live, --save-dir DIR to capture only)");
-  if (live) {
-    if (!o.save_dir.empty()) fs::create_directories(o.save_dir);
-    diffbot::vision::LivePairSourceConfig c;
-    c.capture.left = o.stereo.empty() ? o.left : "";
-    c.capture.right = o.stereo.empty() ? o.right : "";
-    c.capture.stereo = o.stereo;
-    c.capture.settings.width = o.width;
-    c.capture.settings.height = o.height;
-    c.capture.settings.fps = o.fps;
-    c.capture.settings.format =
-        o.format == "mjpeg" ? diffbot::vision::PixelFormat::kMjpeg : diffbot::vision::PixelFormat::kYuyv;
-    c.capture.max_skew_ms = o.max_skew_ms;
-    c.interval_s = o.capture_interval;
-    std::optional<diffbot::vision::LivePairSource> camera;
-    try {
-      camera.emplace(c);
-    } catch (const diffbot::vision::CaptureError& e) {
-      throw UsageError(e.what());
-    }
-    if (!diffbot::hal::install_stop_signal_handlers())
-      throw std::runtime_error("cannot install signal handlers");
-    for (const std::string& line : camera->capture().describe())
-      std::fprintf(stderr, "diffbot-calibrate: %s\n", line.c_str());
-    return calibrate(o, spec, *camera, true);
-  }
+  if (live) return calibrate_live(o, spec);
   std::unique_ptr<diffbot::vision::FramePairSource> source;
   try {
     source = std::make_unique<diffbot::vision::FilePairSource>(
