@@ -48,13 +48,12 @@ float __real_remainderf(float, float);
 float __real_sqrtf(float);
 }
 
-int main() {
-  board::InstructionCounter counter;
-  counter.start();
-  const std::uint32_t per_count = counter.calibrate();
-  if (per_count == 0) return 6;
+namespace {
 
-  // Cost of one call, averaged over 1000 arguments spread like the controller's.
+/// Instructions per call of each counted libm function, averaged over 1000 arguments spread like the
+/// controller's.
+std::array<std::uint64_t, kFunctions> libm_costs(board::InstructionCounter& counter,
+                                                 std::uint32_t per_count) {
   std::array<std::uint64_t, kFunctions> per_call{};
   constexpr unsigned kCalls = 1000;
   volatile float sink = 0.0f;
@@ -90,6 +89,18 @@ int main() {
         static_cast<std::uint64_t>(board::InstructionCounter::elapsed(a, counter.now())) * per_count / kCalls;
   }
   (void)sink;
+  return per_call;
+}
+
+}  // namespace
+
+int main() {
+  board::InstructionCounter counter;
+  counter.start();
+  const std::uint32_t per_count = counter.calibrate();
+  if (per_count == 0) return 6;
+
+  const std::array<std::uint64_t, kFunctions> per_call = libm_costs(counter, per_count);
 
   if (!g_rig.configure()) return 2;
   constexpr unsigned kTicks = diffbot::sim::emulated::kTicks;
