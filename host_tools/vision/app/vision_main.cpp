@@ -131,6 +131,21 @@ std::string frame_condition(const Report& report) {
          (report.bridged ? "): bridged with odometry, reference sent" : "): no reference sent");
 }
 
+/// The stop line: frames, references and true poses, and the frame processing's wall-clock times.
+template <class Sink>
+void log_summary(std::size_t processed, std::size_t no_estimate, std::size_t no_truth, const Sink& sink,
+                 const diffbot::tools::TruthPoseReceiver& truth, const diffbot::tools::ReleaseStats& stats) {
+  char summary[300];
+  std::snprintf(
+      summary, sizeof summary,
+      "stopping: frames %zu, references sent %u (refused %u, not queued %u), frames without estimate "
+      "%zu, frames without a true pose %zu, SimTruthPose accepted %u rejected %u",
+      processed, sink.sent(), sink.refused(), sink.dropped(), no_estimate, no_truth, truth.accepted(),
+      truth.rejected());
+  diffbot::tools::log_line(kProgram, summary);
+  diffbot::tools::log_line(kProgram, "frame processing (wall clock): " + stats.summary());
+}
+
 template <class Bus, class WaitStep, class StepDone>
 int can_loop(const CanRun& o, Bus& bus, WaitStep wait_step, StepDone step_done,
              diffbot::sim::StereoCamera& cam, diffbot::vision::StereoPipeline pipeline,
@@ -203,15 +218,7 @@ int can_loop(const CanRun& o, Bus& bus, WaitStep wait_step, StepDone step_done,
     if (end_us != 0 && now - *start_us >= end_us) break;
   }
   std::cout.flush();
-  char summary[300];
-  std::snprintf(
-      summary, sizeof summary,
-      "stopping: frames %zu, references sent %u (refused %u, not queued %u), frames without estimate "
-      "%zu, frames without a true pose %zu, SimTruthPose accepted %u rejected %u",
-      processed, sink.sent(), sink.refused(), sink.dropped(), no_estimate, no_truth, truth.accepted(),
-      truth.rejected());
-  tools::log_line(kProgram, summary);
-  tools::log_line(kProgram, "frame processing (wall clock): " + stats.summary());
+  log_summary(processed, no_estimate, no_truth, sink, truth, stats);
   return tools::kExitOk;
 }
 
