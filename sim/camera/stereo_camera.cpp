@@ -694,6 +694,99 @@ void StereoCamera::classify_row(const View& view, int y, std::uint8_t* row) {
   }
 }
 
+namespace {
+
+/// The bands of u along one row where a test of classify() is too close to its threshold to trust one
+/// call for a whole segment.
+struct Bands {
+  std::vector<std::pair<double, double>>& raw;
+  int W;
+  bool whole = false;  ///< a test too close to its threshold along the entire row
+
+  void band(double lo, double hi) {
+    if (!(lo <= hi)) {
+      whole = true;  // not finite
+    } else if (hi >= -1.0 && lo <= W + 1.0) {
+      raw.emplace_back(lo, hi);
+    }
+  }
+  /// An exact comparison of u against t (a box edge).
+  void split(double t) {
+    if (std::isfinite(t)) band(t - 1e-9 * (1.0 + std::abs(t)), t + 1e-9 * (1.0 + std::abs(t)));
+  }
+  /// alpha + beta u, decided beyond tol (tol bounds rounding a million times over).
+  void linear(double alpha, double beta, double tol) {
+    if (beta == 0.0) {
+      whole = whole || !(std::abs(alpha) > tol);
+      return;
+    }
+    const double t = -alpha / beta, d = 2.0 * tol / std::abs(beta) + 1e-9 * (1.0 + std::abs(t));
+    band(t - d, t + d);
+  }
+};
+
+/// A plane's affine forms restricted to row v (value = a + b u) and their bounds over the row's u.
+struct QuadRow {
+  const void* quad;
+  double k, ad, bd, au, bu, av, bv, sd, su, sv;
+};
+
+/// The circles' bands, where the board front (row r) is on the row: A u^2 + B u + C <= 0 as in
+/// circle_span.
+template <class Boxes>
+void circle_bands(Bands& bands, const QuadRow& r, double v, const std::vector<TargetCircle>& circles,
+                  const Boxes& boxes) {
+  for (std::size_t i = 0; i < circles.size(); ++i) {
+    const auto& box = boxes[i];
+    if (v < box.v_min || v > box.v_max) continue;
+    bands.split(box.u_min);
+    bands.split(box.u_max);
+    const TargetCircle& c = circles[i];
+    const double r2 = c.radius * c.radius;
+    const double p0 = r.au - c.u * r.ad, p1 = r.bu - c.u * r.bd, q0 = r.av - c.v * r.ad,
+                 q1 = r.bv - c.v * r.bd;
+    const double A = p1 * p1 + q1 * q1 - r2 * r.bd * r.bd;
+    const double B = 2.0 * (p0 * p1 + q0 * q1 - r2 * r.ad * r.bd);
+    const double C = p0 * p0 + q0 * q0 - r2 * r.ad * r.ad;
+    const double pu = r.su + std::abs(c.u) * r.sd, pv = r.sv + std::abs(c.v) * r.sd;
+    const double tol = kRobust * (pu * pu + pv * pv + r2 * r.sd * r.sd);
+    const double disc = B * B - 4.0 * A * C;
+    if (A == 0.0) {
+      bands.linear(C, B, tol);
+    } else if (disc > 0.0) {
+      // |A (u - r1)(u - r2)| >= tol outside bands of 2 tol / sqrt(disc) around the roots.
+      const double sq = std::sqrt(disc);
+      const double q = -0.5 * (B + std::copysign(sq, B));
+      for (double t : {q / A, C / q}) {
+        const double d = 2.0 * tol / sq + 1e-9 * (1.0 + std::abs(t));
+        bands.band(t - d, t + d);
+      }
+    } else if (!(-disc / (4.0 * std::abs(A)) > tol)) {
+      bands.band(box.u_min, box.u_max);  // |A u^2 + B u + C| >= -disc / (4 |A|) everywhere
+    }
+  }
+}
+
+/// The raw bands sorted and merged into [lo_i, hi_i]; with `whole`, one band over every u.
+void merge_bands(std::vector<std::pair<double, double>>& raw, bool whole, std::vector<double>& lo,
+                 std::vector<double>& hi) {
+  if (whole)
+    raw.assign(1, {-std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity()});
+  std::sort(raw.begin(), raw.end());
+  lo.clear();
+  hi.clear();
+  for (const auto& [l, h] : raw) {
+    if (!hi.empty() && l <= hi.back()) {
+      hi.back() = std::max(hi.back(), h);
+    } else {
+      lo.push_back(l);
+      hi.push_back(h);
+    }
+  }
+}
+
+}  // namespace
+
 void StereoCamera::build_segments(Segments& s, double v) const {
   const int W = config_.width;
   const double U = W + 2.0;  // |u| bound of the points queried
@@ -701,117 +794,51 @@ void StereoCamera::build_segments(Segments& s, double v) const {
   s.raw.clear();
   s.cursor = 0;
   s.last_u = -std::numeric_limits<double>::infinity();
-  bool whole = false;  // a test too close to its threshold along the entire row
-  const auto band = [&](double lo, double hi) {
-    if (!(lo <= hi)) {
-      whole = true;  // not finite
-    } else if (hi >= -1.0 && lo <= W + 1.0) {
-      s.raw.emplace_back(lo, hi);
-    }
-  };
-  // An exact comparison of u against t (a box edge).
-  const auto split = [&](double t) {
-    if (std::isfinite(t)) band(t - 1e-9 * (1.0 + std::abs(t)), t + 1e-9 * (1.0 + std::abs(t)));
-  };
-  // alpha + beta u, decided beyond tol (tol bounds rounding a million times over).
-  const auto linear = [&](double alpha, double beta, double tol) {
-    if (beta == 0.0) {
-      whole = whole || !(std::abs(alpha) > tol);
-      return;
-    }
-    const double t = -alpha / beta, d = 2.0 * tol / std::abs(beta) + 1e-9 * (1.0 + std::abs(t));
-    band(t - d, t + d);
-  };
-  struct Row {
-    const Quad* q;
-    double ad, bd, au, bu, av, bv, sd, su, sv;
-  };
-  Row rows[256];  // the board and at most 251 occluders (validate())
+  Bands bands{s.raw, W};
+  QuadRow rows[256];  // the board and at most 251 occluders (validate())
   int n_rows = 0;
   const bool below = v > config_.cy;
   const double floor_s = below ? view_height_ * config_.focal_px / (v - config_.cy) : 0.0;
   for (const Quad& q : quads_) {
     if (v < q.v_min || v > q.v_max) continue;  // classify() skips the plane on the whole row
-    Row r{&q,
-          q.dn(0) + q.dn(2) * v,
-          q.dn(1),
-          q.nu(0) + q.nu(2) * v,
-          q.nu(1),
-          q.nv(0) + q.nv(2) * v,
-          q.nv(1),
-          std::abs(q.dn(0)) + std::abs(q.dn(2) * v) + std::abs(q.dn(1)) * U,
-          std::abs(q.nu(0)) + std::abs(q.nu(2) * v) + std::abs(q.nu(1)) * U,
-          std::abs(q.nv(0)) + std::abs(q.nv(2) * v) + std::abs(q.nv(1)) * U};
-    split(q.u_min);
-    split(q.u_max);
+    QuadRow r{&q,
+              q.k,
+              q.dn(0) + q.dn(2) * v,
+              q.dn(1),
+              q.nu(0) + q.nu(2) * v,
+              q.nu(1),
+              q.nv(0) + q.nv(2) * v,
+              q.nv(1),
+              std::abs(q.dn(0)) + std::abs(q.dn(2) * v) + std::abs(q.dn(1)) * U,
+              std::abs(q.nu(0)) + std::abs(q.nu(2) * v) + std::abs(q.nu(1)) * U,
+              std::abs(q.nv(0)) + std::abs(q.nv(2) * v) + std::abs(q.nv(1)) * U};
+    bands.split(q.u_min);
+    bands.split(q.u_max);
     // In front (k n.d > 0) and |N / n.d| <= half, multiplied through by n.d (sign sg in front).
     const double sg = q.k > 0.0 ? 1.0 : -1.0;
-    linear(-q.k * r.ad, -q.k * r.bd, kRobust * std::abs(q.k) * r.sd);
+    bands.linear(-q.k * r.ad, -q.k * r.bd, kRobust * std::abs(q.k) * r.sd);
     const double tu = kRobust * (r.su + q.half_u * r.sd), tv = kRobust * (r.sv + q.half_v * r.sd);
-    linear(sg * (r.au - q.half_u * r.ad), sg * (r.bu - q.half_u * r.bd), tu);
-    linear(-sg * (r.au + q.half_u * r.ad), -sg * (r.bu + q.half_u * r.bd), tu);
-    linear(sg * (r.av - q.half_v * r.ad), sg * (r.bv - q.half_v * r.bd), tv);
-    linear(-sg * (r.av + q.half_v * r.ad), -sg * (r.bv + q.half_v * r.bd), tv);
+    bands.linear(sg * (r.au - q.half_u * r.ad), sg * (r.bu - q.half_u * r.bd), tu);
+    bands.linear(-sg * (r.au + q.half_u * r.ad), -sg * (r.bu + q.half_u * r.bd), tu);
+    bands.linear(sg * (r.av - q.half_v * r.ad), sg * (r.bv - q.half_v * r.bd), tv);
+    bands.linear(-sg * (r.av + q.half_v * r.ad), -sg * (r.bv + q.half_v * r.bd), tv);
     // Nearer than the floor: k / n.d < F.
     if (below) {
-      linear(sg * (q.k - floor_s * r.ad), -sg * floor_s * r.bd, kRobust * (std::abs(q.k) + floor_s * r.sd));
+      bands.linear(sg * (q.k - floor_s * r.ad), -sg * floor_s * r.bd,
+                   kRobust * (std::abs(q.k) + floor_s * r.sd));
     }
     // Depth order against every other plane on the row: k_a n.d_b - k_b n.d_a.
     for (int i = 0; i < n_rows; ++i) {
-      const Row& o = rows[i];
-      linear(q.k * o.ad - o.q->k * r.ad, q.k * o.bd - o.q->k * r.bd,
-             kRobust * (std::abs(q.k) * o.sd + std::abs(o.q->k) * r.sd));
+      const QuadRow& o = rows[i];
+      bands.linear(q.k * o.ad - o.k * r.ad, q.k * o.bd - o.k * r.bd,
+                   kRobust * (std::abs(q.k) * o.sd + std::abs(o.k) * r.sd));
     }
     rows[n_rows++] = r;
   }
-  // Circles, where the board front is on the row: A u^2 + B u + C <= 0 as in circle_span.
   const Quad& b = quads_.front();
-  if (n_rows > 0 && rows[0].q == &b && b.cls == kBoardFront) {
-    const Row& r = rows[0];
-    const auto& circles = config_.target.circles;
-    for (std::size_t i = 0; i < circles.size(); ++i) {
-      const Box& box = circle_boxes_[i];
-      if (v < box.v_min || v > box.v_max) continue;
-      split(box.u_min);
-      split(box.u_max);
-      const TargetCircle& c = circles[i];
-      const double r2 = c.radius * c.radius;
-      const double p0 = r.au - c.u * r.ad, p1 = r.bu - c.u * r.bd, q0 = r.av - c.v * r.ad,
-                   q1 = r.bv - c.v * r.bd;
-      const double A = p1 * p1 + q1 * q1 - r2 * r.bd * r.bd;
-      const double B = 2.0 * (p0 * p1 + q0 * q1 - r2 * r.ad * r.bd);
-      const double C = p0 * p0 + q0 * q0 - r2 * r.ad * r.ad;
-      const double pu = r.su + std::abs(c.u) * r.sd, pv = r.sv + std::abs(c.v) * r.sd;
-      const double tol = kRobust * (pu * pu + pv * pv + r2 * r.sd * r.sd);
-      const double disc = B * B - 4.0 * A * C;
-      if (A == 0.0) {
-        linear(C, B, tol);
-      } else if (disc > 0.0) {
-        // |A (u - r1)(u - r2)| >= tol outside bands of 2 tol / sqrt(disc) around the roots.
-        const double sq = std::sqrt(disc);
-        const double q = -0.5 * (B + std::copysign(sq, B));
-        for (double t : {q / A, C / q}) {
-          const double d = 2.0 * tol / sq + 1e-9 * (1.0 + std::abs(t));
-          band(t - d, t + d);
-        }
-      } else if (!(-disc / (4.0 * std::abs(A)) > tol)) {
-        band(box.u_min, box.u_max);  // |A u^2 + B u + C| >= -disc / (4 |A|) everywhere
-      }
-    }
-  }
-  if (whole)
-    s.raw.assign(1, {-std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity()});
-  std::sort(s.raw.begin(), s.raw.end());
-  s.lo.clear();
-  s.hi.clear();
-  for (const auto& [lo, hi] : s.raw) {
-    if (!s.hi.empty() && lo <= s.hi.back()) {
-      s.hi.back() = std::max(s.hi.back(), hi);
-    } else {
-      s.lo.push_back(lo);
-      s.hi.push_back(hi);
-    }
-  }
+  if (n_rows > 0 && rows[0].quad == &b && b.cls == kBoardFront)
+    circle_bands(bands, rows[0], v, config_.target.circles, circle_boxes_);
+  merge_bands(s.raw, bands.whole, s.lo, s.hi);
   s.cls.assign(s.lo.size() + 1, -1);
 }
 
