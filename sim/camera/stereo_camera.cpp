@@ -941,6 +941,67 @@ int StereoCamera::robust_class(const SubRow& r, double u) const {
   return near ? -1 : quads_.front().cls;
 }
 
+Eigen::Vector3f StereoCamera::segmented_sum(const View& view, int x, int y, int n) {
+  const double step = 1.0 / n;
+  if (segment_row_ != y || segment_n_ != n) {
+    segment_row_ = y;
+    segment_n_ = n;
+    segment_sub_rows_.resize(static_cast<std::size_t>(n));
+    for (int j = 0; j < n; ++j)
+      build_segments(segment_sub_rows_[static_cast<std::size_t>(j)], y + (j + 0.5) * step);
+  }
+  Eigen::Vector3f sum = Eigen::Vector3f::Zero();
+  for (int j = 0; j < n; ++j) {
+    Segments& seg = segment_sub_rows_[static_cast<std::size_t>(j)];
+    for (int i = 0; i < n; ++i) {
+      sum += class_colour_[static_cast<std::size_t>(segment_class(view, seg, x + (i + 0.5) * step))];
+    }
+  }
+  return sum;
+}
+
+void StereoCamera::count_sub_rows(const View& view, const SubRows& s, int x, int n, int inside, int outside,
+                                  int (&background)[2], int& board, Eigen::Vector3f& sum) const {
+  const Quad& b = quads_.front();
+  const double step = 1.0 / n;
+  const double u_first = x + 0.5 * step, u_last = x + (n - 0.5) * step;
+  for (const SubRow& r : s.rows) {
+    const int bg = r.background == kFloor ? 1 : 0;
+    if (!r.board || u_last < b.u_min || u_first > b.u_max) {
+      background[bg] += n;
+      continue;
+    }
+    int in = inside, out = outside;
+    for (int k = 0; k < 5; ++k) {
+      if (((in | out) >> k & 1) != 0) continue;
+      const double r0 = r.alpha[k] + r.beta[k] * u_first, r1 = r.alpha[k] + r.beta[k] * u_last;
+      if (r0 > r.tol[k] && r1 > r.tol[k]) {
+        out |= 1 << k;
+      } else if (r0 < -r.tol[k] && r1 < -r.tol[k]) {
+        in |= 1 << k;
+      }
+    }
+    if ((out & 1) != 0 || ((in & 1) != 0 && out != 0)) {
+      background[bg] += n;
+    } else if (in == 0x1F) {
+      board += n;
+    } else {
+      for (int i = 0; i < n; ++i) {
+        const double u = x + (i + 0.5) * step;
+        int cls = robust_class(r, u);
+        if (cls < 0) cls = classify(view, u, r.v);
+        if (cls == kWall || cls == kFloor) {
+          ++background[cls == kFloor ? 1 : 0];
+        } else if (cls == b.cls) {
+          ++board;
+        } else {
+          sum += class_colour_[static_cast<std::size_t>(cls)];
+        }
+      }
+    }
+  }
+}
+
 Eigen::Vector3f StereoCamera::supersample(const View& view, int x, int y, int n) {
   const double step = 1.0 / n;
   // The sum of the samples' colours is a sum of small integers, exact in any order; so is counting them.
@@ -959,23 +1020,7 @@ Eigen::Vector3f StereoCamera::supersample(const View& view, int x, int y, int n)
       simple = simple && !(x + 1 >= circle_boxes_[k].u_min && x <= circle_boxes_[k].u_max);
     }
   }
-  if (!simple) {
-    // classify() at every sample, by segments of each sub-row (kept for the row).
-    if (segment_row_ != y || segment_n_ != n) {
-      segment_row_ = y;
-      segment_n_ = n;
-      segment_sub_rows_.resize(static_cast<std::size_t>(n));
-      for (int j = 0; j < n; ++j)
-        build_segments(segment_sub_rows_[static_cast<std::size_t>(j)], y + (j + 0.5) * step);
-    }
-    for (int j = 0; j < n; ++j) {
-      Segments& seg = segment_sub_rows_[static_cast<std::size_t>(j)];
-      for (int i = 0; i < n; ++i) {
-        sum += class_colour_[static_cast<std::size_t>(segment_class(view, seg, x + (i + 0.5) * step))];
-      }
-    }
-    return sum / static_cast<float>(n * n);
-  }
+  if (!simple) return segmented_sum(view, x, y, n) / static_cast<float>(n * n);
   SubRows& s = n == kEdgeSamples ? edge_sub_rows_ : circle_sub_rows_;
   if (s.y != y || s.rows.size() != static_cast<std::size_t>(n)) prepare_sub_rows(s, y, n);
   int background[2] = {0, 0}, board = 0;  // samples on the wall, the floor, the board
@@ -1000,42 +1045,7 @@ Eigen::Vector3f StereoCamera::supersample(const View& view, int x, int y, int n)
   } else if (inside == 0x1F) {
     board = n * n;
   } else {
-    // Sub-row by sub-row, testing only the constraints not decided for the whole pixel.
-    for (const SubRow& r : s.rows) {
-      const int bg = r.background == kFloor ? 1 : 0;
-      if (!r.board || u_last < b.u_min || u_first > b.u_max) {
-        background[bg] += n;
-        continue;
-      }
-      int in = inside, out = outside;
-      for (int k = 0; k < 5; ++k) {
-        if (((in | out) >> k & 1) != 0) continue;
-        const double r0 = r.alpha[k] + r.beta[k] * u_first, r1 = r.alpha[k] + r.beta[k] * u_last;
-        if (r0 > r.tol[k] && r1 > r.tol[k]) {
-          out |= 1 << k;
-        } else if (r0 < -r.tol[k] && r1 < -r.tol[k]) {
-          in |= 1 << k;
-        }
-      }
-      if ((out & 1) != 0 || ((in & 1) != 0 && out != 0)) {
-        background[bg] += n;
-      } else if (in == 0x1F) {
-        board += n;
-      } else {
-        for (int i = 0; i < n; ++i) {
-          const double u = x + (i + 0.5) * step;
-          int cls = robust_class(r, u);
-          if (cls < 0) cls = classify(view, u, r.v);
-          if (cls == kWall || cls == kFloor) {
-            ++background[cls == kFloor ? 1 : 0];
-          } else if (cls == b.cls) {
-            ++board;
-          } else {
-            sum += class_colour_[static_cast<std::size_t>(cls)];
-          }
-        }
-      }
-    }
+    count_sub_rows(view, s, x, n, inside, outside, background, board, sum);
   }
   sum += static_cast<float>(background[0]) * class_colour_[kWall] +
          static_cast<float>(background[1]) * class_colour_[kFloor] +

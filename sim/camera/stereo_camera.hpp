@@ -269,6 +269,13 @@ class StereoCamera {
   void prepare_sub_rows(SubRows& s, int y, int n) const;
   /// Mean colour of pixel (x, y) over its n x n samples, equal to summing classify() at every sample.
   [[nodiscard]] Eigen::Vector3f supersample(const View& view, int x, int y, int n);
+  /// The sum of the n x n samples' colours by classify()'s segments of each sub-row (kept for the row).
+  [[nodiscard]] Eigen::Vector3f segmented_sum(const View& view, int x, int y, int n);
+  /// Sub-row by sub-row, the samples on the background (wall, floor) and on the board, testing only the
+  /// board constraints the whole pixel left undecided (`inside`, `outside`: bit k decided); the colours of
+  /// the samples on anything else into `sum`.
+  void count_sub_rows(const View& view, const SubRows& s, int x, int n, int inside, int outside,
+                      int (&background)[2], int& board, Eigen::Vector3f& sum) const;
   /// Class of sub-row sample u from the board constraints, or -1 when a constraint is within tolerance.
   [[nodiscard]] int robust_class(const SubRow& r, double u) const;
   /// Level of every pixel of row y from its corners: 0 uniform, 1 an edge, 2 an edge touching a circle.
