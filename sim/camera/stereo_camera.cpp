@@ -1091,6 +1091,23 @@ void StereoCamera::fill_run(int x0, int x1, std::uint8_t cls) {
   }
 }
 
+void StereoCamera::collect_row_boxes(int y) {
+  row_occluders_.clear();
+  row_near_occluders_.clear();
+  row_circles_.clear();
+  for (std::size_t k = 1; k < quads_.size(); ++k) {
+    const Quad& q = quads_[k];
+    if (q.near.reaches_row(y)) {
+      row_occluders_.push_back(&q.near);
+      row_near_occluders_.push_back(q.near_image.strip(y, y + 1.0));
+    }
+    if (q.far.reaches_row(y)) row_occluders_.push_back(&q.far);
+  }
+  for (std::size_t k = 0; k < circle_boxes_.size(); ++k) {
+    if (circle_boxes_[k].reaches_row(y)) row_circles_.push_back(k);
+  }
+}
+
 void StereoCamera::colour_row(const View& view, int y, const std::uint8_t* level) {
   const int W = config_.width;
   const auto cw = static_cast<std::size_t>(W + 1);
@@ -1126,21 +1143,7 @@ void StereoCamera::colour_row(const View& view, int y, const std::uint8_t* level
     fill_run(0, W, corners[0]);
     return;
   }
-  // The occluder parts and circle boxes reaching into this row.
-  row_occluders_.clear();
-  row_near_occluders_.clear();
-  row_circles_.clear();
-  for (std::size_t k = 1; k < quads_.size(); ++k) {
-    const Quad& q = quads_[k];
-    if (q.near.reaches_row(y)) {
-      row_occluders_.push_back(&q.near);
-      row_near_occluders_.push_back(q.near_image.strip(y, y + 1.0));
-    }
-    if (q.far.reaches_row(y)) row_occluders_.push_back(&q.far);
-  }
-  for (std::size_t k = 0; k < circle_boxes_.size(); ++k) {
-    if (circle_boxes_[k].reaches_row(y)) row_circles_.push_back(k);
-  }
+  collect_row_boxes(y);
   int x = 0;
   while (x < W) {
     if (level[x] == 0) {

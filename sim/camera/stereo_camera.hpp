@@ -283,6 +283,9 @@ class StereoCamera {
   bool edge_levels(int y, std::uint8_t* out) const;
   /// The colour of every pixel of row y into row_colour_, from the dilated levels (nullptr: all uniform).
   void colour_row(const View& view, int y, const std::uint8_t* level);
+  /// The occluder parts and circle boxes reaching into row y: row_occluders_, row_near_occluders_,
+  /// row_circles_.
+  void collect_row_boxes(int y);
   /// Pixels [x0, x1) of the row take the colour of class cls; pixels already showing it are left alone.
   void fill_run(int x0, int x1, std::uint8_t cls);
 
