@@ -605,6 +605,21 @@ void fill_interval(std::uint8_t* row, int W, double lo, double hi, int cls) {
 
 }  // namespace
 
+void StereoCamera::classify_by_segments(const View& view, double v, int x0, int x1, std::uint8_t* row) {
+  build_segments(row_segments_, v);
+  const Segments& s = row_segments_;
+  // Gap by gap: one classify() for the corners of a gap, one each for the corners inside a band.
+  int x = x0;
+  for (std::size_t g = 0; g <= s.lo.size() && x <= x1; ++g) {
+    const double gap_end = g < s.lo.size() ? s.lo[g] : std::numeric_limits<double>::infinity();
+    const int first = x;
+    while (x <= x1 && x < gap_end) ++x;
+    if (x > first) std::fill(row + first, row + x, static_cast<std::uint8_t>(classify(view, first, v)));
+    for (; g < s.lo.size() && x <= x1 && x <= s.hi[g]; ++x)
+      row[x] = static_cast<std::uint8_t>(classify(view, x, v));
+  }
+}
+
 void StereoCamera::classify_row(const View& view, int y, std::uint8_t* row) {
   const int W = config_.width;
   const double v = y;
@@ -646,20 +661,7 @@ void StereoCamera::classify_row(const View& view, int y, std::uint8_t* row) {
   if (general) {
     const int x0 = std::max(0, static_cast<int>(std::floor(std::max(lo_box, -1.0))));
     const int x1 = std::min(W, static_cast<int>(std::ceil(std::min(hi_box, W + 1.0))));
-    build_segments(row_segments_, v);
-    const Segments& s = row_segments_;
-    // Gap by gap: one classify() for the corners of a gap, one each for the corners inside a band.
-    int x = x0;
-    for (std::size_t g = 0; g <= s.lo.size() && x <= x1; ++g) {
-      const double gap_end = g < s.lo.size() ? s.lo[g] : std::numeric_limits<double>::infinity();
-      const int first = x;
-      while (x <= x1 && x < gap_end) ++x;
-      if (x > first) {
-        std::fill(row + first, row + x, static_cast<std::uint8_t>(classify(view, first, v)));
-      }
-      for (; g < s.lo.size() && x <= x1 && x <= s.hi[g]; ++x)
-        row[x] = static_cast<std::uint8_t>(classify(view, x, v));
-    }
+    classify_by_segments(view, v, x0, x1, row);
     return;
   }
   if (!(lo <= hi)) return;

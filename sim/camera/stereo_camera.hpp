@@ -221,6 +221,8 @@ class StereoCamera {
     double last_u = -std::numeric_limits<double>::infinity();
   };
   void build_segments(Segments& s, double v) const;
+  /// The corners x0..x1 of image row v by segments (classify_row's general path).
+  void classify_by_segments(const View& view, double v, int x0, int x1, std::uint8_t* row);
   [[nodiscard]] int segment_class(const View& view, Segments& s, double u) const;
   /// Where sub-row j of n of pixel row y is inside circle i, along u: the quadratic of circle_coverage solved
   /// once per sub-row (it does not depend on x), so that the pixels of a row share it.
