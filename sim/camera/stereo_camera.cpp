@@ -227,13 +227,6 @@ void StereoCamera::build_quads(const View& view) {
     q.cls = cls;
     return q;
   };
-  // Bounding boxes let most pixels skip the plane intersections.
-  const auto rect_box = [&](const Eigen::Vector3d& p0, double facing, double hu, double hv) {
-    const Eigen::Vector3d eu = board_right(facing), ev(0.0, 0.0, 1.0);
-    const Eigen::Vector3d c[4] = {p0 - hu * eu - hv * ev, p0 + hu * eu - hv * ev, p0 - hu * eu + hv * ev,
-                                  p0 + hu * eu + hv * ev};
-    return image_box(view, c, 4);
-  };
   const auto with_box = [](Quad q, const Box& b) {
     q.u_min = b.u_min;
     q.u_max = b.u_max;
@@ -246,7 +239,7 @@ void StereoCamera::build_quads(const View& view) {
   quads_.clear();
   Quad board = make(board_centre, t.facing, 0.5 * t.width, 0.5 * t.height, 0);
   board.cls = board.front ? kBoardFront : kBoardBack;
-  quads_.push_back(with_box(board, rect_box(board_centre, t.facing, 0.5 * t.width, 0.5 * t.height)));
+  quads_.push_back(with_box(board, rect_box(view, board_centre, t.facing, 0.5 * t.width, 0.5 * t.height)));
   int cls = kFirstCircle + static_cast<int>(t.circles.size());
   // The board's plane splits each occluder: what lies beyond it cannot be in front of the board, so only the
   // near part can hide a pixel the board fills. The camera's side is where side * n.(P - centre) + |k| >= 0.
@@ -255,7 +248,7 @@ void StereoCamera::build_quads(const View& view) {
   for (const Occluder& o : config_.occluders) {
     const Eigen::Vector3d c(o.position.x(), o.position.y(), 0.5 * (o.z_min + o.z_max));
     const double hu = 0.5 * o.width, hv = 0.5 * (o.z_max - o.z_min);
-    Quad q = with_box(make(c, o.facing, hu, hv, cls++), rect_box(c, o.facing, hu, hv));
+    Quad q = with_box(make(c, o.facing, hu, hv, cls++), rect_box(view, c, o.facing, hu, hv));
     const Eigen::Vector3d eu = board_right(o.facing), ev(0.0, 0.0, 1.0);
     const Eigen::Vector3d corners[4] = {c - hu * eu - hv * ev, c + hu * eu - hv * ev, c + hu * eu + hv * ev,
                                         c - hu * eu + hv * ev};
@@ -274,6 +267,11 @@ void StereoCamera::build_quads(const View& view) {
     q.near = q.near_image.box();
     quads_.push_back(q);
   }
+  build_circles(view, board_centre);
+}
+
+void StereoCamera::build_circles(const View& view, const Eigen::Vector3d& board_centre) {
+  const PlanarTarget& t = config_.target;
   circle_forms_.clear();
   const Quad& front = quads_.front();
   for (const TargetCircle& c : t.circles) {
@@ -287,8 +285,16 @@ void StereoCamera::build_quads(const View& view) {
   circle_boxes_.clear();
   const Eigen::Vector3d eu = board_right(t.facing), ev(0.0, 0.0, 1.0);
   for (const TargetCircle& c : t.circles) {
-    circle_boxes_.push_back(rect_box(board_centre + c.u * eu + c.v * ev, t.facing, c.radius, c.radius));
+    circle_boxes_.push_back(rect_box(view, board_centre + c.u * eu + c.v * ev, t.facing, c.radius, c.radius));
   }
+}
+
+StereoCamera::Box StereoCamera::rect_box(const View& view, const Eigen::Vector3d& p0, double facing,
+                                         double hu, double hv) const {
+  const Eigen::Vector3d eu = board_right(facing), ev(0.0, 0.0, 1.0);
+  const Eigen::Vector3d c[4] = {p0 - hu * eu - hv * ev, p0 + hu * eu - hv * ev, p0 - hu * eu + hv * ev,
+                                p0 + hu * eu + hv * ev};
+  return image_box(view, c, 4);
 }
 
 StereoCamera::Box StereoCamera::image_box(const View& view, const Eigen::Vector3d* points, int n) const {

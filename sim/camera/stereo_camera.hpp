@@ -195,6 +195,12 @@ class StereoCamera {
   };
   [[nodiscard]] View make_view(const Eigen::Vector3d& pose, Eye eye) const;
   void build_quads(const View& view);
+  /// The circles' forms and image boxes in the view, from the board's quad (built first).
+  void build_circles(const View& view, const Eigen::Vector3d& board_centre);
+  /// Image bounding box of a rectangle of half sizes hu, hv centred at p0, facing `facing`: bounding boxes
+  /// let most pixels skip the plane intersections.
+  [[nodiscard]] Box rect_box(const View& view, const Eigen::Vector3d& p0, double facing, double hu,
+                             double hv) const;
   /// Image bounding box of world points (all of the image if one is behind the camera).
   [[nodiscard]] Box image_box(const View& view, const Eigen::Vector3d* points, int n) const;
   /// The image of the part of a convex plane polygon (world corners in order around it, at most four) where
