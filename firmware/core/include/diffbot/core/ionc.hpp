@@ -237,34 +237,16 @@ class Ionc {
         desired_current(d.wheel, w2_inverse_, chi.wheel, wheel_des, wheel_des_next, k);
 
     // Block 2 one tick ahead.
-    Vec2<S> current_des_next = current_des;
-    if (settings_.look_ahead == LookAhead::kPredict) {
-      next.current = current_des;
-      for (int j = 0; j < 2; ++j) {
-        f_next.s_wheel(j) = rhonn_.sigmoid_of(next.wheel(j));
-        f_next.s_current(j) = rhonn_.sigmoid_of(next.current(j));
-      }
-      const Vec2<S> f2_next = rhonn_.wheel_drift(next.wheel, f_next);
-      const Vec3<S> pose_next2 = f1_next + w1_next * next.wheel;
-      const Vec3<S> f1_next2 = rhonn_.pose_drift(pose_next2, rhonn_.pose_features_of(pose_next2));
-      const Mat32<S> w1_next2 = kinematic_gain(g, pose_next2(2));
-      const Vec2<S> wheel_des_next2 =
-          desired_wheel_speed(f1_next2, w1_next2, pose_next2, ref[2], ref[3], in.reference_twist.v, T, k);
-      current_des_next =
-          desired_current(f2_next, w2_inverse_, next.wheel, wheel_des_next, wheel_des_next2, k);
-    }
+    const Vec2<S> current_des_next =
+        settings_.look_ahead == LookAhead::kPredict
+            ? desired_current_ahead(next, f_next, f1_next, w1_next, current_des, wheel_des_next, ref, in)
+            : current_des;
 
     // Block 3: inverse optimal law (33).
     const Vec2<S> z3 = chi.current - current_des;
     Vec2<S> u_eq = Vec2<S>::Zero();
     Vec2<S> u_bar;
-    if (settings_.feedforward) {
-      const Vec2<S> learned = d.current - chi.current;
-      u_eq = (current_des_next - current_des - learned).cwiseQuotient(g.w3);
-      u_bar = inverse_optimal_law<S>(z3, g3_, settings_.law);
-    } else {
-      u_bar = inverse_optimal_law<S>(d.current - current_des_next, g3_, settings_.law);
-    }
+    current_law(z3, d.current, chi.current, current_des, current_des_next, u_eq, u_bar);
     // Written out rather than through finish(): on the Cortex-M4F the shared tail cost 160-240 instructions
     // per step (tests/mcu/bench_mcu_tick.sh).
     const Vec2<S> u = u_eq + u_bar;
@@ -286,11 +268,7 @@ class Ionc {
     out.z3 = z3;
 
     rhonn_.commit(chi, f, d, out.u, w1);
-    prev_current_des_next_ = current_des_next;
-    prev_z3_ = z3;
-    prev_u_bar_ = out.u - u_eq;  // the part of the applied input the law chose
-    prev_u_ = out.u;
-    have_previous_ = true;
+    remember(current_des_next, z3, out.u, u_eq);
     return out;
   }
 
@@ -300,6 +278,43 @@ class Ionc {
   [[nodiscard]] bool reduced_current_block() const { return reduced_; }
 
  private:
+  /// The current block's input: the feedforward u_eq that takes the neural model's current to its desired
+  /// value one tick ahead, and the law's u_bar on the error z3 (without feedforward, the law on the model's
+  /// drift against that value).
+  void current_law(const Vec2<S>& z3, const Vec2<S>& drift, const Vec2<S>& current,
+                   const Vec2<S>& current_des, const Vec2<S>& current_des_next, Vec2<S>& u_eq,
+                   Vec2<S>& u_bar) const {
+    if (settings_.feedforward) {
+      const Vec2<S> learned = drift - current;
+      u_eq = (current_des_next - current_des - learned).cwiseQuotient(rhonn_.gains().w3);
+      u_bar = inverse_optimal_law<S>(z3, g3_, settings_.law);
+    } else {
+      u_bar = inverse_optimal_law<S>(drift - current_des_next, g3_, settings_.law);
+    }
+  }
+
+  /// Block 2 one tick ahead: the desired current at the predicted next state (`next`, its pose features
+  /// f_next, pose drift f1_next and kinematic gain w1_next), with the current at today's desired value.
+  Vec2<S> desired_current_ahead(BlockState<S>& next, Features<S>& f_next, const Vec3<S>& f1_next,
+                                const Mat32<S>& w1_next, const Vec2<S>& current_des,
+                                const Vec2<S>& wheel_des_next,
+                                const std::array<Vec3<S>, kReferenceWindow>& ref, const IoncInput<S>& in) {
+    const InputGains<S>& g = rhonn_.gains();
+    const BlockGains<S>& k = settings_.gains;
+    next.current = current_des;
+    for (int j = 0; j < 2; ++j) {
+      f_next.s_wheel(j) = rhonn_.sigmoid_of(next.wheel(j));
+      f_next.s_current(j) = rhonn_.sigmoid_of(next.current(j));
+    }
+    const Vec2<S> f2_next = rhonn_.wheel_drift(next.wheel, f_next);
+    const Vec3<S> pose_next2 = f1_next + w1_next * next.wheel;
+    const Vec3<S> f1_next2 = rhonn_.pose_drift(pose_next2, rhonn_.pose_features_of(pose_next2));
+    const Mat32<S> w1_next2 = kinematic_gain(g, pose_next2(2));
+    const Vec2<S> wheel_des_next2 = desired_wheel_speed(f1_next2, w1_next2, pose_next2, ref[2], ref[3],
+                                                        in.reference_twist.v, settings_.T, k);
+    return desired_current(f2_next, w2_inverse_, next.wheel, wheel_des_next, wheel_des_next2, k);
+  }
+
   /// The reduced current block: the inverse optimal law (33) on the wheel block, whose input is the voltage.
   IoncOutput<S>& step_reduced(const IoncInput<S>& in, const BlockState<S>& chi, const NeuralDrift<S>& d,
                               const Features<S>& f, const Mat32<S>& w1, const Vec2<S>& wheel_des,
@@ -340,10 +355,16 @@ class Ionc {
     for (int j = 0; j < 2; ++j) out.u(j) = clamp(u(j), -settings_.u_max, settings_.u_max);
     out.saturated = (out.u.array().abs() >= settings_.u_max).any();
     out.valid = true;
+    remember(desired_next, z, out.u, u_eq);
+  }
+
+  /// The history for the next tick's CLF monitor and prediction: the block's desired value one tick ahead,
+  /// its error now, and the applied input with the part of it the law chose.
+  void remember(const Vec2<S>& desired_next, const Vec2<S>& z, const Vec2<S>& u, const Vec2<S>& u_eq) {
     prev_current_des_next_ = desired_next;
     prev_z3_ = z;
-    prev_u_bar_ = out.u - u_eq;  // the part of the applied input the law chose
-    prev_u_ = out.u;
+    prev_u_bar_ = u - u_eq;
+    prev_u_ = u;
     have_previous_ = true;
   }
 
