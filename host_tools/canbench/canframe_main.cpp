@@ -67,6 +67,14 @@ Encoder native_encoder(const M& m) {
   };
 }
 
+/// A VESC message's encoder, on the value and the controller id the subcommand fills.
+template <class M>
+Encoder vesc_encoder(const M& message, const unsigned& id) {
+  return [&message, &id](std::uint8_t, const protocol::NodeIds&, hal::CanFrame& f) {
+    return protocol::vesc::encode(message, static_cast<std::uint8_t>(id), f);
+  };
+}
+
 /// Sets `encode` to m's encoder once the subcommand has been parsed.
 template <class M>
 void encodes(CLI::App* sub, const M& m, Encoder& encode) {
@@ -209,7 +217,6 @@ void add_sync_message(CLI::App& app, Encoder& encode) {
 
 /// VESC frames: the VESC's controller id instead of the node ids, and no alive counter.
 void add_vesc_messages(CLI::App& app, Messages& m, Encoder& encode) {
-  namespace vesc = protocol::vesc;
   const auto add_vesc = [&](const char* name, const char* what) {
     auto* sub = app.add_subcommand(name, what);
     sub->add_option("--id", m.vesc_id, "VESC controller id 0..255 (255: every VESC, commands only)")
@@ -217,38 +224,33 @@ void add_vesc_messages(CLI::App& app, Messages& m, Encoder& encode) {
         ->check(CLI::Range(0u, 255u));
     return sub;
   };
-  const auto vesc_encoder = [&](const auto& message) {
-    return [&message, &m](std::uint8_t, const protocol::NodeIds&, hal::CanFrame& f) {
-      return vesc::encode(message, static_cast<std::uint8_t>(m.vesc_id), f);
-    };
-  };
 
   auto* vd = add_vesc("vesc-duty", "VESC SET_DUTY (0): duty cycle command");
   vd->add_option("--duty", m.vesc_duty.duty, "duty cycle -1..1")->required();
-  vd->callback([&] { encode = vesc_encoder(m.vesc_duty); });
+  vd->callback([&m, &encode] { encode = vesc_encoder(m.vesc_duty, m.vesc_id); });
 
   auto* vc = add_vesc("vesc-current", "VESC SET_CURRENT (1): motor current command");
   vc->add_option("--current", m.vesc_current.current, "motor current [A]")->required();
-  vc->callback([&] { encode = vesc_encoder(m.vesc_current); });
+  vc->callback([&m, &encode] { encode = vesc_encoder(m.vesc_current, m.vesc_id); });
 
   auto* vs = add_vesc("vesc-status", "VESC STATUS (9): ERPM, motor current, duty");
   vs->add_option("--erpm", m.vesc_status.erpm, "electrical rpm (int32)")->required();
   vs->add_option("--current", m.vesc_status.current, "motor current [A]")->required();
   vs->add_option("--duty", m.vesc_status.duty, "duty cycle -1..1")->required();
-  vs->callback([&] { encode = vesc_encoder(m.vesc_status); });
+  vs->callback([&m, &encode] { encode = vesc_encoder(m.vesc_status, m.vesc_id); });
 
   auto* v4 = add_vesc("vesc-status4", "VESC STATUS_4 (16): temperatures, input current, PID position");
   v4->add_option("--temp-fet", m.vesc_status4.temp_fet, "power stage temperature [degC]")->required();
   v4->add_option("--temp-motor", m.vesc_status4.temp_motor, "motor temperature [degC]")->required();
   v4->add_option("--current-in", m.vesc_status4.current_in, "input current [A]")->required();
   v4->add_option("--pid-pos", m.vesc_status4.pid_pos, "PID position [deg]")->required();
-  v4->callback([&] { encode = vesc_encoder(m.vesc_status4); });
+  v4->callback([&m, &encode] { encode = vesc_encoder(m.vesc_status4, m.vesc_id); });
 
   auto* v5 = add_vesc("vesc-status5", "VESC STATUS_5 (27): tachometer, input voltage");
   v5->add_option("--tacho", m.vesc_status5.tachometer, "tachometer [1/6 electrical revolution] (int32)")
       ->required();
   v5->add_option("--vin", m.vesc_status5.input_voltage, "input voltage [V]")->required();
-  v5->callback([&] { encode = vesc_encoder(m.vesc_status5); });
+  v5->callback([&m, &encode] { encode = vesc_encoder(m.vesc_status5, m.vesc_id); });
 }
 
 /// Encodes with the global options and prints the cansend string; 2 when the encoder refuses.
