@@ -34,3 +34,24 @@ add_executable(diffbot-sim app/diffbot_sim.cpp)
 target_link_libraries(diffbot-sim PRIVATE diffbot_sim CLI11::CLI11)
 target_compile_definitions(diffbot-sim PRIVATE DIFFBOT_PLOT_DIR="${PROJECT_SOURCE_DIR}/host_tools/plot")
 diffbot_host_warnings(diffbot-sim)
+
+# The simulation's other programs: the motor driver emulator on SocketCAN (docs/bench.md), the vision node on
+# rendered pairs, the V4L2 feeder of
+# rendered pairs (vivid's loop-back, tests/vm/vivid_vm_test.sh) and the chessboard pairs of a distorted rig
+# for diffbot-calibrate (docs/vision.md). What runs on the robot or the companion computer links none of sim/.
+add_executable(diffbot-drive-emu app/drive_emu_main.cpp)
+target_link_libraries(diffbot-drive-emu PRIVATE diffbot_bench_nodes diffbot_sim)
+diffbot_host_warnings(diffbot-drive-emu)
+
+add_executable(diffbot-v4l2-feed app/v4l2_feed_main.cpp)
+target_link_libraries(diffbot-v4l2-feed PRIVATE diffbot_vision_capture diffbot_camera diffbot_linux_time CLI11::CLI11)
+diffbot_host_warnings(diffbot-v4l2-feed)
+
+# The shipped vision node (host_tools/vision_node) on rendered pairs.
+add_executable(diffbot-vision-sim app/vision_sim_main.cpp)
+target_link_libraries(diffbot-vision-sim PRIVATE diffbot_vision_node diffbot_camera CLI11::CLI11)
+diffbot_host_warnings(diffbot-vision-sim)
+
+add_executable(diffbot-render-chessboards app/render_chessboards_main.cpp)
+target_link_libraries(diffbot-render-chessboards PRIVATE diffbot_camera CLI11::CLI11 nlohmann_json::nlohmann_json)
+diffbot_host_warnings(diffbot-render-chessboards)

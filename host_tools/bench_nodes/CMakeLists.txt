@@ -12,7 +12,3 @@ diffbot_host_warnings(diffbot_bench_nodes)
 add_executable(diffbot-fw app/fw_main.cpp)
 target_link_libraries(diffbot-fw PRIVATE diffbot_bench_nodes diffbot_board_common diffbot_sim)
 diffbot_host_warnings(diffbot-fw)
-
-add_executable(diffbot-drive-emu app/drive_emu_main.cpp)
-target_link_libraries(diffbot-drive-emu PRIVATE diffbot_bench_nodes diffbot_sim)
-diffbot_host_warnings(diffbot-drive-emu)

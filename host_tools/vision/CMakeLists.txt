@@ -31,10 +31,6 @@ target_link_libraries(diffbot_vision PUBLIC diffbot_image diffbot_core diffbot_p
                                      PRIVATE nlohmann_json::nlohmann_json)
 diffbot_host_warnings(diffbot_vision)
 
-add_executable(diffbot-vision app/vision_main.cpp)
-# --render: the rendered camera (a program may use the simulator); --can: the bus options of the robot's
-# Linux processes (host_tools/bench_nodes); linked below the calibration library.
-
 # Stereo calibration and rectification: the only part of the vision node that needs OpenCV (calib3d), kept in
 # its own library so that the pipeline, the renderer and their tests do not link it.
 # Debian's per-module packages (libopencv-calib3d-dev, libopencv-imgproc-dev) ship no OpenCVConfig.cmake (the
@@ -53,11 +49,6 @@ target_link_libraries(diffbot_stereo_calibration PUBLIC diffbot_vision ${OpenCV_
 target_include_directories(diffbot_stereo_calibration SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
 diffbot_host_warnings(diffbot_stereo_calibration)
 
-# --calibration: the rectifier (OpenCV).
-target_link_libraries(diffbot-vision PRIVATE diffbot_vision diffbot_stereo_calibration diffbot_camera
-                                             diffbot_bench_nodes CLI11::CLI11)
-diffbot_host_warnings(diffbot-vision)
-
 # Live capture (docs/vision.md, "Live capture"): V4L2 devices through raw ioctls, YUYV and MJPEG (libturbojpeg)
 # to RGB, side-by-side split and the pairing of two cameras by driver time stamp.
 find_package(PkgConfig REQUIRED)
@@ -73,17 +64,15 @@ add_library(diffbot_vision_capture STATIC
 target_link_libraries(diffbot_vision_capture PUBLIC diffbot_image PRIVATE PkgConfig::TURBOJPEG nlohmann_json::nlohmann_json
                       diffbot_linux_time)
 diffbot_host_warnings(diffbot_vision_capture)
-target_sources(diffbot-vision PRIVATE app/live_run.cpp)
-target_link_libraries(diffbot-vision PRIVATE diffbot_vision_capture)
 
-# Writes rendered or PNG pairs into V4L2 output devices (vivid's loop-back, tests/vm/vivid_vm_test.sh).
-add_executable(diffbot-v4l2-feed app/v4l2_feed_main.cpp)
-target_link_libraries(diffbot-v4l2-feed PRIVATE diffbot_vision_capture diffbot_camera diffbot_linux_time CLI11::CLI11)
-diffbot_host_warnings(diffbot-v4l2-feed)
+# The companion computer's program: its cameras or recorded pairs, references on the bus; its logic is
+# host_tools/vision_node, shared with the simulation's diffbot-vision-sim. Links nothing of sim/.
+add_executable(diffbot-vision app/vision_main.cpp)
+target_link_libraries(diffbot-vision PRIVATE diffbot_vision_node CLI11::CLI11)
+diffbot_host_warnings(diffbot-vision)
 
-# --render-dir: rendered chessboards (a program may use the simulator).
 add_executable(diffbot-calibrate app/calibrate_main.cpp)
-target_link_libraries(diffbot-calibrate PRIVATE diffbot_stereo_calibration diffbot_vision_capture diffbot_camera
+target_link_libraries(diffbot-calibrate PRIVATE diffbot_stereo_calibration diffbot_vision_capture
                                                 diffbot_linux_time CLI11::CLI11
                                                 nlohmann_json::nlohmann_json)
 diffbot_host_warnings(diffbot-calibrate)

@@ -1,17 +1,9 @@
 #include "camera/camera_bridge.hpp"
 
-#include <algorithm>
-#include <cmath>
-
 namespace diffbot::vision {
 
 Image colour_patch(sim::Rgb8 colour, double gain, int w, int h) {
-  const auto scale = [gain](std::uint8_t c) {
-    return static_cast<std::uint8_t>(std::clamp(std::lround(c * gain), 0L, 255L));
-  };
-  Image img(w, h);
-  img.fill(scale(colour.r), scale(colour.g), scale(colour.b));
-  return img;
+  return uniform_patch({colour.r, colour.g, colour.b}, gain, w, h);
 }
 
 PipelineConfig pipeline_config_for(const sim::StereoCameraConfig& camera) {
@@ -24,10 +16,8 @@ PipelineConfig pipeline_config_for(const sim::StereoCameraConfig& camera) {
   c.mount.left = camera.mount_left;
   c.mount.height = camera.mount_height;
   if (!camera.target.circles.empty()) {
-    if (const auto range =
-            learn_colour_range(colour_patch(camera.target.circles.front().colour, camera.gain))) {
-      c.detector.colour = *range;
-    }
+    const sim::Rgb8 colour = camera.target.circles.front().colour;
+    c.detector.colour = target_colour_range({colour.r, colour.g, colour.b}, camera.gain);
   }
   return c;
 }

@@ -13,6 +13,8 @@ add_test(NAME architecture.layers
          COMMAND ${Python3_EXECUTABLE} ${_dir}/check_layers.py --root ${PROJECT_SOURCE_DIR})
 add_test(NAME architecture.layers_rejects_forbidden_include
          COMMAND ${Python3_EXECUTABLE} ${_dir}/check_layers_selftest.py forbidden)
+add_test(NAME architecture.layers_rejects_sim_in_a_shipped_program
+         COMMAND ${Python3_EXECUTABLE} ${_dir}/check_layers_selftest.py shipped)
 add_test(NAME architecture.layers_rejects_unresolved_include
          COMMAND ${Python3_EXECUTABLE} ${_dir}/check_layers_selftest.py unresolved)
 add_test(NAME architecture.layers_rejects_file_outside_components
@@ -20,6 +22,7 @@ add_test(NAME architecture.layers_rejects_file_outside_components
 add_test(NAME architecture.layers_rejects_malformed_rule
          COMMAND ${Python3_EXECUTABLE} ${_dir}/check_layers_selftest.py malformed)
 set_tests_properties(architecture.layers architecture.layers_rejects_forbidden_include
+                     architecture.layers_rejects_sim_in_a_shipped_program
                      architecture.layers_rejects_unresolved_include
                      architecture.layers_rejects_file_outside_components
                      architecture.layers_rejects_malformed_rule

@@ -2,6 +2,7 @@
 """Proves that check_layers.py can fail: runs it on a copy of the repository with one kind of fault added.
 
   check_layers_selftest.py forbidden   a firmware -> sim and a host_tools -> sim include are reported
+  check_layers_selftest.py shipped     a shipped program (diffbot-vision, diffbot-canframe) including sim is reported
   check_layers_selftest.py unresolved  a quoted include that names no file is reported
   check_layers_selftest.py unplaced    a source file under no component's path is reported
   check_layers_selftest.py malformed   broken rule blocks and bad usage exit 2
@@ -70,6 +71,17 @@ def case_forbidden(root: Path, baseline: list[str]) -> None:
     ])
 
 
+def case_shipped(root: Path, baseline: list[str]) -> None:
+    vision = "host_tools/vision/app/vision_main.cpp"
+    canframe = "host_tools/canbench/canframe_main.cpp"
+    n_vision = append_line(root, vision, '#include "camera/camera_bridge.hpp"')
+    n_canframe = append_line(root, canframe, '#include "runner/scenario.hpp"')
+    expect_new_lines(root, baseline, [
+        f"{vision}:{n_vision}: programs may not include sim/camera/camera_bridge.hpp (sim)",
+        f"{canframe}:{n_canframe}: programs may not include sim/runner/scenario.hpp (sim)",
+    ])
+
+
 def case_unresolved(root: Path, baseline: list[str]) -> None:
     header = "firmware/core/include/diffbot/core/types.hpp"
     n = append_line(root, header, '#include "diffbot/core/no_such_header.hpp"')
@@ -115,6 +127,7 @@ def case_malformed(root: Path, baseline: list[str]) -> None:
 
 CASES = {
     "forbidden": case_forbidden,
+    "shipped": case_shipped,
     "unresolved": case_unresolved,
     "unplaced": case_unplaced,
     "malformed": case_malformed,

@@ -26,17 +26,20 @@ diffbot_add_gtest(vision_stereo_pipeline_test SOURCES stereo_pipeline_test.cpp L
 # The command-line node, run as a process.
 diffbot_add_gtest(vision_cli_test SOURCES vision_cli_test.cpp LIBS nlohmann_json::nlohmann_json)
 if(TARGET vision_cli_test)
-  target_compile_definitions(vision_cli_test PRIVATE DIFFBOT_VISION_CLI="$<TARGET_FILE:diffbot-vision>")
-  add_dependencies(vision_cli_test diffbot-vision)
+  target_compile_definitions(vision_cli_test PRIVATE DIFFBOT_VISION_CLI="$<TARGET_FILE:diffbot-vision>"
+                                                     DIFFBOT_VISION_SIM_CLI="$<TARGET_FILE:diffbot-vision-sim>")
+  add_dependencies(vision_cli_test diffbot-vision diffbot-vision-sim)
 endif()
 
-# diffbot-calibrate as a process (renders and calibrates chessboards: ~15 s).
+# diffbot-calibrate as a process, on diffbot-render-chessboards' pairs (~15 s).
 diffbot_add_gtest(vision_calibrate_cli_test SOURCES calibrate_cli_test.cpp
                   LIBS nlohmann_json::nlohmann_json diffbot_image LABELS slow)
 if(TARGET vision_calibrate_cli_test)
-  target_compile_definitions(vision_calibrate_cli_test PRIVATE DIFFBOT_VISION_CLI="$<TARGET_FILE:diffbot-vision>"
-                                                               DIFFBOT_CALIBRATE_CLI="$<TARGET_FILE:diffbot-calibrate>")
-  add_dependencies(vision_calibrate_cli_test diffbot-vision diffbot-calibrate)
+  target_compile_definitions(
+    vision_calibrate_cli_test PRIVATE DIFFBOT_VISION_SIM_CLI="$<TARGET_FILE:diffbot-vision-sim>"
+                                      DIFFBOT_CALIBRATE_CLI="$<TARGET_FILE:diffbot-calibrate>"
+                                      DIFFBOT_RENDER_CHESSBOARDS_CLI="$<TARGET_FILE:diffbot-render-chessboards>")
+  add_dependencies(vision_calibrate_cli_test diffbot-vision-sim diffbot-calibrate diffbot-render-chessboards)
 endif()
 
 # Benchmarks (not tests): run build/host/bin/bench_vision and bench_camera by hand.

@@ -1,5 +1,5 @@
-// Runs diffbot-calibrate (and diffbot-vision --calibration) as processes: the chain a user runs, and bad
-// input.
+// Runs diffbot-render-chessboards, diffbot-calibrate and diffbot-vision-sim --calibration as processes: the
+// chain a user runs without cameras, and bad input.
 #include <gtest/gtest.h>
 
 #include <sys/wait.h>
@@ -32,7 +32,8 @@ Result run_program(const std::string& program, const std::string& args, bool kee
   return r;
 }
 
-Result run(const std::string& args) { return run_program(DIFFBOT_VISION_CLI, args); }
+Result run(const std::string& args) { return run_program(DIFFBOT_VISION_SIM_CLI, args); }
+Result render(const std::string& args) { return run_program(DIFFBOT_RENDER_CHESSBOARDS_CLI, args); }
 Result calibrate(const std::string& args, bool keep_stderr = false) {
   return run_program(DIFFBOT_CALIBRATE_CLI, args, keep_stderr);
 }
@@ -48,8 +49,7 @@ std::filesystem::path temp_dir(const char* name) {
 // rendered targets of the same rig: the chain as a user runs it.
 TEST(CalibrateCli, RenderedPairsCalibrateAndTheNodeUsesTheCalibration) {
   const auto dir = temp_dir("chess");
-  ASSERT_EQ(calibrate("--render-dir " + dir.string() + " --render-count 20 --board 9x6 --square 0.06").status,
-            0);
+  ASSERT_EQ(render("--dir " + dir.string() + " --count 20 --board 9x6 --square 0.06").status, 0);
   EXPECT_TRUE(std::filesystem::exists(dir / "left_019.png"));
   EXPECT_TRUE(std::filesystem::exists(dir / "truth.json"));
   const std::string yaml = (dir / "stereo.yaml").string();
@@ -100,7 +100,7 @@ TEST(CalibrateCli, BadInputIsOneLineNamingItAndExit2) {
   EXPECT_NE(r.out.find("nothing_*.png"), std::string::npos) << r.out;
   EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 1) << r.out;
   // A pair without a chessboard (a plain grey image).
-  ASSERT_EQ(calibrate("--render-dir " + (dir / "ok").string() + " --render-count 3").status, 0);
+  ASSERT_EQ(render("--dir " + (dir / "ok").string() + " --count 3").status, 0);
   std::filesystem::copy_file(dir / "ok" / "left_000.png", dir / "ok" / "left_003.png");
   r = run_program(DIFFBOT_CALIBRATE_CLI, "--dir " + (dir / "ok").string() + out, true);
   EXPECT_EQ(r.status, 2);
@@ -117,7 +117,7 @@ TEST(CalibrateCli, BadInputIsOneLineNamingItAndExit2) {
   EXPECT_EQ(calibrate("--dir " + (dir / "ok").string() + " --board 9by6" + out).status, 2);
   EXPECT_EQ(calibrate(out).status, 2);
   // The node with a missing or bad calibration file.
-  r = run_program(DIFFBOT_VISION_CLI,
+  r = run_program(DIFFBOT_VISION_SIM_CLI,
                   "--desired-render 3.8,-0.8,0 --render 0,0,0 --calibration " + (dir / "none.yaml").string(),
                   true);
   EXPECT_EQ(r.status, 2);
@@ -127,7 +127,7 @@ TEST(CalibrateCli, BadInputIsOneLineNamingItAndExit2) {
 
 TEST(CalibrateCli, SizeMismatchIsBadInput) {
   const auto dir = temp_dir("sizes");
-  ASSERT_EQ(calibrate("--render-dir " + dir.string() + " --render-count 3").status, 0);
+  ASSERT_EQ(render("--dir " + dir.string() + " --count 3").status, 0);
   // A fourth pair of another size (the tool checks sizes before corners).
   diffbot::vision::Image small(32, 24);
   small.fill(128, 128, 128);

@@ -13,7 +13,7 @@ for n in /sys/class/video4linux/video*; do echo "/dev/$(basename "$n") $(cat "$n
 cat devices.txt
 cap0=$(node 0 cap) out0=$(node 0 out) cap1=$(node 1 cap) out1=$(node 1 out) cap2=$(node 2 cap) out2=$(node 2 out)
 status=0
-desired="--desired-render 3.8,-0.8,0"
+desired="--desired-left $SHARE/desired_left.png --desired-right $SHARE/desired_right.png"
 pose="1.8,-0.4,0"
 sbs="--width 320 --focal 200 --cx 160"  # each eye half of a 640x480 frame
 
@@ -51,7 +51,8 @@ cat pair.err
 tail -1 pair.jsonl
 
 # One side-by-side device.
-diffbot-vision $desired --stereo "$cap2" $sbs --frames 10 --json >sbs.jsonl 2>sbs.err
+diffbot-vision --desired-left "$SHARE/sbs_desired_left.png" --desired-right "$SHARE/sbs_desired_right.png" \
+  --stereo "$cap2" $sbs --frames 10 --json >sbs.jsonl 2>sbs.err
 echo "$?" >sbs.exit
 echo "side by side: exit $(cat sbs.exit)"
 cat sbs.err

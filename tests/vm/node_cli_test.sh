@@ -20,16 +20,21 @@ expect() {  # expect CODE PATTERN COMMAND...: exit status CODE, exactly one stde
   fi
 }
 tmp="$(mktemp)"
-trap 'rm -f "$tmp"' EXIT
-vision=("$bin/diffbot-vision" --desired-render 3.8,-0.8,0 --render-from-can)
+trap 'rm -rf "$tmp" "$tmp.pairs" "$tmp.profile.yaml"' EXIT
+vision=("$bin/diffbot-vision-sim" --desired-render 3.8,-0.8,0 --render-from-can)
 for prog in "$bin/diffbot-fw" "$bin/diffbot-drive-emu"; do
   expect 2 "^$(basename "$prog"): .*CAN interface 'diffbotnone0'" "$prog" --can diffbotnone0
   expect 2 "^$(basename "$prog"): permission denied opening CAN interface 'vcan0'" "$bin/deny_can_socket" "$prog" --can vcan0
   expect 2 "^--node-id: Value 16 not in range 0 to 15" --usage "$prog" --can vcan0 --node-id 16
 done
-expect 2 "^diffbot-vision: .*CAN interface 'diffbotnone0'" "${vision[@]}" --can diffbotnone0
-expect 2 "^diffbot-vision: permission denied opening CAN interface 'vcan0'" "$bin/deny_can_socket" "${vision[@]}" --can vcan0
-expect 2 "^diffbot-vision: --render-from-can needs --can IFACE" "${vision[@]}"
+expect 2 "^diffbot-vision-sim: .*CAN interface 'diffbotnone0'" "${vision[@]}" --can diffbotnone0
+expect 2 "^diffbot-vision-sim: permission denied opening CAN interface 'vcan0'" "$bin/deny_can_socket" "${vision[@]}" --can vcan0
+expect 2 "^diffbot-vision-sim: --render-from-can needs --can IFACE" "${vision[@]}"
+# The shipped node on recorded pairs: the same one-line answer for an interface it cannot open.
+"$bin/diffbot-vision-sim" --desired-render 3.8,-0.8,0 --render 0,0,0 --save-dir "$tmp.pairs" >/dev/null 2>&1
+shipped=("$bin/diffbot-vision" --desired-left "$tmp.pairs/desired_left.png" --desired-right "$tmp.pairs/desired_right.png" --dir "$tmp.pairs")
+expect 2 "^diffbot-vision: .*CAN interface 'diffbotnone0'" "${shipped[@]}" --can diffbotnone0
+expect 2 "^diffbot-vision: permission denied opening CAN interface 'vcan0'" "$bin/deny_can_socket" "${shipped[@]}" --can vcan0
 expect 2 "^diffbot-fw: --phase-us 10000 must be below --period-us 10000" "$bin/diffbot-fw" --can vcan0 --phase-us 10000
 printf 'schema: 1\nrobot:\n  r: 0.1\n  R: 0.2\n  u_max: 12\n  La: 0\n' >"$tmp.profile.yaml"
 expect 2 "^diffbot-fw: .*profile\.yaml:6: robot\.La = 0 is out of range: the armature inductance in \[1e-06, 10\] H" \

@@ -33,7 +33,7 @@ wait_listener() {
 ip link add dev vcandown type vcan
 : >errors.log
 for iface in can9 vcandown vcan0; do
-  for prog in "diffbot-fw" "diffbot-drive-emu" "diffbot-vision --desired-render 3.8,-0.8,0 --render-from-can"; do
+  for prog in "diffbot-fw" "diffbot-drive-emu" "diffbot-vision-sim --desired-render 3.8,-0.8,0 --render-from-can"; do
     name=${prog%% *}
     if [ "$iface" = vcan0 ]; then
       # shellcheck disable=SC2086
@@ -62,7 +62,7 @@ note "start $(uptime_s)"
 diffbot-drive-emu $common --scenario "$SHARE/paper.yaml" $DRIVE_ARGS >drive.out 2>drive.log &
 drive=$!
 # shellcheck disable=SC2086
-diffbot-vision $common --desired-render 3.8,-0.8,0 --render-from-can $VISION_ARGS >vision1.out 2>vision1.log &
+diffbot-vision-sim $common --desired-render 3.8,-0.8,0 --render-from-can $VISION_ARGS >vision1.out 2>vision1.log &
 vision=$!
 # shellcheck disable=SC2086
 diffbot-fw $common --scenario "$SHARE/paper.yaml" $FW_ARGS >fw.out 2>fw.log &
@@ -96,7 +96,7 @@ if [ "$status" -eq 0 ]; then
   wait "$vision" 2>/dev/null
   sleep_sim "$(awk -v a="$RESTART_AT" -v b="$KILL_AT" 'BEGIN { print a - b }')"
   # shellcheck disable=SC2086
-  diffbot-vision $common --desired-render 3.8,-0.8,0 --render-from-can $VISION_ARGS >vision2.out 2>vision2.log &
+  diffbot-vision-sim $common --desired-render 3.8,-0.8,0 --render-from-can $VISION_ARGS >vision2.out 2>vision2.log &
   vision=$!
   note "vision restarted $(uptime_s)"
   if wait_reference 60000; then

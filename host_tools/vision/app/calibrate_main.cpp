@@ -3,10 +3,11 @@
 //
 //   diffbot-calibrate --dir pairs/ --board 9x6 --square 0.03 --out stereo.yaml
 //   diffbot-calibrate --left 'cap/left_*.png' --right 'cap/right_*.png' --out stereo.yaml --json
-//   diffbot-calibrate --render-dir pairs/ --render-count 20     # rendered pairs of a distorted rig
 //   diffbot-calibrate --left /dev/video0 --right /dev/video2 --capture-count 20 --save-dir pairs/ --out
 //   stereo.yaml diffbot-calibrate --stereo /dev/video0 --width 640 --capture-count 20 --save-dir pairs/   #
 //   capture only
+//
+// Pairs without cameras: diffbot-render-chessboards (the simulator's distorted example rig).
 //
 // Exit status 0, 2 for bad usage or input (one line naming it), 1 otherwise.
 #include <CLI/CLI.hpp>
@@ -22,7 +23,6 @@
 #include <string>
 #include <vector>
 
-#include "camera/chessboard.hpp"
 #include "diffbot/hal/stop_signal.hpp"
 #include "diffbot/vision/frame_pair_source.hpp"
 #include "diffbot/vision/live_pair_source.hpp"
@@ -39,14 +39,11 @@ struct UsageError : std::runtime_error {
 };
 
 struct Options {
-  std::string left, right, dir, out, board = "9x6", render_dir;
+  std::string left, right, dir, out, board = "9x6";
   double square = 0.03;
   double alpha = 0.0;
   bool json = false;
   bool fix_k3 = false;
-  int render_count = 20;
-  std::uint64_t render_seed = 1;
-  double render_noise = 1.0;
   // Live capture (V4L2): --left/--right naming /dev/ devices, or --stereo.
   std::string stereo, save_dir, format = "yuyv";
   int width = 640, height = 480;
@@ -66,71 +63,9 @@ void save_pair(const std::string& dir, std::size_t k, const diffbot::vision::Fra
 }
 
 diffbot::vision::ChessboardSpec parse_board(const std::string& text, double square) {
-  diffbot::vision::ChessboardSpec s;
-  s.square = square;
-  int cols = 0, rows = 0;
-  char x = 0, extra = 0;
-  if (std::sscanf(text.c_str(), "%d%c%d%c", &cols, &x, &rows, &extra) != 3 || (x != 'x' && x != 'X') ||
-      cols < 2 || rows < 2 || cols > 64 || rows > 64) {
-    throw UsageError("--board: expected COLSxROWS inner corners (e.g. 9x6), got '" + text + "'");
-  }
-  s.cols = cols;
-  s.rows = rows;
-  return s;
-}
-
-/// Rendered chessboard pairs of the example distorted rig, and its truth (OpenCV's conventions) as JSON.
-int render_pairs(const Options& o, const diffbot::vision::ChessboardSpec& spec) {
-  diffbot::sim::StereoCameraConfig rig = diffbot::sim::example_lens_rig();
-  rig.noise_std = o.render_noise;
-  rig.seed = o.render_seed;
-  diffbot::sim::Chessboard board;
-  board.cols = spec.cols;
-  board.rows = spec.rows;
-  board.square = spec.square;
-  board.border = spec.square;
-  diffbot::sim::ChessboardRenderer renderer(rig, board);
-  const auto poses = renderer.spread_poses(o.render_count, o.render_seed);
-  if (static_cast<int>(poses.size()) < o.render_count)
-    throw UsageError("--render-count: only " + std::to_string(poses.size()) + " board poses fit the images");
-  fs::create_directories(o.render_dir);
-  Image l, r;
-  for (std::size_t k = 0; k < poses.size(); ++k) {
-    renderer.render(poses[k], diffbot::sim::Eye::kLeft, l);
-    renderer.render(poses[k], diffbot::sim::Eye::kRight, r);
-    char name[32];
-    std::snprintf(name, sizeof name, "_%03zu.png", k);
-    diffbot::vision::write_png((fs::path(o.render_dir) / ("left" + std::string(name))).string(), l);
-    diffbot::vision::write_png((fs::path(o.render_dir) / ("right" + std::string(name))).string(), r);
-  }
-  const Eigen::Matrix3d rot = diffbot::sim::rotation_from_vector(rig.lens.right_rotation);
-  const Eigen::Matrix3d R = rot.transpose();
-  const Eigen::Vector3d T = -R * Eigen::Vector3d(rig.baseline, 0.0, 0.0);
-  const auto dist = [](const diffbot::sim::LensDistortion& d) {
-    return nlohmann::json::array({d.k1, d.k2, d.p1, d.p2, d.k3});
-  };
-  nlohmann::json truth = {
-      {"image_width", rig.width},
-      {"image_height", rig.height},
-      {"focal_px", rig.focal_px},
-      {"cx_opencv", rig.cx - 0.5},
-      {"cy_opencv", rig.cy - 0.5},
-      {"D1", dist(rig.lens.left)},
-      {"D2", dist(rig.lens.right)},
-      {"R", {{R(0, 0), R(0, 1), R(0, 2)}, {R(1, 0), R(1, 1), R(1, 2)}, {R(2, 0), R(2, 1), R(2, 2)}}},
-      {"T", {T.x(), T.y(), T.z()}},
-      {"baseline", rig.baseline},
-      {"board", std::to_string(spec.cols) + "x" + std::to_string(spec.rows)},
-      {"square", spec.square},
-  };
-  const fs::path truth_path = fs::path(o.render_dir) / "truth.json";
-  std::FILE* f = std::fopen(truth_path.string().c_str(), "w");
-  if (!f) throw std::runtime_error("cannot write " + truth_path.string());
-  const std::string text = truth.dump(2) + "\n";
-  std::fputs(text.c_str(), f);
-  std::fclose(f);
-  std::cout << "wrote " << poses.size() << " pairs and truth.json to " << o.render_dir << '\n';
-  return 0;
+  const auto spec = diffbot::vision::parse_chessboard_spec(text, square);
+  if (!spec) throw UsageError("--board: expected COLSxROWS inner corners (e.g. 9x6), got '" + text + "'");
+  return *spec;
 }
 
 double angle_deg(const Eigen::Matrix3d& R) { return Eigen::AngleAxisd(R).angle() * 180.0 / std::numbers::pi; }
@@ -266,25 +201,17 @@ void define_cli(CLI::App& app, Options& o) {
   auto* o_dir = app.add_option("--dir", o.dir, "directory of pairs left_<n>.png, right_<n>.png");
   app.add_option("--board", o.board, "inner corners COLSxROWS")->capture_default_str();
   app.add_option("--square", o.square, "square size [m]")->check(CLI::PositiveNumber)->capture_default_str();
-  auto* o_out = app.add_option("--out", o.out, "calibration file to write (OpenCV YAML)");
+  app.add_option("--out", o.out, "calibration file to write (OpenCV YAML)");
   app.add_option("--alpha", o.alpha, "stereoRectify free scaling: 0 valid pixels only, 1 all pixels")
       ->check(CLI::Range(0.0, 1.0))
       ->capture_default_str();
   app.add_flag("--json", o.json, "one JSON object instead of text");
   app.add_flag("--fix-k3", o.fix_k3,
                "hold the sixth-order radial term k3 at 0 (lenses that are not wide-angle)");
-  auto* o_render =
-      app.add_option("--render-dir", o.render_dir,
-                     "write rendered chessboard pairs of a distorted rig there (and truth.json)");
-  app.add_option("--render-count", o.render_count, "pairs to render")->check(CLI::Range(1, 500));
-  app.add_option("--render-seed", o.render_seed, "seed of the rendered board poses and noise");
-  app.add_option("--render-noise", o.render_noise, "rendered noise, std [grey levels]")
-      ->check(CLI::NonNegativeNumber);
   o_left->needs(o_right);
   o_right->needs(o_left);
   o_dir->excludes(o_left);
   o_stereo->excludes(o_left)->excludes(o_dir);
-  o_render->excludes(o_left)->excludes(o_dir)->excludes(o_out)->excludes(o_stereo);
 }
 
 /// Live capture from the V4L2 cameras of --left/--right or --stereo, then the calibration.
@@ -327,9 +254,8 @@ int run(int argc, char** argv) {
     return code == 0 ? 0 : 2;
   }
   const auto spec = parse_board(o.board, o.square);
-  if (!o.render_dir.empty()) return render_pairs(o, spec);
   if (o.left.empty() && o.dir.empty() && o.stereo.empty())
-    throw UsageError("give --left/--right, --dir or --stereo (or --render-dir)");
+    throw UsageError("give --left/--right, --dir or --stereo");
   const bool live = !o.stereo.empty() || is_device(o.left);
   if (!o.left.empty() && is_device(o.left) != is_device(o.right))
     throw UsageError("--left and --right: two /dev/ cameras or two glob patterns");

@@ -1,5 +1,6 @@
 #include "diffbot/vision/colour_mask.hpp"
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstddef>
@@ -81,6 +82,19 @@ std::optional<HsvRange> learn_colour_range(const Image& patch, const ColourLearn
   HsvImage hsv;
   rgb_to_hsv(patch, hsv);
   return learn_colour_range(hsv, how);
+}
+
+Image uniform_patch(const TargetColour& colour, double gain, int w, int h) {
+  const auto scale = [gain](std::uint8_t c) {
+    return static_cast<std::uint8_t>(std::clamp(std::lround(c * gain), 0L, 255L));
+  };
+  Image patch(w, h);
+  patch.fill(scale(colour.r), scale(colour.g), scale(colour.b));
+  return patch;
+}
+
+HsvRange target_colour_range(const TargetColour& colour, double gain) {
+  return learn_colour_range(uniform_patch(colour, gain)).value_or(HsvRange{});
 }
 
 void compute_mask(const HsvImage& hsv, const HsvRange& range, Mask& out) {

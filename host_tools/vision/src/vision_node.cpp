@@ -19,6 +19,16 @@ void VisionNode::odometry(double x, double y, double theta) {
   have_odom_ = true;
 }
 
+bool VisionNode::on_bus_frame(const hal::CanFrame& frame, const protocol::NodeIds& ids) {
+  protocol::TelemetryPose pose;
+  std::uint8_t counter = 0;
+  if (protocol::identify(frame.id, ids) != protocol::MessageKind::kTelemetryPose ||
+      protocol::decode(frame, ids, pose, counter) != protocol::DecodeStatus::kOk)
+    return false;
+  odometry(pose.x, pose.y, pose.theta);
+  return true;
+}
+
 FrameReport VisionNode::process(const Image& left, const Image& right, double t) {
   FrameReport r;
   r.frame = frame_++;

@@ -50,6 +50,18 @@ struct ColourLearning {
                                                          const ColourLearning& how = {});
 [[nodiscard]] std::optional<HsvRange> learn_colour_range(const Image& patch, const ColourLearning& how = {});
 
+/// The printed target's circle colour (sRGB): what the board of docs/vision.md is printed in, and what the
+/// simulator renders.
+struct TargetColour {
+  std::uint8_t r = 200, g = 30, b = 40;
+};
+
+/// A w x h patch of one colour scaled by `gain`: a reference patch of the target as a camera would show it.
+[[nodiscard]] Image uniform_patch(const TargetColour& colour, double gain = 1.0, int w = 16, int h = 16);
+
+/// The range learned from a 16 x 16 uniform_patch() of `colour`; the default range when it is achromatic.
+[[nodiscard]] HsvRange target_colour_range(const TargetColour& colour = {}, double gain = 1.0);
+
 /// mask(x, y) = 1 where the pixel lies in `range`, else 0. Resizes `out`. O(pixels), no other allocation.
 void compute_mask(const HsvImage& hsv, const HsvRange& range, Mask& out);
 

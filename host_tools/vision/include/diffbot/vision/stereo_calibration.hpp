@@ -11,6 +11,7 @@
 /// The library target diffbot_stereo_calibration carries the OpenCV dependency; this header does not.
 
 #include <Eigen/Core>
+#include <cstdio>
 #include <optional>
 #include <string>
 #include <vector>
@@ -60,6 +61,18 @@ struct ChessboardSpec {
   int rows = 6;          ///< inner corners per column
   double square = 0.03;  ///< [m]
 };
+
+/// "COLSxROWS" inner corners (2..64 each, e.g. "9x6") with squares of `square` metres; nullopt otherwise.
+[[nodiscard]] inline std::optional<ChessboardSpec> parse_chessboard_spec(const std::string& text,
+                                                                         double square) {
+  int cols = 0, rows = 0;
+  char x = 0, extra = 0;
+  if (std::sscanf(text.c_str(), "%d%c%d%c", &cols, &x, &rows, &extra) != 3 || (x != 'x' && x != 'X') ||
+      cols < 2 || rows < 2 || cols > 64 || rows > 64) {
+    return std::nullopt;
+  }
+  return ChessboardSpec{cols, rows, square};
+}
 
 /// The inner corners of the board, refined to sub-pixel (OpenCV convention, row by row as OpenCV orders
 /// them); nullopt when the whole pattern is not found.

@@ -8,6 +8,8 @@
 #include <cstdint>
 
 #include "diffbot/core/pose_planner.hpp"
+#include "diffbot/hal/can.hpp"
+#include "diffbot/protocol/messages.hpp"
 #include "diffbot/vision/reference_sink.hpp"
 #include "diffbot/vision/stereo_pipeline.hpp"
 
@@ -56,6 +58,9 @@ class VisionNode {
   /// A fix pairs its frame with the latest odometry given before process(): the sample at or before the
   /// frame's time.
   void odometry(double x, double y, double theta);
+  /// A frame from the bus: the controller's TelemetryPose (its CRC and counter checked) is the odometry
+  /// above; every other frame is ignored. The one place the node decodes it. True when it was taken.
+  bool on_bus_frame(const hal::CanFrame& frame, const protocol::NodeIds& ids);
 
   /// Processes the pair taken at time t. O(pixels).
   FrameReport process(const Image& left, const Image& right, double t);

@@ -1,4 +1,4 @@
-#include "live_run.hpp"
+#include "diffbot/vision_node/live_run.hpp"
 
 #include <chrono>
 #include <iostream>

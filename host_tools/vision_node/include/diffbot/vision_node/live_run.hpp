@@ -1,6 +1,6 @@
 #pragma once
 /// diffbot-vision on live V4L2 pairs (--left/--right /dev/videoN or --stereo): the capture loop, kept apart
-/// from the file and render modes of vision_main.cpp.
+/// from the runs on files (node_run.hpp).
 
 #include <cstddef>
 #include <optional>
