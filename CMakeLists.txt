@@ -42,3 +42,7 @@ else()
     add_subdirectory(tests)
   endif()
 endif()
+
+# The link graph tests/architecture checks against the layer rule (docs/architecture.md).
+include(DiffbotLinkGraph)
+diffbot_write_link_graph(${CMAKE_BINARY_DIR}/link_graph.tsv)
