@@ -8,7 +8,7 @@ add_subdirectory(camera)
 # CAN nodes and the robot loop around the firmware task.
 add_library(diffbot_sim_headers INTERFACE)
 target_include_directories(diffbot_sim_headers INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(diffbot_sim_headers INTERFACE diffbot_core diffbot_app)
+target_link_libraries(diffbot_sim_headers INTERFACE diffbot_core diffbot_app diffbot_board_common)
 
 add_library(diffbot_sim STATIC
   plant/plant.cpp

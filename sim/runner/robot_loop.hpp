@@ -8,7 +8,8 @@
 ///                     protocol (runner/virtual_bus_world.hpp, host only).
 /// Around the task, at the world's step: the bench node (enable, clear, e-stop), the reference node (the
 /// planner of planner.type fed by the truth, or the vision pipeline on rendered images), the drives sampling
-/// on the period boundary, the task ticking phase_us after it, the disturbance torque, the plant.
+/// on the period boundary, the task ticking phase_us after it, the disturbance torque, the plant. The
+/// synchronous period is the board's (board/control_loop.hpp's await_sync_due), its wait one world step.
 ///
 /// Header-only, no allocation, no exceptions: the emulated MCU runs the same loop.
 
@@ -17,6 +18,7 @@
 
 #include "bus/ideal_bus.hpp"
 #include "diffbot/app/control_task.hpp"
+#include "diffbot/board/control_loop.hpp"
 #include "diffbot/core/pose_planner.hpp"
 #include "nodes/bench_node.hpp"
 #include "nodes/reference_source.hpp"
@@ -143,6 +145,24 @@ template <class Status>
   return r;
 }
 
+/// The synchronous period of board/control_loop.hpp in the simulated world: the task on the world's ports,
+/// the controller's oscillator as the clock, and one world step (`step()`) as the wait for an interrupt.
+template <class Task, class World, class Step>
+struct SimulatedPeriod {
+  Task& task;
+  World& world;
+  const LoopSchedule& schedule;
+  Step step;
+  const std::uint64_t& t;  ///< the world's time [us]
+
+  void begin_period(std::uint64_t now_us) { task.begin_period(world.motors(), now_us); }
+  bool poll(std::uint64_t now_us) { return task.poll(world.task_port(), world.motors(), now_us); }
+  [[nodiscard]] bool sync() const { return true; }
+  [[nodiscard]] std::uint32_t sync_deadline_us() const { return task.config().sync_deadline_us; }
+  [[nodiscard]] std::uint64_t now_us() const { return schedule.controller.local(t); }
+  void wait_until(std::uint64_t /*deadline_us*/) { step(); }
+};
+
 /// Runs s.ticks control periods. Each loop step: the bus delivers what is due, the bench node and the
 /// drives act, the reference node sends on its own clock, and the controller, on its own clock, starts a
 /// period (synchronous: asks the drives to sample) and computes when it is due. `disturbance(t_us)` gives
@@ -156,7 +176,7 @@ void run_robot(World& world, Task& task, References& references, BenchNode<typen
   hal::CanRxFrame ignored;
   NodeTimer release(s.period_us, s.phase_us);
   std::uint64_t ticks = 0;
-  bool open = false;  // a period has started and its computation is pending
+  std::uint64_t t = 0;  // the world's time
   TickRecord pending{};
   bool has_pending = false;
   std::uint64_t pending_at = 0;
@@ -165,7 +185,7 @@ void run_robot(World& world, Task& task, References& references, BenchNode<typen
     sink(pending, task);
     has_pending = false;
   };
-  const auto compute = [&](std::uint64_t t, std::uint64_t now) {
+  const auto compute = [&](std::uint64_t now) {
     probe(LoopStage::kTickStart);
     task.tick(world.task_port(), world.motors(), now, probe);
     probe(LoopStage::kTickEnd);
@@ -177,9 +197,10 @@ void run_robot(World& world, Task& task, References& references, BenchNode<typen
     if (s.actuation_delay_us == 0) flush();
     refs = ReferencePoll{};
     ++ticks;
-    open = false;
   };
-  for (std::uint64_t t = 0; ticks < s.ticks; t += s.step_us) {
+  // A world step up to the controller: the bus delivers, the bench node and the drives act, the command
+  // pending since the last tick reaches the drives, and the companion computer hears and sends on its clock.
+  const auto step_begin = [&] {
     probe(LoopStage::kStepStart);
     world.at(t);
     bench.poll(world.bench_port(), t);
@@ -197,18 +218,27 @@ void run_robot(World& world, Task& task, References& references, BenchNode<typen
       refs.frame = refs.frame || p.frame;
       refs.estimate = refs.estimate || p.estimate;
     }
-    const std::uint64_t now = s.controller.local(t);
-    if (release.due(now, s.controller)) {
-      // A period still pending at the next release is computed first: the task never skips a tick.
-      if (open && ticks < s.ticks) compute(t, now);
-      if (ticks == s.ticks) break;
-      tau = disturbance(t);
-      if (s.sync) task.begin_period(world.motors(), now);
-      open = true;
-    }
-    if (open && (!s.sync || task.poll(world.task_port(), world.motors(), now))) compute(t, now);
+  };
+  // ... and after it: the plant moves on by one step.
+  const auto step_end = [&] {
     world.advance(static_cast<double>(s.step_us) * 1e-6, tau);
     probe(LoopStage::kStepEnd);
+    t += s.step_us;
+  };
+  SimulatedPeriod period{task, world, s,
+                         [&] {
+                           step_end();
+                           step_begin();
+                         },
+                         t};
+  for (; ticks < s.ticks; step_end()) {
+    step_begin();
+    const std::uint64_t now = s.controller.local(t);
+    if (!release.due(now, s.controller)) continue;
+    tau = disturbance(t);
+    // The synchronous period through the board's driver: the Sync goes out, the world steps until the
+    // task says its computation is due (both samples in, or the deadline); free-running: at the release.
+    compute(s.sync ? board::await_sync_due(period, period, period, now) : now);
   }
   if (has_pending) flush();
 }
