@@ -14,8 +14,8 @@ add_library(diffbot_sim STATIC
   plant/plant.cpp
   runner/run.cpp
   runner/run_virtual_bus.cpp
-  runner/vision_references.cpp
-  runner/controller_dispatch.cpp
+  nodes/vision_references.cpp
+  scenario/controller_dispatch.cpp
   runner/ablation.cpp
   runner/table1.cpp
   runner/timing_sweep.cpp

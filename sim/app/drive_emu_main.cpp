@@ -33,7 +33,7 @@
 #include "diffbot/hal/stop_signal.hpp"
 #include "nodes/drive_emulator.hpp"
 #include "nodes/vesc_emulator.hpp"
-#include "scenario/node_configs.hpp"
+#include "runner/node_configs.hpp"
 #include "scenario/scenario_keys.hpp"
 
 namespace {

@@ -1,11 +1,11 @@
 #pragma once
 /// A bus port as a node with its own clock sees it: receive timestamps converted from the world's time to
-/// the node's (runner/node_clock.hpp). Everything else passes through. Header-only.
+/// the node's (bus/node_clock.hpp). Everything else passes through. Header-only.
 
 #include <cstddef>
 
+#include "bus/node_clock.hpp"
 #include "diffbot/hal/can.hpp"
-#include "runner/node_clock.hpp"
 
 namespace diffbot::sim {
 

@@ -14,13 +14,13 @@
 #include <cstdint>
 #include <stdexcept>
 
+#include "bus/node_clock.hpp"
 #include "diffbot/hal/can.hpp"
 #include "diffbot/protocol/checked_receive.hpp"
 #include "diffbot/protocol/e2e.hpp"
 #include "diffbot/protocol/messages.hpp"
 #include "plant/plant.hpp"
 #include "plant/plant_drive.hpp"
-#include "runner/node_clock.hpp"
 
 namespace diffbot::sim {
 

@@ -27,11 +27,11 @@
 #include <stdexcept>
 #include <string>
 
+#include "bus/node_clock.hpp"
 #include "diffbot/hal/can.hpp"
 #include "diffbot/protocol/vesc.hpp"
 #include "plant/plant.hpp"
 #include "plant/plant_drive.hpp"
-#include "runner/node_clock.hpp"
 
 namespace diffbot::sim {
 

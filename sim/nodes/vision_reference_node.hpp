@@ -11,7 +11,7 @@
 #include "diffbot/protocol/e2e.hpp"
 #include "diffbot/protocol/messages.hpp"
 #include "nodes/reference_source.hpp"
-#include "runner/vision_references.hpp"
+#include "nodes/vision_references.hpp"
 
 namespace diffbot::sim {
 

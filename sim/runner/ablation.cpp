@@ -5,8 +5,8 @@
 #include <fstream>
 #include <iostream>
 
-#include "runner/controller_dispatch.hpp"
 #include "runner/report.hpp"
+#include "scenario/controller_dispatch.hpp"
 #include "scenario/scenario_keys.hpp"
 
 namespace diffbot::sim {

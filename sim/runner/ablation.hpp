@@ -10,8 +10,8 @@
 #include <nlohmann/json.hpp>
 
 #include "runner/run.hpp"
-#include "runner/scenario.hpp"
 #include "runner/table1.hpp"
+#include "scenario/scenario.hpp"
 
 namespace diffbot::sim {
 

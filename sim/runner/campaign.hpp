@@ -19,10 +19,10 @@
 
 #include <nlohmann/json.hpp>
 
-#include "runner/controller_dispatch.hpp"
 #include "runner/metrics.hpp"
 #include "runner/run.hpp"
-#include "runner/scenario.hpp"
+#include "scenario/controller_dispatch.hpp"
+#include "scenario/scenario.hpp"
 
 namespace diffbot::sim {
 

@@ -9,8 +9,8 @@
 
 #include "runner/metrics.hpp"
 #include "runner/run.hpp"
-#include "runner/scenario.hpp"
 #include "runner/tick_record.hpp"
+#include "scenario/scenario.hpp"
 
 namespace diffbot::sim {
 

@@ -13,10 +13,10 @@
 #include "nodes/bench_node.hpp"
 #include "nodes/reference_source.hpp"
 #include "nodes/vision_reference_node.hpp"
+#include "runner/node_configs.hpp"
 #include "runner/robot_loop.hpp"
 #include "runner/run.hpp"
-#include "runner/scenario.hpp"
-#include "scenario/node_configs.hpp"
+#include "scenario/scenario.hpp"
 
 namespace diffbot::sim {
 

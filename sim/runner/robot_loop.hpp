@@ -17,13 +17,13 @@
 #include <cstdint>
 
 #include "bus/ideal_bus.hpp"
+#include "bus/node_clock.hpp"
 #include "diffbot/app/control_task.hpp"
 #include "diffbot/board/control_loop.hpp"
 #include "diffbot/core/pose_planner.hpp"
 #include "nodes/bench_node.hpp"
 #include "nodes/reference_source.hpp"
 #include "plant/plant_drive.hpp"
-#include "runner/node_clock.hpp"
 #include "runner/tick_record.hpp"
 
 namespace diffbot::sim {

@@ -14,8 +14,8 @@
 #include <vector>
 
 #include "runner/metrics.hpp"
-#include "runner/scenario.hpp"
 #include "runner/tick_record.hpp"
+#include "scenario/scenario.hpp"
 
 namespace diffbot::sim {
 

@@ -9,9 +9,9 @@
 #include <utility>
 #include <vector>
 
-#include "runner/controller_dispatch.hpp"
 #include "runner/robot.hpp"
 #include "runner/run.hpp"
+#include "scenario/controller_dispatch.hpp"
 
 namespace diffbot::sim {
 

@@ -9,8 +9,8 @@
 #include "bus/local_time_port.hpp"
 #include "diffbot/app/drive_link.hpp"
 #include "diffbot/hal/virtual_can.hpp"
+#include "runner/node_configs.hpp"
 #include "runner/robot.hpp"
-#include "scenario/node_configs.hpp"
 
 namespace diffbot::sim {
 

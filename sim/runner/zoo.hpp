@@ -17,9 +17,9 @@
 
 #include "diffbot/core/robot_profile.hpp"
 #include "plant/plant_model.hpp"
-#include "runner/controller_dispatch.hpp"
 #include "runner/run.hpp"
-#include "runner/scenario.hpp"
+#include "scenario/controller_dispatch.hpp"
+#include "scenario/scenario.hpp"
 
 namespace diffbot::sim {
 

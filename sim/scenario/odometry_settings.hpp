@@ -7,7 +7,7 @@
 
 #include "diffbot/app/odometry.hpp"
 #include "diffbot/app/vesc_drives.hpp"
-#include "runner/scenario.hpp"
+#include "scenario/scenario.hpp"
 #include "scenario/scenario_keys.hpp"
 
 namespace diffbot::sim {

@@ -3,7 +3,7 @@
 /// believes about the robot, and the robot the simulator drives.
 
 #include "diffbot/core/robot_profile.hpp"
-#include "runner/scenario.hpp"
+#include "scenario/scenario.hpp"
 
 namespace diffbot::sim {
 

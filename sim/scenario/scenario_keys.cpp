@@ -16,7 +16,7 @@
 #include <type_traits>
 
 #include "diffbot/config/yaml_file.hpp"
-#include "runner/controller_dispatch.hpp"
+#include "scenario/controller_dispatch.hpp"
 #include "scenario/odometry_settings.hpp"
 #include "scenario/target_placement.hpp"
 

@@ -14,7 +14,7 @@
 #include <string>
 #include <vector>
 
-#include "runner/scenario.hpp"
+#include "scenario/scenario.hpp"
 
 namespace diffbot::sim {
 

@@ -5,7 +5,7 @@
 
 #include <Eigen/Core>
 
-#include "runner/scenario.hpp"
+#include "scenario/scenario.hpp"
 
 namespace diffbot::sim {
 

@@ -16,6 +16,8 @@ add_test(NAME architecture.layers_rejects_forbidden_include
          COMMAND ${Python3_EXECUTABLE} ${_dir}/check_layers_selftest.py forbidden)
 add_test(NAME architecture.layers_rejects_sim_in_a_shipped_program
          COMMAND ${Python3_EXECUTABLE} ${_dir}/check_layers_selftest.py shipped)
+add_test(NAME architecture.layers_rejects_sim_back_edges
+         COMMAND ${Python3_EXECUTABLE} ${_dir}/check_layers_selftest.py sim_stack)
 add_test(NAME architecture.layers_rejects_unresolved_include
          COMMAND ${Python3_EXECUTABLE} ${_dir}/check_layers_selftest.py unresolved)
 add_test(NAME architecture.layers_rejects_file_outside_components
@@ -32,6 +34,7 @@ set_tests_properties(architecture.links architecture.links_rejects_upward_edges
                      PROPERTIES LABELS "unit;architecture" TIMEOUT 60)
 set_tests_properties(architecture.layers architecture.layers_rejects_forbidden_include
                      architecture.layers_rejects_sim_in_a_shipped_program
+                     architecture.layers_rejects_sim_back_edges
                      architecture.layers_rejects_unresolved_include
                      architecture.layers_rejects_file_outside_components
                      architecture.layers_rejects_malformed_rule

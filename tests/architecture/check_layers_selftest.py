@@ -3,6 +3,7 @@
 
   check_layers_selftest.py forbidden   a firmware -> sim and a host_tools -> sim include are reported
   check_layers_selftest.py shipped     a shipped program (diffbot-vision, diffbot-canframe) including sim is reported
+  check_layers_selftest.py sim_stack   each back-edge the simulator's folders once had is reported again
   check_layers_selftest.py unresolved  a quoted include that names no file is reported
   check_layers_selftest.py unplaced    a source file under no component's path is reported
   check_layers_selftest.py malformed   broken rule blocks and bad usage exit 2
@@ -63,11 +64,11 @@ def expect_new_lines(root: Path, baseline: list[str], expected: list[str]) -> No
 def case_forbidden(root: Path, baseline: list[str]) -> None:
     task = "firmware/app/include/diffbot/app/control_task.hpp"
     tool = "host_tools/vision/include/diffbot/vision/stereo_pipeline.hpp"
-    n_task = append_line(root, task, '#include "runner/scenario.hpp"')
+    n_task = append_line(root, task, '#include "scenario/scenario.hpp"')
     n_tool = append_line(root, tool, '#include "camera/stereo_camera.hpp"')
     expect_new_lines(root, baseline, [
-        f"{task}:{n_task}: app may not include sim/runner/scenario.hpp (sim)",
-        f"{tool}:{n_tool}: host-tools may not include sim/camera/stereo_camera.hpp (sim)",
+        f"{task}:{n_task}: app may not include sim/scenario/scenario.hpp (sim-scenario)",
+        f"{tool}:{n_tool}: host-tools may not include sim/camera/stereo_camera.hpp (sim-camera)",
     ])
 
 
@@ -75,11 +76,32 @@ def case_shipped(root: Path, baseline: list[str]) -> None:
     vision = "host_tools/vision/app/vision_main.cpp"
     canframe = "host_tools/canbench/canframe_main.cpp"
     n_vision = append_line(root, vision, '#include "camera/camera_bridge.hpp"')
-    n_canframe = append_line(root, canframe, '#include "runner/scenario.hpp"')
+    n_canframe = append_line(root, canframe, '#include "scenario/scenario.hpp"')
     expect_new_lines(root, baseline, [
-        f"{vision}:{n_vision}: programs may not include sim/camera/camera_bridge.hpp (sim)",
-        f"{canframe}:{n_canframe}: programs may not include sim/runner/scenario.hpp (sim)",
+        f"{vision}:{n_vision}: programs may not include sim/camera/camera_bridge.hpp (sim-camera)",
+        f"{canframe}:{n_canframe}: programs may not include sim/scenario/scenario.hpp (sim-scenario)",
     ])
+
+
+def case_sim_stack(root: Path, baseline: list[str]) -> None:
+    # nodes -> runner, bus -> runner, scenario -> runner, scenario -> nodes, plant -> scenario: the stack is
+    # plant, camera, bus, then scenario, then nodes, then runner (docs/architecture.md).
+    edges = [
+        ("sim/nodes/drive_emulator.hpp", "runner/robot_loop.hpp", "sim-nodes", "sim/runner/robot_loop.hpp",
+         "sim-runner"),
+        ("sim/bus/local_time_port.hpp", "runner/tick_record.hpp", "sim-bus", "sim/runner/tick_record.hpp",
+         "sim-runner"),
+        ("sim/scenario/odometry_settings.hpp", "runner/node_configs.hpp", "sim-scenario",
+         "sim/runner/node_configs.hpp", "sim-runner"),
+        ("sim/scenario/target_placement.hpp", "nodes/bench_node.hpp", "sim-scenario", "sim/nodes/bench_node.hpp",
+         "sim-nodes"),
+        ("sim/plant/plant.hpp", "scenario/scenario.hpp", "sim-plant", "sim/scenario/scenario.hpp", "sim-scenario"),
+    ]
+    expected = []
+    for includer, name, src, target, dst in edges:
+        n = append_line(root, includer, f'#include "{name}"')
+        expected.append(f"{includer}:{n}: {src} may not include {target} ({dst})")
+    expect_new_lines(root, baseline, expected)
 
 
 def case_unresolved(root: Path, baseline: list[str]) -> None:
@@ -128,6 +150,7 @@ def case_malformed(root: Path, baseline: list[str]) -> None:
 CASES = {
     "forbidden": case_forbidden,
     "shipped": case_shipped,
+    "sim_stack": case_sim_stack,
     "unresolved": case_unresolved,
     "unplaced": case_unplaced,
     "malformed": case_malformed,

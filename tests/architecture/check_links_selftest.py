@@ -62,9 +62,9 @@ def main() -> int:
         write(graph, with_links(CLEAN, "diffbot_vision_node", "diffbot_camera"))
         status, out, _ = run(graph)
         expected = {
-            "diffbot-vision (programs) may not link diffbot_camera (sim): diffbot-vision -> diffbot_vision_node "
+            "diffbot-vision (programs) may not link diffbot_camera (sim-camera): diffbot-vision -> diffbot_vision_node "
             "-> diffbot_camera",
-            "diffbot_vision_node (host-tools) may not link diffbot_camera (sim): diffbot_vision_node -> "
+            "diffbot_vision_node (host-tools) may not link diffbot_camera (sim-camera): diffbot_vision_node -> "
             "diffbot_camera",
         }
         if status != 1 or set(out) != expected:

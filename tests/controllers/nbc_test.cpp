@@ -8,8 +8,8 @@
 
 #include "closed_loop_support.hpp"
 #include "diffbot/core/baseline_defaults.hpp"
-#include "runner/controller_dispatch.hpp"
 #include "runner/robot.hpp"
+#include "scenario/controller_dispatch.hpp"
 
 namespace diffbot::core {
 namespace {

@@ -14,8 +14,8 @@
 #include <vector>
 
 #include "camera/stereo_camera.hpp"
+#include "nodes/vision_references.hpp"
 #include "runner/campaign.hpp"
-#include "runner/vision_references.hpp"
 #include "scenario/target_placement.hpp"
 
 namespace diffbot::sim {

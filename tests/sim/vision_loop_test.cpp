@@ -5,9 +5,9 @@
 #include <cmath>
 
 #include "camera/stereo_camera.hpp"
+#include "nodes/vision_references.hpp"
 #include "runner/metrics.hpp"
 #include "runner/run.hpp"
-#include "runner/vision_references.hpp"
 #include "scenario/scenario_keys.hpp"
 #include "tracking_bars.hpp"
 

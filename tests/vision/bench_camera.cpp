@@ -35,7 +35,7 @@ void BM_RenderPair(benchmark::State& state) {
 }
 void BM_RenderPairHidden(benchmark::State& state) {
   sim::StereoCameraConfig c;
-  sim::Occluder screen;  // as sim/runner/vision_references.cpp: 0.1 m in front of the board, 1 m wider
+  sim::Occluder screen;  // as sim/nodes/vision_references.cpp: 0.1 m in front of the board, 1 m wider
   const Eigen::Vector2d normal(std::cos(c.target.facing), std::sin(c.target.facing));
   screen.position = c.target.position + 0.1 * normal;
   screen.facing = c.target.facing;

@@ -28,7 +28,7 @@
 #include "diffbot/board/control_loop.hpp"
 #include "diffbot/config/robot_profile_file.hpp"
 #include "diffbot/hal/stop_signal.hpp"
-#include "scenario/node_configs.hpp"
+#include "runner/node_configs.hpp"
 #include "scenario/robot_profiles.hpp"
 #include "scenario/scenario_keys.hpp"
 

@@ -13,7 +13,7 @@
 #include "camera/stereo_camera.hpp"
 #include "diffbot/vision/stereo_pipeline.hpp"
 #include "diffbot/vision/vision_node.hpp"
-#include "runner/scenario.hpp"
+#include "scenario/scenario.hpp"
 
 namespace diffbot::sim {
 

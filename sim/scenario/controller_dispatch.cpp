@@ -1,4 +1,4 @@
-#include "runner/controller_dispatch.hpp"
+#include "scenario/controller_dispatch.hpp"
 
 namespace diffbot::sim {
 

@@ -1,4 +1,4 @@
-#include "runner/vision_references.hpp"
+#include "nodes/vision_references.hpp"
 
 #include <cmath>
 #include <stdexcept>

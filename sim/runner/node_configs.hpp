@@ -17,8 +17,8 @@
 #include "plant/plant.hpp"
 #include "plant/plant_drive.hpp"
 #include "runner/robot_loop.hpp"
-#include "runner/scenario.hpp"
 #include "scenario/odometry_settings.hpp"
+#include "scenario/scenario.hpp"
 #include "scenario/scenario_keys.hpp"
 
 namespace diffbot::sim {

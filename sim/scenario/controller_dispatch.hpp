@@ -12,7 +12,7 @@
 #include "diffbot/core/baseline_defaults.hpp"
 #include "diffbot/core/defaults.hpp"  // settings_cast.hpp needs the planner and reference types
 #include "diffbot/core/settings_cast.hpp"
-#include "runner/scenario.hpp"
+#include "scenario/scenario.hpp"
 
 namespace diffbot::sim {
 
