@@ -1,40 +1,9 @@
 #pragma once
 /// Synthetic stereo camera: renders the left and right RGB images of a planar target carrying coloured
-/// circles, seen from the robot's true pose, for the closed loop on the host.
-///
-/// Geometry. World: x forward, y left, z up, robot pose [x, y, theta]. The rig centre is mounted at
-/// (mount_forward, mount_left, mount_height) in the robot frame with its optical axes along the robot's
-/// heading and horizontal (the paper's Fig. 5: parallel axes); the left camera is baseline / 2 to the left of
-/// the rig centre, the right one baseline / 2 to the right. Pinhole projection u = cx + f X / Z,
-/// v = cy + f Y / Z in the camera frame (Z forward, X right, Y down); pixel (0, 0) covers [0, 1) x [0, 1).
-/// The scene: the target (a rectangle board with circles on it), optional rectangular occluders, the floor
-/// (z = 0) below the horizon and a uniform wall above it.
-///
-/// Image formation. Each pixel takes the colour of the surface at its corners when all four corners see the
-/// same surface. Pixels whose corners differ, and their neighbours (an edge can bulge into a pixel between
-/// two corners), are anti-aliased by area coverage:
-///   - on a circle edge (the usual case: a pixel on the board front touching one circle), the covered
-///     fraction is computed exactly along each of n = supersampling sub-rows: a circle on a plane is a conic
-///     in the image, so along a row "inside" is a quadratic inequality in u, solved in closed form; the
-///     sub-rows are averaged (midpoint rule in v). This applies when all four corners see the board front or
-///     that circle, the image box of no other circle touches the pixel, and no occluder can be in front of
-///     the board in it: the image of the part of each occluder on the camera's side of the board's plane
-///     (or within a hair beyond it, against rounding) does not reach into the pixel. So an occluder wholly
-///     behind the board, behind the camera or out of view changes none of these pixels;
-///   - anywhere else (board and occluder outlines, the horizon, two circles in one pixel, an occluder that
-///     may be in front of the board in it) the pixel is supersampled on an n x n grid (4 x 4 away from
-///     circles).
-/// Then a brightness gain (optionally varying linearly across the image), seeded Gaussian noise per channel,
-/// and rounding to 8 bits.
-///
-/// Cost. The image is formed row by row, and the work is where the edges are: corner classes by intervals
-/// (by segments on rows where an occluder may be seen), edge levels and their 3 x 3 dilation in a ring of
-/// three rows, uniform runs left as they were in the row above when their class is the same, each circle's
-/// quadratic solved once per sub-row for the whole row, a supersampled pixel decided at once when the
-/// board's half-plane residuals have one sign over it beyond a tolerance far above rounding (point tests
-/// only inside that band, occluders and circle boxes). The last stage runs in SSE2 / AVX2 / AVX-512 kernels
-/// picked at run time (camera/row_output.hpp). All of it gives the bytes of the direct per-pixel formulation
-/// (tested against it).
+/// circles, seen from the robot's true pose, for the closed loop on the host. Its geometry, how a pixel is
+/// formed (exact circle coverage, supersampling elsewhere, gain, noise) and where the cost goes:
+/// docs/vision.md, "The rendered camera: geometry, image formation, cost". Deterministic: the same
+/// configuration and calls give the same bytes on every CPU.
 
 #include <Eigen/Core>
 #include <cstdint>

@@ -1,39 +1,9 @@
 #pragma once
 /// Inverse optimal neural controller (IONC): the RHONN identifier (24) trained by EKF (17)-(20), the block
-/// transform (25)-(32) and the inverse optimal law (33) on the current block. The choices the paper leaves
-/// open, and the measurements behind them: docs/ionc_design.md.
-///
-/// One-step-ahead desired values. chi_1delta,k+1.. come from the reference generator's window. The desired
-/// wheel speeds one tick ahead, chi_2delta,k+1, are the block-1 law evaluated at the neural prediction of the
-/// pose at k+1 (which does not depend on u_k, so it is exact in the model). The desired currents one tick
-/// ahead, chi_3delta,k+1, are the block-2 law evaluated at the predicted pose and wheel speeds at k+1, with
-/// the current at k+1 taken as chi_3delta,k (the value the current loop drives to); LookAhead::kHold instead
-/// uses chi_3delta,k+1 = chi_3delta,k.
-///
-/// Reference look-ahead. With `twist_ahead` (default) and when the input carries them, chi_1delta,k+2 and k+3
-/// are integrated from chi_1delta,k+1 with the generator's predicted twists of k+1 and k+2 (the limiter
-/// applied to the command held) instead of the window's held twist, so that the look-ahead does not lag by
-/// one tick of reference acceleration while the limiter ramps the twist (the start). They are exact as long
-/// as the command does not change. chi_1delta,k and k+1 are the window's.
-///
-/// Tracking form of (33). Model (2) assumes f(0) = 0. The current block's drift does not vanish at zero
-/// tracking error: holding a current takes a voltage. With `feedforward` (default) the law is applied to the
-/// shifted input u = u_eq + u_bar, where u_eq cancels the neural drift so that z_3,k+1 = z_3,k + g u_bar, and
-/// u_bar is (33) with f = z_3,k; V_bar of Definition 1 then uses u_bar. Without it, (33) is applied literally
-/// with f = w_3 phi_3 - chi_3delta,k+1 and u the whole voltage, which leaves a steady current error of
-/// 2R (2R + g^T P g)^-1 f.
-///
-/// Sample age. The drives sample before the voltage of this tick takes effect: by IoncInput::sample_age,
-/// while the previous tick's voltage is still applied. With `predict_to_actuation` (default) the measured
-/// state is moved forward to the moment of actuation with that voltage (AgePredictor: the nominal drive
-/// model's exact step over the age), and the whole law, the training included, runs on the predicted state,
-/// so that the identifier learns steps from actuation to actuation. Without it a sample older than about
-/// T/2 makes the current block's inversion unstable (docs/ionc_design.md, "Sample age").
-///
-/// The paper as printed. IoncStructure::kPaper configures the identifier (24) without the known structure,
-/// with the printed fixed weights and random initial weights (RhonnSettings::weight_seed), (33) applied
-/// literally (no feedforward) and no lateral term, whatever the individual settings say; every other setting
-/// stays as given (docs/reproduction.md).
+/// transform (25)-(32) and the inverse optimal law (33) on the current block. What each step computes and why
+/// (the one-step-ahead desired values, the reference look-ahead, the tracking form of (33), the sample age,
+/// the paper as printed): docs/ionc_design.md, "How a step computes its control"; the choices the paper
+/// leaves open and the measurements behind them: the rest of that page.
 ///
 /// Contract: step() is O(1), allocation-free, non-blocking and never throws; non-finite inputs yield u = 0
 /// and valid = false. Call from the control task only.

@@ -1,34 +1,9 @@
 #pragma once
-/// Neural backstepping baseline (NBC): discrete-time backstepping on the block-strict-feedback form of the
-/// robot, each virtual control approximated by a high-order neural unit (hon.hpp) trained online by its own
-/// EKF, after Alanis, Sanchez, Loukianov, "Discrete-time adaptive backstepping nonlinear control via
-/// high-order neural networks", IEEE Trans. Neural Networks 18(4), 2007. No plant parameter is used: the
-/// units learn the kinematic, mechanical and electrical inverses. Equations, the derivation of the training
-/// error and the effect of the prior: docs/controller_comparison.md, "NBC".
-///
-/// Blocks: pose <- wheel speeds (alpha_1) <- currents (alpha_2) <- voltages (u = alpha_3), per wheel j.
-/// Desired error dynamics z_i,k+1 = K_i z_i,k give each block a demand per second:
-///   block 1: the pose target chi_1delta,k+1 + K_1 z_1,k (heading steered by the lateral error as in IONC),
-///            minus the pose, in the robot frame: a = (a_v, a_omega) [m/s, rad/s];
-///   block 2: b_j = (alpha_1j,k+1 + K_2 z_2j - nu_j) / T [rad/s^2];   block 3: c_j = (alpha_2j,k+1 + K_3 z_3j
-///            - i_j) / T [A/s].
-/// The units (w: adapted weights plus prior; sigma_1 = +1, sigma_2 = -1, o: the other wheel), whose terms
-/// make the ideal virtual controls of model (1) exactly representable:
-///   alpha_1j = w^T [a_v, sigma_j a_omega]
-///   alpha_2j = w^T [b_j, b_o, nu_j, sigma_j (nu_1 - nu_2) nu_o, 1]      (inertia, damping, Coriolis, load)
-///   u_j      = w^T [c_j, i_j, nu_j, 1]                                  (inductance, resistance, back-EMF)
-///
-/// Training: at tick k each unit trains on what the last tick achieved, e = x_i+1 - alpha_i(phi(d_k-1,
-/// chi_k-1)) with H = phi(d_k-1, chi_k-1), where d_k-1 is the block's measured change over the last tick and
-/// x_i+1 the input that acted over it (the tick's average wheel speed and current, the voltage applied).
-/// Ticks without a new measurement (and the one after) train nothing.
-///
-/// One step ahead: alpha_1,k+1 and alpha_2,k+1 are the units evaluated at the pose and wheel speeds one tick
-/// ahead that the units themselves predict (certainty equivalence, no model).
-///
-/// Prior: the sign and order of magnitude of each control direction, as fixed positive weights w_0 on the
-/// demand terms (NbcSettings::prior_*), with each unit's first demand weight projected onto at least
-/// floor x w_0 (hon.hpp).
+/// Neural backstepping baseline (NBC) after Alanis, Sanchez, Loukianov, IEEE Trans. Neural Networks 18(4),
+/// 2007: backstepping on the block-strict-feedback form of the robot, each virtual control a high-order
+/// neural unit (hon.hpp) trained online by its own EKF; no plant parameter is used. The blocks, the units'
+/// terms, the training error and the prior: docs/controller_comparison.md, "NBC: how a step computes its
+/// control".
 ///
 /// Contract: step() is O(1), allocation-free, non-blocking and never throws; non-finite inputs yield u = 0
 /// and valid = false. Call from the control task only.
