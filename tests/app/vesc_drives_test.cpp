@@ -318,6 +318,33 @@ TEST(DriveLink, EachProtocolTakesOnlyItsOwnFramesAndFilters) {
   EXPECT_FALSE(drive_protocol_syncs(DriveProtocol::kVesc));
 }
 
+// The board image holds one link, chosen when it is built: configured from the same DriveLinkConfig, it
+// refuses the other protocol's configuration, and whether the task syncs is a property of its type.
+TEST(DriveLink, ACompileTimeLinkTakesOnlyItsOwnProtocol) {
+  static_assert(NativeDrives<hal::VirtualCanPort>::kSyncs && !VescDrives<hal::VirtualCanPort>::kSyncs);
+  static_assert(NativeDrives<hal::VirtualCanPort>::kSyncs == drive_protocol_syncs(DriveProtocol::kNative));
+  static_assert(VescDrives<hal::VirtualCanPort>::kSyncs == drive_protocol_syncs(DriveProtocol::kVesc));
+  hal::ManualClock clock;
+  hal::VirtualCanBus bus(clock, hal::VirtualCanFaults{}, 1);
+  hal::VirtualCanPort& port = bus.attach("controller");
+  NativeDrives<hal::VirtualCanPort> native(port);
+  VescDrives<hal::VirtualCanPort> vescs(port);
+  DriveLinkConfig n;
+  DriveLinkConfig v;
+  v.protocol = DriveProtocol::kVesc;
+  EXPECT_TRUE(configure_drive_link(native, n));
+  EXPECT_FALSE(configure_drive_link(native, v));
+  EXPECT_TRUE(configure_drive_link(vescs, v));
+  EXPECT_FALSE(configure_drive_link(vescs, n));
+  v.vesc.duty_max = 2.0f;  // the link's own validation still applies
+  EXPECT_FALSE(configure_drive_link(vescs, v));
+  // The task runs on a compile-time link as on DriveLink: it takes the native link's filters.
+  ControlTask<hal::VirtualCanPort, NativeDrives<hal::VirtualCanPort>> task;
+  EXPECT_TRUE(task.configure(TaskConfig<>{}));
+  hal::CanFilter f[hal::kMaxMotorIoFilters];
+  EXPECT_GT(native.filters(f), 0u);
+}
+
 /// The task over VESCs: free-running, status at 500 Hz, both wheels turning at the duty the task sends.
 struct VescTaskRig : VescRig {
   VescTaskRig() {

@@ -1,16 +1,18 @@
 // The board image: the real control task (firmware/app) on NUCLEO-F446RE's bxCAN, with the two wheel drives
-// on the same bus behind the drive seam (app/drive_link.hpp), released at 100 Hz. Both drive links are in
-// the image; the build option DIFFBOT_NUCLEO_DRIVE (native | vesc) picks the one this image configures
-// (docs/drives.md). Native drives run the synchronous cycle: the Sync at each release, the computation once
-// both wheels answered it or at the deadline. VESCs send on their own timers: the task ticks at the release.
-// The robot is the build's profile (DIFFBOT_ROBOT, docs/firmware.md), completed and range-checked at compile
-// time by the firmware's own functions (the host's rules) and turned into the task's and the drives'
-// configuration by app::configure_task/drives.
+// on the same bus behind the drive seam (app/drive_link.hpp), released at 100 Hz. The build option
+// DIFFBOT_NUCLEO_DRIVE (native | vesc) picks the one link the image holds and the task is instantiated with
+// (docs/drives.md): no protocol switch in the tick. Native drives run the synchronous cycle: the Sync at each
+// release, the computation once both wheels answered it or at the deadline. VESCs send on their own timers:
+// the task ticks at the release. The robot is the build's profile (DIFFBOT_ROBOT, docs/firmware.md),
+// completed and range-checked at compile time by the firmware's own functions (the host's rules) and turned
+// into the task's and the drives' configuration by app::configure_task/drives.
 #include "board.hpp"
 #include "diffbot/app/control_task.hpp"
 #include "diffbot/app/drive_link.hpp"
 #include "diffbot/app/task_profile.hpp"
 #include "diffbot/robot/build_profile.hpp"
+
+#include <type_traits>
 
 #ifndef DIFFBOT_NUCLEO_DRIVE_VESC
 #define DIFFBOT_NUCLEO_DRIVE_VESC 0
@@ -20,7 +22,8 @@ namespace {
 
 namespace nucleo = diffbot::board::nucleo;
 namespace app = diffbot::app;
-using Drives = app::DriveLink<nucleo::CanBus>;
+constexpr bool kVesc = DIFFBOT_NUCLEO_DRIVE_VESC != 0;
+using Drives = std::conditional_t<kVesc, app::VescDrives<nucleo::CanBus>, app::NativeDrives<nucleo::CanBus>>;
 using Task = app::ControlTask<nucleo::CanBus, Drives>;
 
 // The drives only keep the bus's address here, so the order of static construction does not matter.
@@ -37,13 +40,12 @@ int main() {
   app::configure_task(config, robot);
   app::DriveLinkConfig drives{};
   app::configure_drives(drives, robot);
-  drives.protocol = DIFFBOT_NUCLEO_DRIVE_VESC ? app::DriveProtocol::kVesc : app::DriveProtocol::kNative;
+  drives.protocol = kVesc ? app::DriveProtocol::kVesc : app::DriveProtocol::kNative;
   drives.ids = config.ids;
   drives.e2e = config.e2e;
-  config.sync = app::drive_protocol_syncs(drives.protocol);
-  if (drives.protocol == app::DriveProtocol::kVesc)
-    config.odometry.counts_per_wheel_rev = app::vesc_counts_per_wheel_rev(drives.vesc);
-  if (!g_drives.configure(drives) || !g_task.configure(config))
+  config.sync = Drives::kSyncs;  // a property of the drive type
+  if constexpr (kVesc) config.odometry.counts_per_wheel_rev = app::vesc_counts_per_wheel_rev(drives.vesc);
+  if (!app::configure_drive_link(g_drives, drives) || !g_task.configure(config))
     diffbot::board::panic("task configuration refused");
   nucleo::run_control_loop(g_bound);
 }

@@ -3,9 +3,11 @@
 /// names. Native (native_drives.hpp): our MotorCommand/MotorFeedback with E2E and the Sync cycle. VESC
 /// (vesc_drives.hpp): off-the-shelf VESC controllers, free-running status, plausibility checks.
 ///
-/// Both links are built in (the board image supports both); configure() picks one and every call goes to it
-/// through a switch, no virtual dispatch. A further drive family (CANopen CiA 402) is a third link and a
-/// third enumerator here. Same contract as the links: O(1), allocation-free, non-blocking.
+/// DriveLink holds both links and picks one at configure(), every call going to it through a switch: for the
+/// programs that choose at run time (diffbot-fw --drive, the simulator). The board image is built with one
+/// link and instantiates the task with it directly (configure_drive_link() below), so its tick has no
+/// switch. A further drive family (CANopen CiA 402) is a third link and a third enumerator here. Same
+/// contract as the links: O(1), allocation-free, non-blocking.
 
 #include <cstddef>
 #include <cstdint>
@@ -73,5 +75,20 @@ class DriveLink {
   VescDrives<Bus> vesc_;
   DriveProtocol protocol_ = DriveProtocol::kNative;
 };
+
+/// One link chosen at compile time, configured from the same DriveLinkConfig: false when the configuration
+/// names the other protocol or the link refuses its settings.
+template <hal::CanBus Bus>
+[[nodiscard]] bool configure_drive_link(NativeDrives<Bus>& link, const DriveLinkConfig& c) {
+  return c.protocol == DriveProtocol::kNative && link.configure(c.ids, c.e2e);
+}
+template <hal::CanBus Bus>
+[[nodiscard]] bool configure_drive_link(VescDrives<Bus>& link, const DriveLinkConfig& c) {
+  return c.protocol == DriveProtocol::kVesc && link.configure(c.vesc);
+}
+template <hal::CanBus Bus>
+[[nodiscard]] bool configure_drive_link(DriveLink<Bus>& link, const DriveLinkConfig& c) {
+  return link.configure(c);
+}
 
 }  // namespace diffbot::app

@@ -22,6 +22,9 @@ namespace diffbot::app {
 template <hal::CanBus Bus>
 class NativeDrives {
  public:
+  /// Our drives answer the Sync: the task runs the synchronous cycle with them.
+  static constexpr bool kSyncs = true;
+
   explicit NativeDrives(Bus& bus) : bus_(&bus) {}
 
   /// Returns false on invalid node ids or E2E settings (the drives then reject every frame).

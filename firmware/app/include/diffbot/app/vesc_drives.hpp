@@ -107,6 +107,9 @@ struct VescCounters {
 template <hal::CanBus Bus>
 class VescDrives {
  public:
+  /// VESCs send their status on their own timers: the task ticks at its release.
+  static constexpr bool kSyncs = false;
+
   explicit VescDrives(Bus& bus) : bus_(&bus) {}
 
   /// Returns false on an invalid configuration (the drives then reject every frame and send releases only).
