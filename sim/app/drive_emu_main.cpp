@@ -130,15 +130,7 @@ std::optional<int> parse_command_line(int argc, char** argv, Options& o) {
   CLI::App app{
       "diffbot-drive-emu: motor driver emulator with the plant of model (1) on a SocketCAN interface"};
   define_options(app, o);
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::CallForHelp& e) {
-    return app.exit(e);
-  } catch (const CLI::ParseError& e) {
-    (void)app.exit(e);
-    return tools::kExitUsage;
-  }
-  return std::nullopt;
+  return tools::parse_or_exit(app, argc, argv);
 }
 
 /// What CLI11's checks cannot see: options that constrain each other. Reports the first bad one.

@@ -258,19 +258,12 @@ int run(int argc, char** argv) {
   CLI::App app{"diffbot companion vision node on rendered pairs: the simulator's camera -> diffbot-vision"};
   Options o;
   define_cli(app, o);
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    const int code = app.exit(e);
-    return code == 0 ? 0 : 2;
-  }
+  if (const std::optional<int> done = diffbot::tools::parse_or_exit(app, argc, argv)) return *done;
   validate(o);
   // An interface that cannot be opened is reported before any image work.
   std::optional<diffbot::hal::SocketCanBus> socket;
-  if (!o.node.bus.iface.empty()) {
-    socket = diffbot::tools::open_bus_or_report(kProgram, o.node.bus.iface);
-    if (!socket) return diffbot::tools::kExitUsage;
-  }
+  if (!diffbot::tools::open_optional_bus(kProgram, o.node.bus.iface, socket))
+    return diffbot::tools::kExitUsage;
   if (!o.save_dir.empty()) fs::create_directories(o.save_dir);
   diffbot::sim::StereoCamera cam(camera_config(o));
   diffbot::vision::StereoPipeline pipeline = build_pipeline(o, cam);
@@ -292,14 +285,4 @@ int run(int argc, char** argv) {
 
 }  // namespace
 
-int main(int argc, char** argv) {
-  try {
-    return run(argc, argv);
-  } catch (const vn::UsageError& e) {
-    std::cerr << kProgram << ": " << e.what() << '\n';
-    return 2;
-  } catch (const std::exception& e) {
-    std::cerr << kProgram << ": " << e.what() << '\n';
-    return 1;
-  }
-}
+int main(int argc, char** argv) { return vn::run_guarded(kProgram, run, argc, argv); }

@@ -199,15 +199,7 @@ void define_options(CLI::App& app, Options& o) {
 std::optional<int> parse_command_line(int argc, char** argv, Options& o) {
   CLI::App app{"diffbot-fw: the firmware control task on a SocketCAN interface, 100 Hz"};
   define_options(app, o);
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::CallForHelp& e) {
-    return app.exit(e);
-  } catch (const CLI::ParseError& e) {
-    (void)app.exit(e);
-    return tools::kExitUsage;
-  }
-  return std::nullopt;
+  return tools::parse_or_exit(app, argc, argv);
 }
 
 /// What CLI11's checks cannot see: options that constrain each other. Reports the first bad one.

@@ -41,6 +41,21 @@ void add_bus_options(CLI::App& app, BusOptions& o, protocol::NodeRole own, bool 
       ->check(CLI::Range(0, 99));
 }
 
+std::optional<int> parse_or_exit(CLI::App& app, int argc, char** argv) {
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? kExitOk : kExitUsage;
+  }
+  return std::nullopt;
+}
+
+bool open_optional_bus(const char* program, const std::string& iface, std::optional<hal::SocketCanBus>& bus) {
+  if (iface.empty()) return true;
+  bus = open_bus_or_report(program, iface);
+  return bus.has_value();
+}
+
 std::optional<hal::SocketCanBus> open_bus_or_report(const char* program, const std::string& iface) {
   hal::SocketCanOpenResult opened = hal::SocketCanBus::open(iface);
   if (!opened) {

@@ -102,20 +102,13 @@ int run(int argc, char** argv) {
   CLI::App app{"diffbot companion vision node: stereo pairs -> relative pose -> planner references"};
   Options o;
   define_cli(app, o);
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    const int code = app.exit(e);
-    return code == 0 ? 0 : 2;
-  }
+  if (const std::optional<int> done = diffbot::tools::parse_or_exit(app, argc, argv)) return *done;
   validate(o);
 
   // An interface that cannot be opened is reported before any image work.
   std::optional<diffbot::hal::SocketCanBus> socket;
-  if (!o.node.bus.iface.empty()) {
-    socket = diffbot::tools::open_bus_or_report(kProgram, o.node.bus.iface);
-    if (!socket) return diffbot::tools::kExitUsage;
-  }
+  if (!diffbot::tools::open_optional_bus(kProgram, o.node.bus.iface, socket))
+    return diffbot::tools::kExitUsage;
   diffbot::vision::StereoPipeline pipeline = vn::make_pipeline(
       vn::pipeline_config(o.node), vn::load_image(o.node.desired_left), vn::load_image(o.node.desired_right));
   if (!o.live.capture.stereo.empty() || is_device(o.left))
@@ -131,14 +124,4 @@ int run(int argc, char** argv) {
 
 }  // namespace
 
-int main(int argc, char** argv) {
-  try {
-    return run(argc, argv);
-  } catch (const vn::UsageError& e) {
-    std::cerr << kProgram << ": " << e.what() << '\n';
-    return 2;
-  } catch (const std::exception& e) {
-    std::cerr << kProgram << ": " << e.what() << '\n';
-    return 1;
-  }
-}
+int main(int argc, char** argv) { return vn::run_guarded(kProgram, run, argc, argv); }

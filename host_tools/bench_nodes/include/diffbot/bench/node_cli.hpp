@@ -29,10 +29,19 @@ struct BusOptions {
 /// nodes' ids (--controller-id, --driver-id, --vision-id minus the own one), --duration and --rt-priority.
 void add_bus_options(CLI::App& app, BusOptions& options, protocol::NodeRole own, bool can_required = true);
 
+/// Parses the command line. Returns the exit status when there is nothing to run: --help (kExitOk) or a parse
+/// error, which CLI11 has already reported (kExitUsage); nullopt to go on.
+[[nodiscard]] std::optional<int> parse_or_exit(CLI::App& app, int argc, char** argv);
+
 /// Opens the interface as the control task would. On failure prints "<program>: <one-line reason>" on stderr
 /// (e.g. "no such CAN interface 'can9'") and returns nothing: the caller exits with kExitUsage.
 [[nodiscard]] std::optional<hal::SocketCanBus> open_bus_or_report(const char* program,
                                                                   const std::string& iface);
+
+/// The same for an optional bus: an empty `iface` leaves `bus` empty and is fine; false (reported) when the
+/// interface asked for cannot be opened.
+[[nodiscard]] bool open_optional_bus(const char* program, const std::string& iface,
+                                     std::optional<hal::SocketCanBus>& bus);
 
 /// SCHED_FIFO at `priority` and locked memory, for tight release latencies on a loaded machine. Returns an
 /// empty string on success (or when priority is 0), else why it failed (the caller warns and goes on).

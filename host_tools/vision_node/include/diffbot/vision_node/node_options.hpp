@@ -21,6 +21,10 @@ struct UsageError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+/// A program's main: run(argc, argv), with UsageError reported as "<program>: <what>" and exit status 2, and
+/// any other exception as "<program>: <what>" and 1.
+int run_guarded(const char* program, int (*run)(int, char**), int argc, char** argv);
+
 /// The cameras as the pipeline assumes them: image size, intrinsics, baseline and mount.
 struct RigOptions {
   int width = 640;
