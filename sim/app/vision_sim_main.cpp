@@ -56,6 +56,13 @@ Eigen::Vector3d parse_pose(const std::string& text, const char* option) {
   return {v[0], v[1], v[2]};
 }
 
+/// A pair as <prefix>left<suffix> and <prefix>right<suffix> in `dir`.
+void write_pair(const std::string& dir, const std::string& prefix, const std::string& suffix, const Image& l,
+                const Image& r) {
+  diffbot::vision::write_png((fs::path(dir) / (prefix + "left" + suffix)).string(), l);
+  diffbot::vision::write_png((fs::path(dir) / (prefix + "right" + suffix)).string(), r);
+}
+
 /// Pairs rendered at a list of poses, kept in --save-dir when given.
 class PoseFrames final : public vn::FrameSource {
  public:
@@ -72,8 +79,7 @@ class PoseFrames final : public vn::FrameSource {
     if (!save_dir_.empty()) {
       char name[32];
       std::snprintf(name, sizeof name, "_%06zu.png", k);
-      diffbot::vision::write_png((fs::path(save_dir_) / ("left" + std::string(name))).string(), l);
-      diffbot::vision::write_png((fs::path(save_dir_) / ("right" + std::string(name))).string(), r);
+      write_pair(save_dir_, "", name, l, r);
     }
     return Next::kFrame;
   }
@@ -186,17 +192,6 @@ void define_cli(CLI::App& app, Options& o) {
   o_from_can->excludes(o_render);
 }
 
-/// What CLI11 cannot express: a source of frames, a desired pair, a valid camera.
-void validate(const Options& o) {
-  if (o.render_from_can && o.node.bus.iface.empty())
-    throw vn::UsageError("--render-from-can needs --can IFACE");
-  if (o.renders.empty() && !o.render_from_can)
-    throw vn::UsageError("give --render or --can IFACE --render-from-can");
-  if (o.node.desired_left.empty() && o.desired_render.empty())
-    throw vn::UsageError("give the desired pair: --desired-left/--desired-right or --desired-render");
-  if (const std::string err = o.camera.validate(); !err.empty()) throw vn::UsageError("camera: " + err);
-}
-
 /// The renderer's camera: the rig of the node's flags, the renderer's own settings, the example lens.
 diffbot::sim::StereoCameraConfig camera_config(const Options& o) {
   diffbot::sim::StereoCameraConfig c = o.camera;
@@ -217,6 +212,18 @@ diffbot::sim::StereoCameraConfig camera_config(const Options& o) {
   return c;
 }
 
+/// What CLI11 cannot express: a source of frames, a desired pair, a valid camera.
+void validate(const Options& o) {
+  if (o.render_from_can && o.node.bus.iface.empty())
+    throw vn::UsageError("--render-from-can needs --can IFACE");
+  if (o.renders.empty() && !o.render_from_can)
+    throw vn::UsageError("give --render or --can IFACE --render-from-can");
+  if (o.node.desired_left.empty() && o.desired_render.empty())
+    throw vn::UsageError("give the desired pair: --desired-left/--desired-right or --desired-render");
+  if (const std::string err = camera_config(o).validate(); !err.empty())
+    throw vn::UsageError("camera: " + err);
+}
+
 /// The shipped node's pipeline on the rendered camera's rig and colour, with the node's options on top, and
 /// the desired pair rendered or read.
 diffbot::vision::StereoPipeline build_pipeline(const Options& o, diffbot::sim::StereoCamera& cam) {
@@ -229,10 +236,7 @@ diffbot::vision::StereoPipeline build_pipeline(const Options& o, diffbot::sim::S
     dl = vn::load_image(o.node.desired_left);
     dr = vn::load_image(o.node.desired_right);
   }
-  if (!o.save_dir.empty()) {
-    diffbot::vision::write_png((fs::path(o.save_dir) / "desired_left.png").string(), dl);
-    diffbot::vision::write_png((fs::path(o.save_dir) / "desired_right.png").string(), dr);
-  }
+  if (!o.save_dir.empty()) write_pair(o.save_dir, "desired_", ".png", dl, dr);
   return vn::make_pipeline(config, dl, dr);
 }
 

@@ -116,6 +116,15 @@ TEST(VisionCli, BadUsageAndBadInputExitWith2) {
   EXPECT_EQ(run("--desired-left /no/such.png --desired-right /no/such2.png --dir " + dir.string()).status, 2);
   EXPECT_EQ(run("--no-such-option").status, 2);
   EXPECT_EQ(run("--help").status, 0);
+  // A principal point outside the image (the default cx = 320 in a 200 px wide image), an image too large.
+  for (const char* rig : {" --width 200", " --height 100", " --width 20000"}) {
+    const Result shipped = run(desired + " --dir " + dir.string() + rig, "2>&1");
+    EXPECT_EQ(shipped.status, 2) << rig << ": " << shipped.out;
+    EXPECT_NE(shipped.out.find("diffbot-vision: camera: "), std::string::npos) << shipped.out;
+    const Result sim = run_sim(std::string("--desired-render 3.8,-0.8,0 --render 0,0,0") + rig, "2>&1");
+    EXPECT_EQ(sim.status, 2) << rig << ": " << sim.out;
+    EXPECT_NE(sim.out.find("diffbot-vision-sim: camera: "), std::string::npos) << sim.out;
+  }
   std::filesystem::remove_all(dir);
 }
 

@@ -73,8 +73,9 @@ void define_cli(CLI::App& app, Options& o) {
   define_capture_cli(app, o)->excludes(o_left)->excludes(o_dir);
 }
 
-/// What CLI11 cannot express: a source of pairs.
+/// What CLI11 cannot express: a source of pairs, a usable rig.
 void validate(const Options& o) {
+  if (const std::string err = o.node.rig.validate(); !err.empty()) throw vn::UsageError("camera: " + err);
   if (o.left.empty() && o.dir.empty() && o.live.capture.stereo.empty())
     throw vn::UsageError("give --left/--right, --dir or --stereo");
   if (!o.left.empty() && is_device(o.left) != is_device(o.right))

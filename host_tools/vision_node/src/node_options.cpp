@@ -44,6 +44,14 @@ void add_planner_options(CLI::App& app, core::PlannerSettings<double>& planner) 
 
 }  // namespace
 
+std::string RigOptions::validate() const {
+  if (width <= 0 || height <= 0 || width > 8192 || height > 8192) return "image size must be 1..8192";
+  if (!rig.valid()) return "baseline and focal length must be > 0";
+  if (!(rig.cx >= 0.0 && rig.cx <= width && rig.cy >= 0.0 && rig.cy <= height))
+    return "principal point outside the image";
+  return {};
+}
+
 NodeCli define_node_cli(CLI::App& app, NodeOptions& o) {
   NodeCli cli;
   cli.desired_left = app.add_option("--desired-left", o.desired_left, "left image taken at the desired pose");

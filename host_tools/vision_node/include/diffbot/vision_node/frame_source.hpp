@@ -44,7 +44,6 @@ class FileFrames final : public FrameSource {
   Next next(std::size_t k, std::uint64_t now_us, vision::Image& left, vision::Image& right,
             std::string& label) override;
   [[nodiscard]] std::string describe() const override { return "frames from the list"; }
-  [[nodiscard]] std::size_t size() const { return left_.size(); }
 
  private:
   std::vector<std::string> left_, right_;

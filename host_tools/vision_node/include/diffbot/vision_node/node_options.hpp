@@ -31,6 +31,10 @@ struct RigOptions {
   int height = 480;
   vision::StereoRig rig{};
   vision::CameraMount mount{};
+
+  /// Empty when usable, else what is wrong: an image size outside 1..8192, a baseline or focal length that
+  /// is not positive, a principal point outside the image.
+  [[nodiscard]] std::string validate() const;
 };
 
 /// What both programs set from the command line.
