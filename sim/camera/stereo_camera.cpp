@@ -117,7 +117,7 @@ DIFFBOT_ROW_CLONES void dilate_row(const std::uint8_t* above, const std::uint8_t
 }  // namespace
 
 std::vector<TargetCircle> default_target_circles() {
-  const Rgb8 red{200, 30, 40};
+  const Rgb8 red = kTargetRed;
   return {{-0.50, 0.12, 0.07, red},
           {-0.25, -0.06, 0.07, red},
           {0.0, 0.0, 0.07, red},

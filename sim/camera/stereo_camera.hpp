@@ -16,6 +16,7 @@
 
 #include "camera/lens.hpp"
 #include "camera/row_output.hpp"
+#include "diffbot/vision/colour_mask.hpp"
 #include "diffbot/vision/image.hpp"
 
 namespace diffbot::sim {
@@ -24,13 +25,17 @@ struct Rgb8 {
   std::uint8_t r = 0, g = 0, b = 0;
 };
 
+/// The printed target's circle colour (vision::TargetColour, the product's), as the renderer paints it.
+inline constexpr Rgb8 kTargetRed{vision::TargetColour{}.r, vision::TargetColour{}.g,
+                                 vision::TargetColour{}.b};
+
 /// A circle on the target board, in board coordinates: u to the right and v up as seen by someone facing the
 /// board's front, from the board centre.
 struct TargetCircle {
   double u = 0.0;        ///< [m]
   double v = 0.0;        ///< [m]
   double radius = 0.07;  ///< [m]
-  Rgb8 colour{200, 30, 40};
+  Rgb8 colour = kTargetRed;
 };
 
 /// The default pattern: five red circles of radius 7 cm spread over 1 m, each at its own height (steps of

@@ -12,7 +12,7 @@ namespace diffbot::vision {
 /// Accepts a pixel when |hue - hue_centre| <= hue_half_width on the hue circle (steps of 1.5 degrees),
 /// s_min <= S <= s_max and v_min <= V <= v_max.
 struct HsvRange {
-  int hue_centre = 238;     ///< [hue steps] the default is the renderer's red (200, 30, 40)
+  int hue_centre = 238;     ///< [hue steps] the default is the printed target's red (TargetColour)
   int hue_half_width = 14;  ///< [hue steps] 21 degrees
   int s_min = 100;
   int s_max = 255;
