@@ -53,5 +53,6 @@ target_link_libraries(diffbot-vision-sim PRIVATE diffbot_vision_node diffbot_cam
 diffbot_host_warnings(diffbot-vision-sim)
 
 add_executable(diffbot-render-chessboards app/render_chessboards_main.cpp)
-target_link_libraries(diffbot-render-chessboards PRIVATE diffbot_camera CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_link_libraries(diffbot-render-chessboards PRIVATE diffbot_camera diffbot_vision_node CLI11::CLI11
+                                                 nlohmann_json::nlohmann_json)
 diffbot_host_warnings(diffbot-render-chessboards)

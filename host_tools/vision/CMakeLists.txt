@@ -72,7 +72,7 @@ target_link_libraries(diffbot-vision PRIVATE diffbot_vision_node CLI11::CLI11)
 diffbot_host_warnings(diffbot-vision)
 
 add_executable(diffbot-calibrate app/calibrate_main.cpp)
-target_link_libraries(diffbot-calibrate PRIVATE diffbot_stereo_calibration diffbot_vision_capture
+target_link_libraries(diffbot-calibrate PRIVATE diffbot_vision_node diffbot_stereo_calibration diffbot_vision_capture
                                                 diffbot_linux_time CLI11::CLI11
                                                 nlohmann_json::nlohmann_json)
 diffbot_host_warnings(diffbot-calibrate)

@@ -16,17 +16,17 @@
 #include <string>
 
 #include "camera/chessboard.hpp"
+#include "diffbot/bench/node_cli.hpp"
 #include "diffbot/vision/png_io.hpp"
 #include "diffbot/vision/stereo_calibration.hpp"
+#include "diffbot/vision_node/program.hpp"
 
 namespace {
 
 namespace fs = std::filesystem;
 using diffbot::vision::Image;
 
-struct UsageError : std::runtime_error {
-  using std::runtime_error::runtime_error;
-};
+using diffbot::vision_node::UsageError;
 
 struct Options {
   std::string dir, board = "9x6";
@@ -107,27 +107,12 @@ int run(int argc, char** argv) {
   app.add_option("--noise", o.noise, "image noise, std [grey levels]")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    const int code = app.exit(e);
-    return code == 0 ? 0 : 2;
-  }
-  const auto spec = diffbot::vision::parse_chessboard_spec(o.board, o.square);
-  if (!spec) throw UsageError("--board: expected COLSxROWS inner corners (e.g. 9x6), got '" + o.board + "'");
-  return render_pairs(o, *spec);
+  if (const std::optional<int> done = diffbot::tools::parse_or_exit(app, argc, argv)) return *done;
+  return render_pairs(o, diffbot::vision_node::board_option(o.board, o.square));
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  try {
-    return run(argc, argv);
-  } catch (const UsageError& e) {
-    std::cerr << "diffbot-render-chessboards: " << e.what() << '\n';
-    return 2;
-  } catch (const std::exception& e) {
-    std::cerr << "diffbot-render-chessboards: " << e.what() << '\n';
-    return 1;
-  }
+  return diffbot::vision_node::run_guarded("diffbot-render-chessboards", run, argc, argv);
 }

@@ -23,20 +23,20 @@
 #include <string>
 #include <vector>
 
+#include "diffbot/bench/node_cli.hpp"
 #include "diffbot/hal/stop_signal.hpp"
 #include "diffbot/vision/frame_pair_source.hpp"
 #include "diffbot/vision/live_pair_source.hpp"
 #include "diffbot/vision/png_io.hpp"
 #include "diffbot/vision/stereo_calibration.hpp"
+#include "diffbot/vision_node/program.hpp"
 
 namespace {
 
 namespace fs = std::filesystem;
 using diffbot::vision::Image;
 
-struct UsageError : std::runtime_error {
-  using std::runtime_error::runtime_error;
-};
+using diffbot::vision_node::UsageError;
 
 struct Options {
   std::string left, right, dir, out, board = "9x6";
@@ -60,12 +60,6 @@ void save_pair(const std::string& dir, std::size_t k, const diffbot::vision::Fra
   std::snprintf(name, sizeof name, "_%03zu.png", k);
   diffbot::vision::write_png((fs::path(dir) / ("left" + std::string(name))).string(), p.left);
   diffbot::vision::write_png((fs::path(dir) / ("right" + std::string(name))).string(), p.right);
-}
-
-diffbot::vision::ChessboardSpec parse_board(const std::string& text, double square) {
-  const auto spec = diffbot::vision::parse_chessboard_spec(text, square);
-  if (!spec) throw UsageError("--board: expected COLSxROWS inner corners (e.g. 9x6), got '" + text + "'");
-  return *spec;
 }
 
 double angle_deg(const Eigen::Matrix3d& R) { return Eigen::AngleAxisd(R).angle() * 180.0 / std::numbers::pi; }
@@ -247,13 +241,8 @@ int run(int argc, char** argv) {
       "rectification)"};
   Options o;
   define_cli(app, o);
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    const int code = app.exit(e);
-    return code == 0 ? 0 : 2;
-  }
-  const auto spec = parse_board(o.board, o.square);
+  if (const std::optional<int> done = diffbot::tools::parse_or_exit(app, argc, argv)) return *done;
+  const auto spec = diffbot::vision_node::board_option(o.board, o.square);
   if (o.left.empty() && o.dir.empty() && o.stereo.empty())
     throw UsageError("give --left/--right, --dir or --stereo");
   const bool live = !o.stereo.empty() || is_device(o.left);
@@ -276,13 +265,5 @@ int run(int argc, char** argv) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  try {
-    return run(argc, argv);
-  } catch (const UsageError& e) {
-    std::cerr << "diffbot-calibrate: " << e.what() << '\n';
-    return 2;
-  } catch (const std::exception& e) {
-    std::cerr << "diffbot-calibrate: " << e.what() << '\n';
-    return 1;
-  }
+  return diffbot::vision_node::run_guarded("diffbot-calibrate", run, argc, argv);
 }

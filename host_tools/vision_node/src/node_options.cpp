@@ -1,6 +1,5 @@
 #include "diffbot/vision_node/node_options.hpp"
 
-#include <iostream>
 #include <memory>
 
 #include "diffbot/vision/colour_mask.hpp"
@@ -81,18 +80,6 @@ NodeCli define_node_cli(CLI::App& app, NodeOptions& o) {
                  "with --can: ... and at most this long after the last fix [s]; 0: off")
       ->check(CLI::Range(0.0, 3600.0));
   return cli;
-}
-
-int run_guarded(const char* program, int (*run)(int, char**), int argc, char** argv) {
-  try {
-    return run(argc, argv);
-  } catch (const UsageError& e) {
-    std::cerr << program << ": " << e.what() << '\n';
-    return tools::kExitUsage;
-  } catch (const std::exception& e) {
-    std::cerr << program << ": " << e.what() << '\n';
-    return tools::kExitFailure;
-  }
 }
 
 vision::Image load_image(const std::string& path) {

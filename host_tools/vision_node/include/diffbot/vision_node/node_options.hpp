@@ -5,7 +5,6 @@
 
 #include <CLI/CLI.hpp>
 
-#include <stdexcept>
 #include <string>
 
 #include "diffbot/bench/node_cli.hpp"
@@ -13,17 +12,9 @@
 #include "diffbot/vision/image.hpp"
 #include "diffbot/vision/stereo_pipeline.hpp"
 #include "diffbot/vision/vision_node.hpp"
+#include "diffbot/vision_node/program.hpp"
 
 namespace diffbot::vision_node {
-
-/// Bad usage or input: the program prints "<program>: <what>" and exits with status 2.
-struct UsageError : std::runtime_error {
-  using std::runtime_error::runtime_error;
-};
-
-/// A program's main: run(argc, argv), with UsageError reported as "<program>: <what>" and exit status 2, and
-/// any other exception as "<program>: <what>" and 1.
-int run_guarded(const char* program, int (*run)(int, char**), int argc, char** argv);
 
 /// The cameras as the pipeline assumes them: image size, intrinsics, baseline and mount.
 struct RigOptions {
