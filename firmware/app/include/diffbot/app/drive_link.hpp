@@ -5,7 +5,7 @@
 ///
 /// DriveLink holds both links and picks one at configure(), every call going to it through a switch: for the
 /// programs that choose at run time (diffbot-fw --drive, the simulator). The board image is built with one
-/// link and instantiates the task with it directly (configure_drive_link() below), so its tick has no
+/// link and instantiates the task with it directly (configure_drive_link()), so its tick has no
 /// switch. A further drive family (CANopen CiA 402) is a third link and a third enumerator here. Same
 /// contract as the links: O(1), allocation-free, non-blocking.
 
@@ -31,6 +31,18 @@ struct DriveLinkConfig {
 /// The drive protocol's own timing: native drives answer the Sync, VESCs send on their own timers.
 [[nodiscard]] constexpr bool drive_protocol_syncs(DriveProtocol p) { return p == DriveProtocol::kNative; }
 
+/// One link chosen at compile time, configured from the same DriveLinkConfig: false when the configuration
+/// names the other protocol or the link refuses its settings.
+template <hal::CanBus Bus>
+[[nodiscard]] bool configure_drive_link(NativeDrives<Bus>& link, const DriveLinkConfig& c) {
+  return c.protocol == DriveProtocol::kNative && link.configure(c.ids, c.e2e);
+}
+template <hal::CanBus Bus>
+[[nodiscard]] bool configure_drive_link(VescDrives<Bus>& link, const DriveLinkConfig& c) {
+  return c.protocol == DriveProtocol::kVesc && link.configure(c.vesc);
+}
+
+/// Both links, one picked at configure() (the host's run-time choice).
 template <hal::CanBus Bus>
 class DriveLink {
  public:
@@ -39,9 +51,8 @@ class DriveLink {
   /// Returns false on an invalid configuration of the chosen link.
   [[nodiscard]] bool configure(const DriveLinkConfig& c) {
     protocol_ = c.protocol;
-    if (c.protocol == DriveProtocol::kVesc) return vesc_.configure(c.vesc);
-    if (c.protocol == DriveProtocol::kNative) return native_.configure(c.ids, c.e2e);
-    return false;
+    return c.protocol == DriveProtocol::kVesc ? configure_drive_link(vesc_, c)
+                                              : configure_drive_link(native_, c);
   }
 
   bool on_frame(const hal::CanRxFrame& rx) {
@@ -75,20 +86,5 @@ class DriveLink {
   VescDrives<Bus> vesc_;
   DriveProtocol protocol_ = DriveProtocol::kNative;
 };
-
-/// One link chosen at compile time, configured from the same DriveLinkConfig: false when the configuration
-/// names the other protocol or the link refuses its settings.
-template <hal::CanBus Bus>
-[[nodiscard]] bool configure_drive_link(NativeDrives<Bus>& link, const DriveLinkConfig& c) {
-  return c.protocol == DriveProtocol::kNative && link.configure(c.ids, c.e2e);
-}
-template <hal::CanBus Bus>
-[[nodiscard]] bool configure_drive_link(VescDrives<Bus>& link, const DriveLinkConfig& c) {
-  return c.protocol == DriveProtocol::kVesc && link.configure(c.vesc);
-}
-template <hal::CanBus Bus>
-[[nodiscard]] bool configure_drive_link(DriveLink<Bus>& link, const DriveLinkConfig& c) {
-  return link.configure(c);
-}
 
 }  // namespace diffbot::app
