@@ -35,12 +35,19 @@ target_link_libraries(diffbot-sim PRIVATE diffbot_sim CLI11::CLI11)
 target_compile_definitions(diffbot-sim PRIVATE DIFFBOT_PLOT_DIR="${PROJECT_SOURCE_DIR}/host_tools/plot")
 diffbot_host_warnings(diffbot-sim)
 
-# The simulation's other programs: the motor driver emulator on SocketCAN (docs/bench.md), the vision node on
+# The simulation's other programs: the motor driver emulator on SocketCAN (docs/bench.md), the firmware task
+# on a scenario (diffbot-fw-sim), the vision node on
 # rendered pairs, the V4L2 feeder of
 # rendered pairs (vivid's loop-back, tests/vm/vivid_vm_test.sh) and the chessboard pairs of a distorted rig
 # for diffbot-calibrate (docs/vision.md). What runs on the robot or the companion computer links none of sim/.
+# Lock-step and the true pose on SocketCAN (sim/lockstep): the simulated time of the bench processes.
+add_library(diffbot_sim_lockstep STATIC lockstep/lockstep.cpp)
+target_include_directories(diffbot_sim_lockstep PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(diffbot_sim_lockstep PUBLIC diffbot_socketcan diffbot_protocol diffbot_core diffbot_eigen)
+diffbot_host_warnings(diffbot_sim_lockstep)
+
 add_executable(diffbot-drive-emu app/drive_emu_main.cpp)
-target_link_libraries(diffbot-drive-emu PRIVATE diffbot_bench_nodes diffbot_sim)
+target_link_libraries(diffbot-drive-emu PRIVATE diffbot_bench_nodes diffbot_sim diffbot_sim_lockstep)
 diffbot_host_warnings(diffbot-drive-emu)
 
 add_executable(diffbot-v4l2-feed app/v4l2_feed_main.cpp)
@@ -49,8 +56,14 @@ diffbot_host_warnings(diffbot-v4l2-feed)
 
 # The shipped vision node (host_tools/vision_node) on rendered pairs.
 add_executable(diffbot-vision-sim app/vision_sim_main.cpp)
-target_link_libraries(diffbot-vision-sim PRIVATE diffbot_vision_node diffbot_camera CLI11::CLI11)
+target_link_libraries(diffbot-vision-sim PRIVATE diffbot_vision_node diffbot_camera diffbot_sim_lockstep
+                                         CLI11::CLI11)
 diffbot_host_warnings(diffbot-vision-sim)
+
+# diffbot-fw's task runner configured from a scenario, in slow motion or lock-step.
+add_executable(diffbot-fw-sim app/fw_sim_main.cpp)
+target_link_libraries(diffbot-fw-sim PRIVATE diffbot_bench_nodes diffbot_sim diffbot_sim_lockstep)
+diffbot_host_warnings(diffbot-fw-sim)
 
 add_executable(diffbot-render-chessboards app/render_chessboards_main.cpp)
 target_link_libraries(diffbot-render-chessboards PRIVATE diffbot_camera diffbot_vision_node CLI11::CLI11

@@ -26,10 +26,10 @@
 #include <string>
 #include <vector>
 
-#include "diffbot/bench/lockstep.hpp"
+#include "lockstep/lockstep.hpp"
 #include "diffbot/bench/node_cli.hpp"
 #include "diffbot/bench/sim_time.hpp"
-#include "diffbot/bench/truth_pose.hpp"
+#include "lockstep/truth_pose.hpp"
 #include "diffbot/hal/stop_signal.hpp"
 #include "nodes/drive_emulator.hpp"
 #include "nodes/vesc_emulator.hpp"

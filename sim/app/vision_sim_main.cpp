@@ -24,8 +24,8 @@
 
 #include "camera/camera_bridge.hpp"
 #include "camera/chessboard.hpp"
-#include "diffbot/bench/lockstep.hpp"
-#include "diffbot/bench/truth_pose.hpp"
+#include "lockstep/lockstep.hpp"
+#include "lockstep/truth_pose.hpp"
 #include "diffbot/hal/stop_signal.hpp"
 #include "diffbot/vision/png_io.hpp"
 #include "diffbot/vision_node/node_options.hpp"

@@ -20,7 +20,7 @@ endif()
 diffbot_host_warnings(deny_can_socket)
 
 diffbot_add_gtest(bench_nodes_tests SOURCES lockstep_test.cpp sim_time_test.cpp node_cli_test.cpp
-                  LIBS diffbot_bench_nodes)
+                  LIBS diffbot_bench_nodes diffbot_sim_lockstep)
 add_test(NAME bench_nodes_cli
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/node_cli_test.sh $<TARGET_FILE_DIR:diffbot-fw>)
 set_tests_properties(bench_nodes_cli PROPERTIES LABELS "unit;cli" TIMEOUT 60)

@@ -1,7 +1,7 @@
 // bench_nodes lockstep.hpp: the follower's view of the bus and the acknowledgement FIFO, over a socketpair
 // (SocketCanBus::adopt), so no CAN support is needed.
 
-#include "diffbot/bench/lockstep.hpp"
+#include "lockstep/lockstep.hpp"
 
 #include <linux/can.h>
 #include <sys/socket.h>

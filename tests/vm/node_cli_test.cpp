@@ -7,7 +7,7 @@
 
 #include <gtest/gtest.h>
 
-#include "diffbot/bench/truth_pose.hpp"
+#include "lockstep/truth_pose.hpp"
 
 namespace diffbot::tools {
 namespace {

@@ -39,6 +39,16 @@ expect 2 "^diffbot-fw: --phase-us 10000 must be below --period-us 10000" "$bin/d
 printf 'schema: 1\nrobot:\n  r: 0.1\n  R: 0.2\n  u_max: 12\n  La: 0\n' >"$tmp.profile.yaml"
 expect 2 "^diffbot-fw: .*profile\.yaml:6: robot\.La = 0 is out of range: the armature inductance in \[1e-06, 10\] H" \
   "$bin/diffbot-fw" --can vcan0 --robot "$tmp.profile.yaml"
+# What ships has no simulated time, lock-step or scenario: those are diffbot-fw-sim's.
+for opt in "--lockstep" "--time-scale 0.5" "--scenario x.yaml" "--set drive.sync=false"; do
+  # shellcheck disable=SC2086
+  expect 2 "^The following arguments? (was|were) not expected: .*${opt%% *}" --usage "$bin/diffbot-fw" --can vcan0 $opt
+done
+expect 2 "^diffbot-fw: --vesc-right-id and --vesc-left-id are both 7" \
+  "$bin/diffbot-fw" --can vcan0 --drive vesc --vesc-right-id 7 --vesc-left-id 7
+expect 2 "^diffbot-fw-sim: --phase-us 10000 must be below --period-us 10000" "$bin/diffbot-fw-sim" --can vcan0 --phase-us 10000
+expect 2 "^diffbot-fw-sim: .*controller\.k1" "$bin/diffbot-fw-sim" --can vcan0 --set controller.k1=2
+expect 2 "^diffbot-fw-sim: --lockstep needs the native drives" "$bin/diffbot-fw-sim" --can vcan0 --lockstep --drive vesc
 expect 2 "must be a multiple" "$bin/diffbot-drive-emu" --can vcan0 --feedback-period-us 10000 --step-us 3000
 [ "$failures" -eq 0 ] || { echo "node_cli_test: $failures check(s) failed" >&2; exit 1; }
 echo "node_cli_test: all checks passed"

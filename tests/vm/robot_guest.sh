@@ -6,7 +6,7 @@
 #  2. the paper scenario: driver emulator, vision rendering from SimTruthPose, firmware; enable with cansend;
 #     the vision process is killed at KILL_AT (simulated s after enable), a new one started at RESTART_AT, the
 #     latched reference timeout cleared with cansend, and the run goes on to the goal until END_AT;
-#  3. SIGTERM to diffbot-fw (its exit status and last motor command are checked on the host), then the others;
+#  3. SIGTERM to diffbot-fw-sim (its exit status and last motor command are checked on the host), then the others;
 #  4. canplayer replays the log onto vcan1, recorded again by candump, for the host to compare;
 #  5. with --drive vesc, canplayer replays a VESC run's log written by diffbot-sim onto vcan1 the same way.
 set -u
@@ -65,7 +65,7 @@ drive=$!
 diffbot-vision-sim $common --desired-render 3.8,-0.8,0 --render-from-can $VISION_ARGS >vision1.out 2>vision1.log &
 vision=$!
 # shellcheck disable=SC2086
-diffbot-fw $common --scenario "$SHARE/paper.yaml" $FW_ARGS >fw.out 2>fw.log &
+diffbot-fw-sim $common --scenario "$SHARE/paper.yaml" $FW_ARGS >fw.out 2>fw.log &
 fw=$!
 
 # Enable once references flow (the firmware faults at once when it runs without a fresh reference).

@@ -1,23 +1,23 @@
 #!/usr/bin/env bash
 # The robot as three Linux processes on a real kernel CAN stack: boots Debian's kernel under QEMU
-# (run_vm_test.sh) with diffbot-drive-emu, diffbot-vision-sim --render-from-can and diffbot-fw on vcan0, runs
+# (run_vm_test.sh) with diffbot-drive-emu, diffbot-vision-sim --render-from-can and diffbot-fw-sim (diffbot-fw's task on the scenario) on vcan0, runs
 # the paper scenario with the vision process killed and restarted on the way (robot_guest.sh), and checks the
 # candump -L log on the host:
 #   - decoded by diffbot-candecode and by candied (npm) with the project's DBC: both agree signal by signal;
 #   - every frame a DBC message with a good CRC and its alive counter in sequence; heartbeat at 10 Hz +- 10 %;
 #   - the goal reached within 5 cm (from the SimTruthPose frames); no fault but the injected one;
-#   - the killed vision: diffbot-fw brakes within one tick after the reference timeout and its heartbeat
+#   - the killed vision: the firmware task brakes within one tick after the reference timeout and its heartbeat
 #     carries the fault; the open errors of every process; the canplayer replay of the log.
 #
 # Usage: robot_vm_test.sh BIN_DIR [--mode lockstep|realtime] [--scale S] [--drive-clock-rate R] [--check ARG]
 #                         [--drive native|vesc] [--keep-out DIR] [harness options...]
-#   BIN_DIR holds diffbot-fw, diffbot-drive-emu, diffbot-vision-sim, diffbot-candecode, diffbot-canframe and
+#   BIN_DIR holds diffbot-fw, diffbot-fw-sim, diffbot-drive-emu, diffbot-vision-sim, diffbot-candecode, diffbot-canframe and
 #   deny_can_socket. Default mode lockstep (simulated time advances when every process is done; the emulated
 #   CPU renders a camera frame 10-60 times slower than the host). realtime runs the processes on their timers
 #   at --scale S of real time (default 0.4) and reports the tick overruns; the firmware runs the SYNC cycle
 #   and --drive-clock-rate R runs the drive's clock (1 + R) times as fast as the controller's. --check ARG
 #   passes ARG on to check_robot_run.py (repeatable). --drive vesc (realtime only) runs two emulated VESCs
-#   (diffbot-drive-emu --protocol vesc, diffbot-fw --drive vesc, ids 10 and 11): candied reads their 29-bit
+#   (diffbot-drive-emu --protocol vesc, diffbot-fw-sim --drive vesc, ids 10 and 11): candied reads their 29-bit
 #   frames with vesc.dbc and the rest with diffbot.dbc; check_robot_run.py --vesc gives them the roles of the
 #   native command and feedback frames for the checks.
 # Exit status: 0 every check passed; 1 a check or the VM run failed; 2 bad usage.
@@ -55,7 +55,7 @@ if [ "$drive" = vesc ]; then
   fw_drive_args="--drive vesc"
   check_args+=("--vesc=10,11")
 fi
-for b in diffbot-fw diffbot-drive-emu diffbot-vision-sim diffbot-candecode diffbot-canframe deny_can_socket; do
+for b in diffbot-fw diffbot-fw-sim diffbot-drive-emu diffbot-vision-sim diffbot-candecode diffbot-canframe deny_can_socket; do
   [ -x "$bin/$b" ] || { echo "robot_vm_test: $bin/$b not built" >&2; exit 2; }
 done
 say() { echo "robot_vm_test: $*"; }
@@ -108,7 +108,7 @@ fi
 start_s=$(date +%s)
 status=0
 "$here/run_vm_test.sh" --script "$here/robot_guest.sh" \
-  --bin "$bin/diffbot-fw" --bin "$bin/diffbot-drive-emu" --bin "$bin/diffbot-vision-sim" --bin "$bin/deny_can_socket" \
+  --bin "$bin/diffbot-fw" --bin "$bin/diffbot-fw-sim" --bin "$bin/diffbot-drive-emu" --bin "$bin/diffbot-vision-sim" --bin "$bin/deny_can_socket" \
   --file "$work/robot_vm.conf" --file "$repo/sim/scenarios/paper.yaml" ${sim_files[@]+"${sim_files[@]}"} \
   --vcan vcan0 --vcan vcan1 \
   --smp 2 --out "$out" --console "$work/console.log" "${harness[@]+"${harness[@]}"}" || status=$?

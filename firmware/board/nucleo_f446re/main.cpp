@@ -5,7 +5,7 @@
 // release, the computation once both wheels answered it or at the deadline. VESCs send on their own timers:
 // the task ticks at the release. The robot is the build's profile (DIFFBOT_ROBOT, docs/firmware.md),
 // completed and range-checked at compile time by the firmware's own functions (the host's rules) and turned
-// into the task's and the drives' configuration by app::configure_task/drives.
+// into the task's and the drives' configuration by app::board_config (task_profile.hpp).
 #include "board.hpp"
 #include "diffbot/app/control_task.hpp"
 #include "diffbot/app/drive_link.hpp"
@@ -23,6 +23,7 @@ namespace {
 namespace nucleo = diffbot::board::nucleo;
 namespace app = diffbot::app;
 constexpr bool kVesc = DIFFBOT_NUCLEO_DRIVE_VESC != 0;
+constexpr app::DriveProtocol kProtocol = kVesc ? app::DriveProtocol::kVesc : app::DriveProtocol::kNative;
 using Drives = std::conditional_t<kVesc, app::VescDrives<nucleo::CanBus>, app::NativeDrives<nucleo::CanBus>>;
 using Task = app::ControlTask<nucleo::CanBus, Drives>;
 
@@ -35,17 +36,9 @@ diffbot::board::BoundTask<Task, nucleo::CanBus, Drives> g_bound(g_task, nucleo::
 
 int main() {
   nucleo::start_board();
-  const auto& robot = diffbot::robot::kRobot<float>;
-  app::TaskConfig<> config{};
-  app::configure_task(config, robot);
-  app::DriveLinkConfig drives{};
-  app::configure_drives(drives, robot);
-  drives.protocol = kVesc ? app::DriveProtocol::kVesc : app::DriveProtocol::kNative;
-  drives.ids = config.ids;
-  drives.e2e = config.e2e;
-  config.sync = Drives::kSyncs;  // a property of the drive type
-  if constexpr (kVesc) config.odometry.counts_per_wheel_rev = app::vesc_counts_per_wheel_rev(drives.vesc);
-  if (!app::configure_drive_link(g_drives, drives) || !g_task.configure(config))
+  static_assert(Drives::kSyncs == app::drive_protocol_syncs(kProtocol));
+  const app::BoardConfig<float> config = app::board_config(diffbot::robot::kRobot<float>, kProtocol);
+  if (!app::configure_drive_link(g_drives, config.link) || !g_task.configure(config.task))
     diffbot::board::panic("task configuration refused");
   nucleo::run_control_loop(g_bound);
 }

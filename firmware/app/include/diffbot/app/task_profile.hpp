@@ -5,6 +5,7 @@
 
 #include "diffbot/app/control_task.hpp"
 #include "diffbot/app/drive_link.hpp"
+#include "diffbot/app/vesc_drives.hpp"
 #include "diffbot/core/profile_config.hpp"
 
 namespace diffbot::app {
@@ -27,6 +28,30 @@ void configure_drives(DriveLinkConfig& d, const core::RobotProfile<S>& p) {
   d.vesc.gear_ratio = static_cast<float>(p.params.N);
   d.vesc.right_sign = static_cast<float>(p.right_sign);
   d.vesc.left_sign = static_cast<float>(p.left_sign);
+}
+
+/// A task and its drive link as the board configures them: the defaults, the profile's robot, the drives'
+/// protocol and its timing (native drives answer the Sync, VESCs run free), the link sharing the task's ids
+/// and E2E window, and with VESCs the odometry counting their tachometer. The board image and diffbot-fw
+/// (the firmware as a Linux process) both start from here.
+template <typename S>
+struct BoardConfig {
+  TaskConfig<S> task{};
+  DriveLinkConfig link{};
+};
+
+template <typename S>
+[[nodiscard]] BoardConfig<S> board_config(const core::RobotProfile<S>& p, DriveProtocol protocol) {
+  BoardConfig<S> c;
+  configure_task(c.task, p);
+  configure_drives(c.link, p);
+  c.link.protocol = protocol;
+  c.link.ids = c.task.ids;
+  c.link.e2e = c.task.e2e;
+  c.task.sync = drive_protocol_syncs(protocol);
+  if (protocol == DriveProtocol::kVesc)
+    c.task.odometry.counts_per_wheel_rev = static_cast<S>(vesc_counts_per_wheel_rev(c.link.vesc));
+  return c;
 }
 
 }  // namespace diffbot::app

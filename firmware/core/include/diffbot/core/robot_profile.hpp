@@ -194,6 +194,19 @@ template <typename S>
   return profile_value(const_cast<RobotProfile<S>&>(p), f);
 }
 
+/// The profile in another scalar, field by field (the field table covers every value), with the same given
+/// bits.
+template <typename T, typename S>
+[[nodiscard]] constexpr RobotProfile<T> cast_profile(const RobotProfile<S>& p) {
+  RobotProfile<T> out;
+  for (std::size_t i = 0; i < kProfileFields; ++i) {
+    const auto f = static_cast<ProfileField>(i);
+    profile_value(out, f) = static_cast<T>(profile_value(p, f));
+  }
+  out.given = p.given;
+  return out;
+}
+
 /// True when v is a valid value of field f (finite, inside the table's range; a sign is exactly -1 or +1).
 /// The table's bounds are finite, so the comparisons refuse NaN and the infinities. constexpr: the board's
 /// build-time profile is range-checked with it in static_asserts.

@@ -1,4 +1,4 @@
-#include "diffbot/bench/lockstep.hpp"
+#include "lockstep/lockstep.hpp"
 
 #include <fcntl.h>
 #include <poll.h>
