@@ -2,28 +2,24 @@
 
 #include <bit>
 #include <cmath>
+#include <limits>
 
 #include "diffbot/protocol/crc8.hpp"
 #include "diffbot/protocol/fixed_point.hpp"
+#include "diffbot/protocol/message_layouts.hpp"
 
 namespace diffbot::protocol {
 
 namespace {
 
 using Data = std::array<std::uint8_t, hal::kCanMaxDlc>;
+using layout::Bits;
+using layout::low_mask;
+using layout::RangedPair;
+using layout::Scaled;
 
-// Bits 0..7 CRC, 8..11 alive counter: present in every frame.
-constexpr std::uint64_t kHeaderMask = 0xFFFu;
 constexpr std::uint8_t kCounterShift = 8;
 constexpr std::uint8_t kMaxCounter = 15;
-
-[[nodiscard]] constexpr std::uint32_t low_mask(std::uint8_t length) {
-  return length >= 32 ? 0xFFFFFFFFu : (1u << length) - 1u;
-}
-
-[[nodiscard]] constexpr std::uint64_t bits_mask(std::uint8_t start, std::uint8_t length) {
-  return static_cast<std::uint64_t>(low_mask(length)) << start;
-}
 
 /// The 8 data bytes as one little-endian word (a plain copy on little-endian targets).
 [[nodiscard]] std::uint64_t load(const Data& d) {
@@ -43,158 +39,6 @@ void store(std::uint64_t w, Data& d) {
     for (std::size_t i = 0; i < d.size(); ++i) d[i] = static_cast<std::uint8_t>(w >> (8u * i));
   }
 }
-
-/// A fixed-point physical signal: raw = round(physical * inv_scale); signed: raw in [-raw_max, raw_max],
-/// unsigned: raw in [0, raw_max].
-struct Scaled {
-  std::uint8_t start;
-  std::uint8_t length;
-  bool is_signed;
-  std::int32_t inv_scale;  // an integer, so that the layout can be a template argument (no float NTTP needed)
-  std::int32_t raw_max;
-
-  [[nodiscard]] constexpr float scale_inverse() const { return static_cast<float>(inv_scale); }
-  [[nodiscard]] constexpr float max() const { return static_cast<float>(raw_max) / scale_inverse(); }
-  [[nodiscard]] constexpr float min() const { return is_signed ? -max() : 0.0f; }
-  [[nodiscard]] constexpr std::uint64_t mask() const { return bits_mask(start, length); }
-  /// The "no valid value" code.
-  [[nodiscard]] constexpr std::uint32_t invalid_code() const {
-    return is_signed ? (1u << (length - 1u)) : low_mask(length);
-  }
-};
-
-/// A plain bit field (flags, enumerators, integer counters).
-struct Bits {
-  std::uint8_t start;
-  std::uint8_t length;
-  [[nodiscard]] constexpr std::uint64_t mask() const { return bits_mask(start, length); }
-};
-
-/// Two scaled fields sharing a range selector (messages.hpp, "Range selectors"): `a` and `b` are range 0's
-/// layouts; range k divides their inv_scale by 10^k and keeps raw_max, so it spans 10^k times as much.
-struct RangedPair {
-  Scaled a;
-  Scaled b;
-  Bits selector;
-
-  [[nodiscard]] static constexpr Scaled at(Scaled f, std::uint8_t k) {
-    return Scaled{f.start, f.length, f.is_signed, f.inv_scale / range_factor(k), f.raw_max};
-  }
-  /// Every range's inv_scale is an integer and the selector holds every range.
-  [[nodiscard]] constexpr bool valid() const {
-    const std::int32_t top = range_factor(kMaxRange);
-    return a.inv_scale % top == 0 && b.inv_scale % top == 0 && a.raw_max % 10 == 0 && b.raw_max % 10 == 0 &&
-           a.is_signed && b.is_signed && low_mask(selector.length) == kMaxRange;
-  }
-};
-
-// ---- Layouts (diffbot.dbc describes the same; the agreement test checks it)
-
-namespace command {
-constexpr Bits kCode{16, 8};
-constexpr std::uint64_t kUsed = kHeaderMask | kCode.mask();
-}  // namespace command
-
-namespace motor_command {
-constexpr Bits kEnable{12, 1};
-constexpr Bits kRange{13, 2};  // bit 15 stays reserved
-constexpr Scaled kU1{16, 16, true, 1000, 32000};
-constexpr Scaled kU2{32, 16, true, 1000, 32000};
-constexpr RangedPair kU{kU1, kU2, kRange};
-constexpr std::uint64_t kUsed = kHeaderMask | kEnable.mask() | kRange.mask() | kU1.mask() | kU2.mask();
-static_assert(kU.valid() && kU1.max() == kMaxVoltage);
-static_assert(RangedPair::at(kU1, kMaxRange).max() == kMaxVoltageAnyRange);
-}  // namespace motor_command
-
-namespace motor_feedback {
-constexpr Bits kEnabled{12, 1};
-constexpr Bits kFault{13, 1};
-constexpr Bits kRange{14, 2};
-constexpr Scaled kWheelSpeed{16, 16, true, 1000, 30000};
-constexpr Scaled kCurrent{32, 16, true, 2000, 30000};
-constexpr RangedPair kSpeedCurrent{kWheelSpeed, kCurrent, kRange};
-constexpr Bits kEncoderCount{48, 16};  // a raw position: not range-scaled
-constexpr std::uint64_t kUsed = kHeaderMask | kEnabled.mask() | kFault.mask() | kRange.mask() |
-                                kWheelSpeed.mask() | kCurrent.mask() | kEncoderCount.mask();
-static_assert(kSpeedCurrent.valid() && kWheelSpeed.max() == kMaxWheelSpeed && kCurrent.max() == kMaxCurrent);
-static_assert(RangedPair::at(kWheelSpeed, kMaxRange).max() == kMaxWheelSpeedAnyRange &&
-              RangedPair::at(kCurrent, kMaxRange).max() == kMaxCurrentAnyRange);
-}  // namespace motor_feedback
-
-namespace reference {
-constexpr Scaled kV{16, 16, true, 1000, 5000};
-constexpr Scaled kOmega{32, 16, true, 1000, 10000};
-constexpr std::uint64_t kUsed = kHeaderMask | kV.mask() | kOmega.mask();
-static_assert(kV.max() == kMaxLinearVelocity && kOmega.max() == kMaxAngularVelocity);
-}  // namespace reference
-
-namespace pose {  // ReferencePose, TelemetryPose and SimTruthPose
-constexpr Scaled kX{16, 16, true, 1000, 32767};
-constexpr Scaled kY{32, 16, true, 1000, 32767};
-constexpr Scaled kTheta{48, 16, true, 10000, 31416};
-constexpr std::uint64_t kUsed = kHeaderMask | kX.mask() | kY.mask() | kTheta.mask();
-static_assert(kX.max() == kMaxPosition && kTheta.max() == kMaxHeading);
-}  // namespace pose
-
-namespace heartbeat {
-constexpr Bits kState{12, 4};
-constexpr Bits kFaults{16, 20};
-constexpr Bits kInvalidFrames{36, 12};
-constexpr Bits kOverruns{48, 8};
-constexpr Bits kBusOffCount{56, 8};
-constexpr std::uint64_t kUsed = kHeaderMask | kState.mask() | kFaults.mask() | kInvalidFrames.mask() |
-                                kOverruns.mask() | kBusOffCount.mask();
-}  // namespace heartbeat
-
-namespace tracking {
-constexpr Scaled kEx{16, 16, true, 10000, 32767};
-constexpr Scaled kEy{32, 16, true, 10000, 32767};
-constexpr Scaled kEtheta{48, 16, true, 10000, 32767};
-constexpr std::uint64_t kUsed = kHeaderMask | kEx.mask() | kEy.mask() | kEtheta.mask();
-static_assert(kEx.max() == kMaxTrackingPosition && kEtheta.max() == kMaxTrackingHeading);
-}  // namespace tracking
-
-namespace ident_pose {
-constexpr Scaled kEx{16, 16, true, 100000, 32767};
-constexpr Scaled kEy{32, 16, true, 100000, 32767};
-constexpr Scaled kEtheta{48, 16, true, 100000, 32767};
-constexpr std::uint64_t kUsed = kHeaderMask | kEx.mask() | kEy.mask() | kEtheta.mask();
-static_assert(kEx.max() == kMaxIdentPosition && kEtheta.max() == kMaxIdentHeading);
-}  // namespace ident_pose
-
-namespace ident_drive {
-constexpr Scaled kEnu1{16, 12, true, 1000, 2047};
-constexpr Scaled kEnu2{28, 12, true, 1000, 2047};
-constexpr Scaled kEi1{40, 12, true, 1000, 2047};
-constexpr Scaled kEi2{52, 12, true, 1000, 2047};
-constexpr std::uint64_t kUsed = kHeaderMask | kEnu1.mask() | kEnu2.mask() | kEi1.mask() | kEi2.mask();
-static_assert(kEnu1.max() == kMaxIdentWheelSpeed && kEi1.max() == kMaxIdentCurrent);
-}  // namespace ident_drive
-
-namespace clf {
-constexpr Bits kValid{12, 1};
-constexpr Bits kU1Saturated{13, 1};
-constexpr Bits kU2Saturated{14, 1};
-constexpr Scaled kMargin{16, 24, true, 1000000, 4000000};
-constexpr Scaled kLyapunov{40, 24, false, 100000, 4000000};
-constexpr std::uint64_t kUsed = kHeaderMask | kValid.mask() | kU1Saturated.mask() | kU2Saturated.mask() |
-                                kMargin.mask() | kLyapunov.mask();
-static_assert(kMargin.max() == kMaxClfMargin && kLyapunov.max() == kMaxLyapunov);
-}  // namespace clf
-
-namespace cycle {
-constexpr Scaled kAgeMin{16, 12, false, 100, 4094};
-constexpr Scaled kAgeMedian{28, 12, false, 100, 4094};
-constexpr Scaled kAgeMax{40, 12, false, 100, 4094};
-constexpr Bits kLate{52, 12};
-constexpr std::uint64_t kUsed =
-    kHeaderMask | kAgeMin.mask() | kAgeMedian.mask() | kAgeMax.mask() | kLate.mask();
-static_assert(kAgeMax.max() == kMaxCycleAge);
-}  // namespace cycle
-
-namespace sync_frame {
-constexpr std::uint64_t kUsed = kHeaderMask;  // no payload: every bit after the counter is reserved
-}  // namespace sync_frame
 
 // ---- Packing
 
@@ -384,6 +228,176 @@ DecodeStatus deliver(const Reader& r, const Message& m, Message& out) {
   return r.status();
 }
 
+// ---- The generic codec: one encoder and one decoder, instantiated per message of message_layouts.hpp
+
+using layout::Category;
+
+/// A Check::kFirst field's refusal (kOk for every other field).
+template <class F, class S>
+[[nodiscard, gnu::always_inline]] inline EncodeStatus check_first(const S& m) {
+  if constexpr (F::kCategory == Category::kInteger) {
+    if constexpr (F::kCheck == layout::Check::kFirst) {
+      if (m.*F::kMember > F::kMax) return EncodeStatus::kOutOfRange;
+    }
+  }
+  return EncodeStatus::kOk;
+}
+
+// The per-field steps are always inlined: what stays out of line is the layout-keyed Writer/Reader code,
+// shared by every message with the same layout (the three pose messages).
+template <class F, class S>
+[[gnu::always_inline]] inline void put(Writer& w, const S& m) {
+  if constexpr (F::kCategory == Category::kScaled) {
+    w.put<F::kLayout>(m.*F::kMember);
+  } else if constexpr (F::kCategory == Category::kRanged) {
+    w.put_ranged<F::kLayout>(m.*F::kMemberA, m.*F::kMemberB);
+  } else if constexpr (F::kCategory == Category::kFlag) {
+    w.put_flag<F::kLayout>(m.*F::kMember);
+  } else if constexpr (F::kCategory == Category::kEnum) {
+    const auto code = static_cast<typename F::Code>(m.*F::kMember);
+    bool unknown = false;
+    if constexpr (F::kLo > 0) unknown = code < F::kLo;
+    if (unknown || code > F::kHi) w.refuse(EncodeStatus::kOutOfRange);
+    w.put_bits<F::kLayout>(std::uint32_t{code});
+  } else if constexpr (F::kCategory == Category::kInteger) {
+    const auto value = m.*F::kMember;
+    if constexpr (F::kCheck == layout::Check::kInOrder &&
+                  std::numeric_limits<typename F::Type>::max() > F::kMax) {
+      if (value > F::kMax) w.refuse(EncodeStatus::kOutOfRange);
+    }
+    w.put_bits<F::kLayout>(static_cast<std::uint32_t>(value));
+  } else {
+    static_assert(F::kCategory == Category::kWrapping);
+    // Sent modulo 2^length.
+    w.put_bits<F::kLayout>(static_cast<std::uint32_t>(m.*F::kMember) & low_mask(F::kLayout.length));
+  }
+}
+
+template <class F, class S>
+[[gnu::always_inline]] inline void get(Reader& r, S& m) {
+  if constexpr (F::kCategory == Category::kScaled) {
+    m.*F::kMember = r.get<F::kLayout>();
+  } else if constexpr (F::kCategory == Category::kRanged) {
+    r.get_ranged<F::kLayout>(m.*F::kMemberA, m.*F::kMemberB);
+  } else if constexpr (F::kCategory == Category::kFlag) {
+    m.*F::kMember = r.flag<F::kLayout>();
+  } else if constexpr (F::kCategory == Category::kEnum) {
+    const std::uint32_t code = r.get_bits<F::kLayout>();
+    bool unknown = false;
+    if constexpr (F::kLo > 0) unknown = code < F::kLo;
+    if (unknown || code > F::kHi) r.reject(DecodeStatus::kOutOfRange);
+    m.*F::kMember = static_cast<typename F::Enum>(code);
+  } else if constexpr (F::kCategory == Category::kInteger) {
+    const std::uint32_t value = r.get_bits<F::kLayout>();
+    if constexpr (F::kMax < low_mask(F::kLayout.length)) {
+      if (value > F::kMax) r.reject(DecodeStatus::kOutOfRange);
+    }
+    m.*F::kMember = static_cast<typename F::Type>(value);
+  } else {
+    static_assert(F::kCategory == Category::kWrapping);
+    m.*F::kMember = static_cast<typename F::Type>(r.get_bits<F::kLayout>());
+  }
+}
+
+/// The kind a message goes out under.
+template <MessageKind K, class S>
+[[nodiscard, gnu::always_inline]] inline MessageKind kind_to_send(layout::Kind<K> /*kinds*/, const S& /*m*/,
+                                                                  Writer& /*w*/) {
+  return K;
+}
+/// KindOf: the member's value i selects the i-th kind; any other value is refused.
+template <auto M, MessageKind... Ks, class S>
+[[nodiscard, gnu::always_inline]] inline MessageKind kind_to_send(layout::KindOf<M, Ks...> k, const S& m,
+                                                                  Writer& w) {
+  const auto value = static_cast<std::size_t>(m.*M);
+  MessageKind kind = k.kKinds[0];
+  bool known = false;
+  std::size_t i = 0;
+  ((value == i++ ? void((kind = Ks, known = true)) : void()), ...);
+  if (!known) w.refuse(EncodeStatus::kOutOfRange);
+  return kind;
+}
+
+/// The kind a frame is checked as: for KindOf, the kind whose identifier the frame has among the second and
+/// later kinds, else the first.
+template <MessageKind K>
+[[nodiscard, gnu::always_inline]] inline MessageKind kind_received(layout::Kind<K> /*kinds*/,
+                                                                   const hal::CanFrame& /*f*/,
+                                                                   const NodeIds& /*ids*/) {
+  return K;
+}
+template <auto M, MessageKind... Ks>
+[[nodiscard, gnu::always_inline]] inline MessageKind kind_received(layout::KindOf<M, Ks...> k,
+                                                                   const hal::CanFrame& f,
+                                                                   const NodeIds& ids) {
+  MessageKind kind = k.kKinds[0];
+  std::size_t i = 0;
+  ((i++ > 0 && f.id == frame_id(Ks, ids) ? void(kind = Ks) : void()), ...);
+  return kind;
+}
+
+/// KindOf: the member value the received kind gives (its index).
+template <MessageKind K, class S>
+[[gnu::always_inline]] inline void set_from_kind(layout::Kind<K> /*kinds*/, MessageKind /*kind*/, S& /*m*/) {}
+template <auto M, MessageKind... Ks, class S>
+[[gnu::always_inline]] inline void set_from_kind(layout::KindOf<M, Ks...> /*kinds*/, MessageKind kind, S& m) {
+  std::size_t value = 0;
+  std::size_t i = 0;
+  ((kind == Ks ? void(value = i) : void(), ++i), ...);
+  m.*M = static_cast<layout::MemberType<M>>(value);
+}
+
+template <class S, class K, class... F>
+EncodeStatus encode_message(layout::Message<S, K, F...> /*message*/, const S& m, std::uint8_t counter,
+                            const NodeIds& ids, hal::CanFrame& out) {
+  EncodeStatus first = EncodeStatus::kOk;
+  ((first = first == EncodeStatus::kOk ? check_first<F>(m) : first), ...);
+  if (first != EncodeStatus::kOk) return first;
+  Writer w;
+  const MessageKind kind = kind_to_send(K{}, m, w);
+  (put<F>(w, m), ...);
+  return finish(kind, w, counter, ids, out);
+}
+
+template <class S, class K, class... F>
+DecodeStatus decode_message(layout::Message<S, K, F...> message, const hal::CanFrame& f, const NodeIds& ids,
+                            S& out, std::uint8_t& counter) {
+  const MessageKind kind = kind_received(K{}, f, ids);
+  std::uint64_t word = 0;
+  const DecodeStatus s = open(f, kind, ids, message.kUsed, counter, word);
+  if (s != DecodeStatus::kOk) return s;
+  Reader r(word);
+  S m;
+  set_from_kind(K{}, kind, m);
+  (get<F>(r, m), ...);
+  return deliver(r, m, out);
+}
+
+/// validate() of one message: decode into a scratch struct.
+template <class Message>
+DecodeStatus validate_as(const hal::CanFrame& f, const NodeIds& ids) {
+  typename Message::Struct m;
+  std::uint8_t counter = 0;
+  return decode(f, ids, m, counter);
+}
+
+using Validator = DecodeStatus (*)(const hal::CanFrame&, const NodeIds&);
+
+template <class... Messages>
+constexpr std::array<Validator, kMessageKindCount> validators(layout::MessageList<Messages...> /*all*/) {
+  std::array<Validator, kMessageKindCount> table{};
+  (
+      [&table] {
+        for (const MessageKind k : Messages::kKinds)
+          table[static_cast<std::size_t>(k)] = &validate_as<Messages>;
+      }(),
+      ...);
+  return table;
+}
+
+/// Indexed by kind, every entry set (layout::each_kind_once).
+constexpr std::array<Validator, kMessageKindCount> kValidators = validators(layout::AllMessages{});
+
 }  // namespace
 
 // ---- Identifiers and helpers
@@ -445,382 +459,118 @@ DecodeStatus check_frame(const hal::CanFrame& f, MessageKind kind, const NodeIds
   return DecodeStatus::kOk;
 }
 
-// ---- Command
+// ---- Messages: each encoder and decoder is the generic one for its message_layouts.hpp entry
 
 EncodeStatus encode(const Command& m, std::uint8_t counter, const NodeIds& ids, hal::CanFrame& out) {
-  Writer w;
-  const auto code = static_cast<std::uint8_t>(m.code);
-  if (code < static_cast<std::uint8_t>(CommandCode::kEnable) ||
-      code > static_cast<std::uint8_t>(CommandCode::kEstop))
-    w.refuse(EncodeStatus::kOutOfRange);
-  w.put_bits<command::kCode>(std::uint32_t{code});
-  return finish(MessageKind::kCommand, w, counter, ids, out);
+  return encode_message(layout::CommandMessage{}, m, counter, ids, out);
 }
-
 DecodeStatus decode(const hal::CanFrame& f, const NodeIds& ids, Command& out, std::uint8_t& counter) {
-  std::uint64_t word = 0;
-  const DecodeStatus s = open(f, MessageKind::kCommand, ids, command::kUsed, counter, word);
-  if (s != DecodeStatus::kOk) return s;
-  Reader r(word);
-  const std::uint32_t code = r.get_bits<command::kCode>();
-  if (code < static_cast<std::uint32_t>(CommandCode::kEnable) ||
-      code > static_cast<std::uint32_t>(CommandCode::kEstop))
-    r.reject(DecodeStatus::kOutOfRange);
-  return deliver(r, Command{static_cast<CommandCode>(code)}, out);
+  return decode_message(layout::CommandMessage{}, f, ids, out, counter);
 }
-
-// ---- MotorCommand
 
 EncodeStatus encode(const MotorCommand& m, std::uint8_t counter, const NodeIds& ids, hal::CanFrame& out) {
-  Writer w;
-  w.put_ranged<motor_command::kU>(m.u1, m.u2);
-  w.put_flag<motor_command::kEnable>(m.enable);
-  return finish(MessageKind::kMotorCommand, w, counter, ids, out);
+  return encode_message(layout::MotorCommandMessage{}, m, counter, ids, out);
 }
-
 DecodeStatus decode(const hal::CanFrame& f, const NodeIds& ids, MotorCommand& out, std::uint8_t& counter) {
-  std::uint64_t word = 0;
-  const DecodeStatus s = open(f, MessageKind::kMotorCommand, ids, motor_command::kUsed, counter, word);
-  if (s != DecodeStatus::kOk) return s;
-  Reader r(word);
-  MotorCommand m;
-  r.get_ranged<motor_command::kU>(m.u1, m.u2);
-  m.enable = r.flag<motor_command::kEnable>();
-  return deliver(r, m, out);
+  return decode_message(layout::MotorCommandMessage{}, f, ids, out, counter);
 }
-
-// ---- MotorFeedback
 
 EncodeStatus encode(const MotorFeedback& m, std::uint8_t counter, const NodeIds& ids, hal::CanFrame& out) {
-  Writer w;
-  if (m.wheel != Wheel::kRight && m.wheel != Wheel::kLeft) w.refuse(EncodeStatus::kOutOfRange);
-  w.put_ranged<motor_feedback::kSpeedCurrent>(m.wheel_speed, m.current);
-  w.put_bits<motor_feedback::kEncoderCount>(std::uint32_t{m.encoder_count});
-  w.put_flag<motor_feedback::kEnabled>(m.enabled);
-  w.put_flag<motor_feedback::kFault>(m.fault);
-  const MessageKind kind =
-      m.wheel == Wheel::kLeft ? MessageKind::kMotorFeedbackLeft : MessageKind::kMotorFeedbackRight;
-  return finish(kind, w, counter, ids, out);
+  return encode_message(layout::MotorFeedbackMessage{}, m, counter, ids, out);
 }
-
 DecodeStatus decode(const hal::CanFrame& f, const NodeIds& ids, MotorFeedback& out, std::uint8_t& counter) {
-  const bool left = f.id == frame_id(MessageKind::kMotorFeedbackLeft, ids);
-  const MessageKind kind = left ? MessageKind::kMotorFeedbackLeft : MessageKind::kMotorFeedbackRight;
-  std::uint64_t word = 0;
-  const DecodeStatus s = open(f, kind, ids, motor_feedback::kUsed, counter, word);
-  if (s != DecodeStatus::kOk) return s;
-  Reader r(word);
-  MotorFeedback m;
-  m.wheel = left ? Wheel::kLeft : Wheel::kRight;
-  r.get_ranged<motor_feedback::kSpeedCurrent>(m.wheel_speed, m.current);
-  m.encoder_count = static_cast<std::uint16_t>(r.get_bits<motor_feedback::kEncoderCount>());
-  m.enabled = r.flag<motor_feedback::kEnabled>();
-  m.fault = r.flag<motor_feedback::kFault>();
-  return deliver(r, m, out);
+  return decode_message(layout::MotorFeedbackMessage{}, f, ids, out, counter);
 }
-
-// ---- Reference
 
 EncodeStatus encode(const Reference& m, std::uint8_t counter, const NodeIds& ids, hal::CanFrame& out) {
-  Writer w;
-  w.put<reference::kV>(m.v);
-  w.put<reference::kOmega>(m.omega);
-  return finish(MessageKind::kReference, w, counter, ids, out);
+  return encode_message(layout::ReferenceMessage{}, m, counter, ids, out);
 }
-
 DecodeStatus decode(const hal::CanFrame& f, const NodeIds& ids, Reference& out, std::uint8_t& counter) {
-  std::uint64_t word = 0;
-  const DecodeStatus s = open(f, MessageKind::kReference, ids, reference::kUsed, counter, word);
-  if (s != DecodeStatus::kOk) return s;
-  Reader r(word);
-  Reference m;
-  m.v = r.get<reference::kV>();
-  m.omega = r.get<reference::kOmega>();
-  return deliver(r, m, out);
+  return decode_message(layout::ReferenceMessage{}, f, ids, out, counter);
 }
-
-// ---- Poses (ReferencePose, TelemetryPose)
-
-namespace {
-template <class Pose>
-EncodeStatus encode_pose(MessageKind kind, const Pose& m, std::uint8_t counter, const NodeIds& ids,
-                         hal::CanFrame& out) {
-  Writer w;
-  w.put<pose::kX>(m.x);
-  w.put<pose::kY>(m.y);
-  w.put<pose::kTheta>(m.theta);
-  return finish(kind, w, counter, ids, out);
-}
-
-template <class Pose>
-DecodeStatus decode_pose(MessageKind kind, const hal::CanFrame& f, const NodeIds& ids, Pose& out,
-                         std::uint8_t& counter) {
-  std::uint64_t word = 0;
-  const DecodeStatus s = open(f, kind, ids, pose::kUsed, counter, word);
-  if (s != DecodeStatus::kOk) return s;
-  Reader r(word);
-  Pose m;
-  m.x = r.get<pose::kX>();
-  m.y = r.get<pose::kY>();
-  m.theta = r.get<pose::kTheta>();
-  return deliver(r, m, out);
-}
-}  // namespace
 
 EncodeStatus encode(const ReferencePose& m, std::uint8_t counter, const NodeIds& ids, hal::CanFrame& out) {
-  return encode_pose(MessageKind::kReferencePose, m, counter, ids, out);
+  return encode_message(layout::ReferencePoseMessage{}, m, counter, ids, out);
+}
+DecodeStatus decode(const hal::CanFrame& f, const NodeIds& ids, ReferencePose& out, std::uint8_t& counter) {
+  return decode_message(layout::ReferencePoseMessage{}, f, ids, out, counter);
 }
 
-DecodeStatus decode(const hal::CanFrame& f, const NodeIds& ids, ReferencePose& out, std::uint8_t& counter) {
-  return decode_pose(MessageKind::kReferencePose, f, ids, out, counter);
+EncodeStatus encode(const Heartbeat& m, std::uint8_t counter, const NodeIds& ids, hal::CanFrame& out) {
+  return encode_message(layout::HeartbeatMessage{}, m, counter, ids, out);
+}
+DecodeStatus decode(const hal::CanFrame& f, const NodeIds& ids, Heartbeat& out, std::uint8_t& counter) {
+  return decode_message(layout::HeartbeatMessage{}, f, ids, out, counter);
 }
 
 EncodeStatus encode(const TelemetryPose& m, std::uint8_t counter, const NodeIds& ids, hal::CanFrame& out) {
-  return encode_pose(MessageKind::kTelemetryPose, m, counter, ids, out);
+  return encode_message(layout::TelemetryPoseMessage{}, m, counter, ids, out);
 }
-
 DecodeStatus decode(const hal::CanFrame& f, const NodeIds& ids, TelemetryPose& out, std::uint8_t& counter) {
-  return decode_pose(MessageKind::kTelemetryPose, f, ids, out, counter);
+  return decode_message(layout::TelemetryPoseMessage{}, f, ids, out, counter);
 }
-
-EncodeStatus encode(const SimTruthPose& m, std::uint8_t counter, const NodeIds& ids, hal::CanFrame& out) {
-  return encode_pose(MessageKind::kSimTruthPose, m, counter, ids, out);
-}
-
-DecodeStatus decode(const hal::CanFrame& f, const NodeIds& ids, SimTruthPose& out, std::uint8_t& counter) {
-  return decode_pose(MessageKind::kSimTruthPose, f, ids, out, counter);
-}
-
-// ---- Heartbeat
-
-EncodeStatus encode(const Heartbeat& m, std::uint8_t counter, const NodeIds& ids, hal::CanFrame& out) {
-  Writer w;
-  const auto state = static_cast<std::uint8_t>(m.state);
-  if (state > static_cast<std::uint8_t>(NodeState::kEstop)) w.refuse(EncodeStatus::kOutOfRange);
-  w.put_bits<heartbeat::kState>(std::uint32_t{state});
-  if (m.faults > kMaxHeartbeatFaults) w.refuse(EncodeStatus::kOutOfRange);
-  w.put_bits<heartbeat::kFaults>(m.faults & kMaxHeartbeatFaults);
-  // A wrapping counter: sent modulo the field's span.
-  w.put_bits<heartbeat::kInvalidFrames>(std::uint32_t{m.invalid_frames} % kHeartbeatInvalidFramesModulo);
-  w.put_bits<heartbeat::kOverruns>(std::uint32_t{m.overruns});
-  w.put_bits<heartbeat::kBusOffCount>(std::uint32_t{m.bus_off_count});
-  return finish(MessageKind::kHeartbeat, w, counter, ids, out);
-}
-
-DecodeStatus decode(const hal::CanFrame& f, const NodeIds& ids, Heartbeat& out, std::uint8_t& counter) {
-  std::uint64_t word = 0;
-  const DecodeStatus s = open(f, MessageKind::kHeartbeat, ids, heartbeat::kUsed, counter, word);
-  if (s != DecodeStatus::kOk) return s;
-  Reader r(word);
-  Heartbeat m;
-  const std::uint32_t state = r.get_bits<heartbeat::kState>();
-  if (state > static_cast<std::uint32_t>(NodeState::kEstop)) r.reject(DecodeStatus::kOutOfRange);
-  m.state = static_cast<NodeState>(state);
-  m.faults = r.get_bits<heartbeat::kFaults>();
-  m.invalid_frames = static_cast<std::uint16_t>(r.get_bits<heartbeat::kInvalidFrames>());
-  m.overruns = static_cast<std::uint8_t>(r.get_bits<heartbeat::kOverruns>());
-  m.bus_off_count = static_cast<std::uint8_t>(r.get_bits<heartbeat::kBusOffCount>());
-  return deliver(r, m, out);
-}
-
-// ---- Telemetry
 
 EncodeStatus encode(const TelemetryTracking& m, std::uint8_t counter, const NodeIds& ids,
                     hal::CanFrame& out) {
-  Writer w;
-  w.put<tracking::kEx>(m.e_x);
-  w.put<tracking::kEy>(m.e_y);
-  w.put<tracking::kEtheta>(m.e_theta);
-  return finish(MessageKind::kTelemetryTracking, w, counter, ids, out);
+  return encode_message(layout::TelemetryTrackingMessage{}, m, counter, ids, out);
 }
-
 DecodeStatus decode(const hal::CanFrame& f, const NodeIds& ids, TelemetryTracking& out,
                     std::uint8_t& counter) {
-  std::uint64_t word = 0;
-  const DecodeStatus s = open(f, MessageKind::kTelemetryTracking, ids, tracking::kUsed, counter, word);
-  if (s != DecodeStatus::kOk) return s;
-  Reader r(word);
-  TelemetryTracking m;
-  m.e_x = r.get<tracking::kEx>();
-  m.e_y = r.get<tracking::kEy>();
-  m.e_theta = r.get<tracking::kEtheta>();
-  return deliver(r, m, out);
+  return decode_message(layout::TelemetryTrackingMessage{}, f, ids, out, counter);
 }
 
 EncodeStatus encode(const TelemetryIdentPose& m, std::uint8_t counter, const NodeIds& ids,
                     hal::CanFrame& out) {
-  Writer w;
-  w.put<ident_pose::kEx>(m.e_x);
-  w.put<ident_pose::kEy>(m.e_y);
-  w.put<ident_pose::kEtheta>(m.e_theta);
-  return finish(MessageKind::kTelemetryIdentPose, w, counter, ids, out);
+  return encode_message(layout::TelemetryIdentPoseMessage{}, m, counter, ids, out);
 }
-
 DecodeStatus decode(const hal::CanFrame& f, const NodeIds& ids, TelemetryIdentPose& out,
                     std::uint8_t& counter) {
-  std::uint64_t word = 0;
-  const DecodeStatus s = open(f, MessageKind::kTelemetryIdentPose, ids, ident_pose::kUsed, counter, word);
-  if (s != DecodeStatus::kOk) return s;
-  Reader r(word);
-  TelemetryIdentPose m;
-  m.e_x = r.get<ident_pose::kEx>();
-  m.e_y = r.get<ident_pose::kEy>();
-  m.e_theta = r.get<ident_pose::kEtheta>();
-  return deliver(r, m, out);
+  return decode_message(layout::TelemetryIdentPoseMessage{}, f, ids, out, counter);
 }
 
 EncodeStatus encode(const TelemetryIdentDrive& m, std::uint8_t counter, const NodeIds& ids,
                     hal::CanFrame& out) {
-  Writer w;
-  w.put<ident_drive::kEnu1>(m.e_nu1);
-  w.put<ident_drive::kEnu2>(m.e_nu2);
-  w.put<ident_drive::kEi1>(m.e_i1);
-  w.put<ident_drive::kEi2>(m.e_i2);
-  return finish(MessageKind::kTelemetryIdentDrive, w, counter, ids, out);
+  return encode_message(layout::TelemetryIdentDriveMessage{}, m, counter, ids, out);
 }
-
 DecodeStatus decode(const hal::CanFrame& f, const NodeIds& ids, TelemetryIdentDrive& out,
                     std::uint8_t& counter) {
-  std::uint64_t word = 0;
-  const DecodeStatus s = open(f, MessageKind::kTelemetryIdentDrive, ids, ident_drive::kUsed, counter, word);
-  if (s != DecodeStatus::kOk) return s;
-  Reader r(word);
-  TelemetryIdentDrive m;
-  m.e_nu1 = r.get<ident_drive::kEnu1>();
-  m.e_nu2 = r.get<ident_drive::kEnu2>();
-  m.e_i1 = r.get<ident_drive::kEi1>();
-  m.e_i2 = r.get<ident_drive::kEi2>();
-  return deliver(r, m, out);
+  return decode_message(layout::TelemetryIdentDriveMessage{}, f, ids, out, counter);
 }
 
 EncodeStatus encode(const TelemetryClf& m, std::uint8_t counter, const NodeIds& ids, hal::CanFrame& out) {
-  Writer w;
-  w.put<clf::kMargin>(m.margin);
-  w.put<clf::kLyapunov>(m.lyapunov);
-  w.put_flag<clf::kValid>(m.valid);
-  w.put_flag<clf::kU1Saturated>(m.u1_saturated);
-  w.put_flag<clf::kU2Saturated>(m.u2_saturated);
-  return finish(MessageKind::kTelemetryClf, w, counter, ids, out);
+  return encode_message(layout::TelemetryClfMessage{}, m, counter, ids, out);
 }
-
 DecodeStatus decode(const hal::CanFrame& f, const NodeIds& ids, TelemetryClf& out, std::uint8_t& counter) {
-  std::uint64_t word = 0;
-  const DecodeStatus s = open(f, MessageKind::kTelemetryClf, ids, clf::kUsed, counter, word);
-  if (s != DecodeStatus::kOk) return s;
-  Reader r(word);
-  TelemetryClf m;
-  m.margin = r.get<clf::kMargin>();
-  m.lyapunov = r.get<clf::kLyapunov>();
-  m.valid = r.flag<clf::kValid>();
-  m.u1_saturated = r.flag<clf::kU1Saturated>();
-  m.u2_saturated = r.flag<clf::kU2Saturated>();
-  return deliver(r, m, out);
+  return decode_message(layout::TelemetryClfMessage{}, f, ids, out, counter);
 }
 
-// ---- Sync
-
-EncodeStatus encode(const Sync& /*m*/, std::uint8_t counter, const NodeIds& ids, hal::CanFrame& out) {
-  return finish(MessageKind::kSync, Writer{}, counter, ids, out);
+EncodeStatus encode(const SimTruthPose& m, std::uint8_t counter, const NodeIds& ids, hal::CanFrame& out) {
+  return encode_message(layout::SimTruthPoseMessage{}, m, counter, ids, out);
+}
+DecodeStatus decode(const hal::CanFrame& f, const NodeIds& ids, SimTruthPose& out, std::uint8_t& counter) {
+  return decode_message(layout::SimTruthPoseMessage{}, f, ids, out, counter);
 }
 
+EncodeStatus encode(const Sync& m, std::uint8_t counter, const NodeIds& ids, hal::CanFrame& out) {
+  return encode_message(layout::SyncMessage{}, m, counter, ids, out);
+}
 DecodeStatus decode(const hal::CanFrame& f, const NodeIds& ids, Sync& out, std::uint8_t& counter) {
-  std::uint64_t word = 0;
-  const DecodeStatus s = open(f, MessageKind::kSync, ids, sync_frame::kUsed, counter, word);
-  if (s == DecodeStatus::kOk) out = Sync{};
-  return s;
+  return decode_message(layout::SyncMessage{}, f, ids, out, counter);
 }
-
-// ---- TelemetryCycle
 
 EncodeStatus encode(const TelemetryCycle& m, std::uint8_t counter, const NodeIds& ids, hal::CanFrame& out) {
-  if (m.late > kMaxLateCycles) return EncodeStatus::kOutOfRange;
-  Writer w;
-  w.put<cycle::kAgeMin>(m.age_min_ms);
-  w.put<cycle::kAgeMedian>(m.age_median_ms);
-  w.put<cycle::kAgeMax>(m.age_max_ms);
-  w.put_bits<cycle::kLate>(std::uint32_t{m.late});
-  return finish(MessageKind::kTelemetryCycle, w, counter, ids, out);
+  return encode_message(layout::TelemetryCycleMessage{}, m, counter, ids, out);
 }
-
 DecodeStatus decode(const hal::CanFrame& f, const NodeIds& ids, TelemetryCycle& out, std::uint8_t& counter) {
-  std::uint64_t word = 0;
-  const DecodeStatus s = open(f, MessageKind::kTelemetryCycle, ids, cycle::kUsed, counter, word);
-  if (s != DecodeStatus::kOk) return s;
-  Reader r(word);
-  TelemetryCycle m;
-  m.age_min_ms = r.get<cycle::kAgeMin>();
-  m.age_median_ms = r.get<cycle::kAgeMedian>();
-  m.age_max_ms = r.get<cycle::kAgeMax>();
-  m.late = static_cast<std::uint16_t>(r.get_bits<cycle::kLate>());
-  return deliver(r, m, out);
+  return decode_message(layout::TelemetryCycleMessage{}, f, ids, out, counter);
 }
 
 // ---- Any kind
 
 DecodeStatus validate(const hal::CanFrame& f, const NodeIds& ids) {
-  std::uint8_t counter = 0;
-  switch (identify(f.id, ids)) {
-    case MessageKind::kCommand: {
-      Command m;
-      return decode(f, ids, m, counter);
-    }
-    case MessageKind::kMotorCommand: {
-      MotorCommand m;
-      return decode(f, ids, m, counter);
-    }
-    case MessageKind::kMotorFeedbackRight:
-    case MessageKind::kMotorFeedbackLeft: {
-      MotorFeedback m;
-      return decode(f, ids, m, counter);
-    }
-    case MessageKind::kReference: {
-      Reference m;
-      return decode(f, ids, m, counter);
-    }
-    case MessageKind::kReferencePose: {
-      ReferencePose m;
-      return decode(f, ids, m, counter);
-    }
-    case MessageKind::kHeartbeat: {
-      Heartbeat m;
-      return decode(f, ids, m, counter);
-    }
-    case MessageKind::kTelemetryPose: {
-      TelemetryPose m;
-      return decode(f, ids, m, counter);
-    }
-    case MessageKind::kTelemetryTracking: {
-      TelemetryTracking m;
-      return decode(f, ids, m, counter);
-    }
-    case MessageKind::kTelemetryIdentPose: {
-      TelemetryIdentPose m;
-      return decode(f, ids, m, counter);
-    }
-    case MessageKind::kTelemetryIdentDrive: {
-      TelemetryIdentDrive m;
-      return decode(f, ids, m, counter);
-    }
-    case MessageKind::kTelemetryClf: {
-      TelemetryClf m;
-      return decode(f, ids, m, counter);
-    }
-    case MessageKind::kSimTruthPose: {
-      SimTruthPose m;
-      return decode(f, ids, m, counter);
-    }
-    case MessageKind::kSync: {
-      Sync m;
-      return decode(f, ids, m, counter);
-    }
-    case MessageKind::kTelemetryCycle: {
-      TelemetryCycle m;
-      return decode(f, ids, m, counter);
-    }
-    case MessageKind::kUnknown:
-      break;
-  }
-  return DecodeStatus::kWrongId;
+  const MessageKind kind = identify(f.id, ids);
+  if (kind == MessageKind::kUnknown) return DecodeStatus::kWrongId;
+  return kValidators[static_cast<std::size_t>(kind)](f, ids);
 }
 
 }  // namespace diffbot::protocol
