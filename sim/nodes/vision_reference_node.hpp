@@ -1,15 +1,19 @@
 #pragma once
-/// The companion vision computer as a CAN node: the rendered camera, the stereo pipeline and the planner
-/// (VisionReferences), sending a Reference frame for every camera frame with a pose estimate (or bridged
-/// with the controller's odometry, vision.bridge_*) and nothing for the others. After a gap longer than the
-/// firmware's reference timeout it re-arms the controller with a clear-faults command along with the first
-/// fresh reference (the firmware braked and latched the fault). Host code.
+/// The companion vision computer as a CAN node: the rendered camera in front of the shipped vision node
+/// (VisionReferences: the stereo pipeline and the planner of diffbot-vision), whose CanReferenceSink sends a
+/// Reference frame for every camera frame with a pose estimate (or bridged with the controller's odometry,
+/// vision.bridge_*) and nothing for the others, and which reads the controller's TelemetryPose as
+/// diffbot-vision does. With vision.rearm (simulation only), after a gap longer than the firmware's reference
+/// timeout it also re-arms the controller with a clear-faults command along with the first fresh reference
+/// (the firmware braked and latched the fault): the shipped node never does. Host code.
 
 #include <cstdint>
+#include <optional>
 
 #include "diffbot/hal/can.hpp"
 #include "diffbot/protocol/e2e.hpp"
 #include "diffbot/protocol/messages.hpp"
+#include "diffbot/vision/can_reference_sink.hpp"
 #include "nodes/reference_source.hpp"
 #include "nodes/vision_references.hpp"
 
@@ -25,25 +29,19 @@ class VisionReferenceNode {
         timeout_us_(static_cast<std::uint64_t>(s.vision.reference_timeout * 1e6)) {}
 
   /// A frame the node received: the controller's TelemetryPose is the odometry the bridge runs on.
-  void observe(const hal::CanRxFrame& rx) {
-    protocol::TelemetryPose pose;
-    std::uint8_t counter = 0;
-    if (protocol::identify(rx.frame.id, ids_) == protocol::MessageKind::kTelemetryPose &&
-        protocol::decode(rx.frame, ids_, pose, counter) == protocol::DecodeStatus::kOk)
-      references_.odometry(pose.x, pose.y, pose.theta);
-  }
+  void observe(const hal::CanRxFrame& rx) { (void)references_.on_bus_frame(rx.frame, ids_); }
 
   /// Takes a camera frame when one is due and sends its reference, if it has one.
   ReferencePoll poll(Bus& bus, std::uint64_t now_us, const Eigen::Vector3d& true_pose) {
+    if (!sink_) {  // the node's port is the same at every poll
+      sink_.emplace(bus, ids_);
+      references_.send_to(&*sink_);
+    }
+    const std::uint32_t handed_before = handed_to_bus();
     const auto frame = references_.poll(static_cast<double>(now_us) * 1e-6, true_pose);
     if (!frame) return {};
-    if (!frame->sent) return {true, false};
-    const protocol::Reference m{static_cast<float>(frame->plan.twist.v),
-                                static_cast<float>(frame->plan.twist.omega)};
+    if (!frame->sent || handed_to_bus() == handed_before) return {true, false};  // none, or refused
     hal::CanFrame f;
-    if (protocol::encode(m, reference_counter_.next(), ids_, f) != protocol::EncodeStatus::kOk)
-      return {true, false};
-    (void)bus.send(f);
     if (rearm_ && have_sent_ && now_us - last_sent_us_ > timeout_us_ &&
         protocol::encode(protocol::Command{protocol::CommandCode::kClearFaults}, command_counter_.next(),
                          ids_, f) == protocol::EncodeStatus::kOk) {
@@ -57,6 +55,8 @@ class VisionReferenceNode {
   }
 
   [[nodiscard]] std::uint32_t sent() const { return sent_; }
+  /// References the sink encoded and gave the bus (queued or dropped by it).
+  [[nodiscard]] std::uint32_t handed_to_bus() const { return sink_ ? sink_->sent() + sink_->dropped() : 0u; }
   [[nodiscard]] std::uint32_t rearms() const { return rearms_; }
   [[nodiscard]] const VisionReferences& references() const { return references_; }
 
@@ -65,7 +65,8 @@ class VisionReferenceNode {
   protocol::NodeIds ids_;
   bool rearm_;
   std::uint64_t timeout_us_;
-  protocol::AliveCounter reference_counter_{}, command_counter_{};
+  std::optional<vision::CanReferenceSink<Bus>> sink_;
+  protocol::AliveCounter command_counter_{};
   std::uint64_t last_sent_us_ = 0;
   bool have_sent_ = false;
   std::uint32_t sent_ = 0, rearms_ = 0;

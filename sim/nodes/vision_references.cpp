@@ -9,8 +9,12 @@
 
 namespace diffbot::sim {
 
+/// The shipped node's sink, forwarding to the one the caller chose (none: nothing is sent).
 struct VisionReferences::Sink final : vision::ReferenceSink {
-  void send(const vision::ReferenceCommand&) override {}
+  vision::ReferenceSink* target = nullptr;
+  void send(const vision::ReferenceCommand& r) override {
+    if (target != nullptr) target->send(r);
+  }
 };
 
 StereoCameraConfig camera_config_for(const Scenario& s) {
@@ -61,6 +65,12 @@ VisionReferences::VisionReferences(const Scenario& s) : settings_(s.vision) {
 VisionReferences::~VisionReferences() = default;
 
 void VisionReferences::odometry(double x, double y, double theta) { node_->odometry(x, y, theta); }
+
+bool VisionReferences::on_bus_frame(const hal::CanFrame& frame, const protocol::NodeIds& ids) {
+  return node_->on_bus_frame(frame, ids);
+}
+
+void VisionReferences::send_to(vision::ReferenceSink* sink) { sink_->target = sink; }
 
 std::optional<vision::FrameReport> VisionReferences::poll(double t, const Eigen::Vector3d& true_pose) {
   if (t + 1e-9 < next_frame_) return std::nullopt;

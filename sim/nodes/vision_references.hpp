@@ -35,6 +35,13 @@ class VisionReferences {
 
   /// The robot's odometry, the controller's own estimate (never the true pose): the bridge's input.
   void odometry(double x, double y, double theta);
+  /// A frame from the bus, as the shipped node reads it (vision::VisionNode::on_bus_frame: the controller's
+  /// TelemetryPose is the odometry). True when it was one.
+  bool on_bus_frame(const hal::CanFrame& frame, const protocol::NodeIds& ids);
+
+  /// Where the shipped node sends its references: a vision::CanReferenceSink on a bus, as in diffbot-vision.
+  /// Without one they are only reported (FrameReport::plan). `sink` must outlive this object.
+  void send_to(vision::ReferenceSink* sink);
 
   [[nodiscard]] unsigned frames() const { return frames_; }
   /// Frames that sent no reference.
