@@ -14,6 +14,7 @@
 
 #include "dbc.hpp"
 #include "diffbot/protocol/crc8.hpp"
+#include "diffbot/protocol/message_layouts.hpp"
 #include "diffbot/protocol/messages.hpp"
 #include "message_table.hpp"
 
@@ -210,6 +211,25 @@ TEST(DiffbotDbc, ScaleAndRangeOfEverySignalMatchTheFirmwareLimits) {
   }
   // 49 fields; u1, u2 and both wheels' wheel_speed and current have three more ranges each.
   EXPECT_EQ(checked, 49 + 6 * 3);
+}
+
+// The firmware's layout table (message_layouts.hpp) names each field's bits: the DBC signal of that name has
+// the same bits (range 0's signal for a ranged field). The behavioural tests below catch a field whose bits,
+// scale or member are wrong; this one catches a right field under the wrong name.
+TEST(DiffbotDbc, EveryFieldOfTheFirmwareLayoutTableIsTheDbcSignalOfItsName) {
+  int checked = 0;
+  for (const Codec& c : codecs()) {
+    const dbc::Message& m = message_of(c);
+    for (const layout::Signal& fs : layout::signals(c.kind)) {
+      const dbc::Signal* s = m.find_signal(fs.name);
+      ASSERT_NE(s, nullptr) << c.name << "." << fs.name;
+      EXPECT_EQ(s->start_bit, fs.start) << c.name << "." << fs.name;
+      EXPECT_EQ(s->length, fs.length) << c.name << "." << fs.name;
+      EXPECT_EQ(s->is_signed, fs.min_code < 0) << c.name << "." << fs.name;
+      ++checked;
+    }
+  }
+  EXPECT_EQ(checked, 49);
 }
 
 TEST(DiffbotDbc, SyncIsTheHeaderAloneFromTheControllerToTheDrivers) {

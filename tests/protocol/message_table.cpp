@@ -1,5 +1,7 @@
 #include "message_table.hpp"
 
+#include "diffbot/protocol/message_layouts.hpp"
+
 #include <cmath>
 #include <stdexcept>
 
@@ -20,19 +22,32 @@ T integer(const Values& v, const std::string& name) {
   return static_cast<T>(std::llround(at(v, name)));
 }
 
-Field scaled(const char* name, float max, double resolution, bool is_signed = true) {
-  return Field{name, FieldKind::kScaled, is_signed ? -static_cast<double>(max) : 0.0,
-               static_cast<double>(max), resolution};
-}
-Field ranged(const char* name, float max, double resolution) {
-  Field fd = scaled(name, max, resolution);
-  fd.ranges = kRangeCount;
-  return fd;
-}
-Field flag_field(const char* name) { return Field{name, FieldKind::kFlag, 0.0, 1.0, 1.0}; }
-Field int_field(const char* name, double max) { return Field{name, FieldKind::kInteger, 0.0, max, 1.0}; }
-Field enum_field(const char* name, double min, double max) {
-  return Field{name, FieldKind::kEnum, min, max, 1.0};
+/// The fields of a kind's frame as the firmware's layout table (message_layouts.hpp) lists them, in bit
+/// order. Only names, kinds and limits come from there; the struct <-> name adapters below are written by
+/// hand, so a field bound to the wrong member or the wrong bits still disagrees with the DBC.
+std::vector<Field> fields_of(MessageKind kind) {
+  std::vector<Field> out;
+  for (const layout::Signal& s : layout::signals(kind)) {
+    const double step = 1.0 / static_cast<double>(s.inv_scale);
+    Field fd{s.name, FieldKind::kScaled, static_cast<double>(s.min_code) * step,
+             static_cast<double>(s.max_code) * step, step};
+    switch (s.type) {
+      case layout::SignalType::kScaled:
+        break;
+      case layout::SignalType::kInteger:
+        fd.kind = FieldKind::kInteger;
+        break;
+      case layout::SignalType::kFlag:
+        fd.kind = FieldKind::kFlag;
+        break;
+      case layout::SignalType::kEnum:
+        fd.kind = FieldKind::kEnum;
+        break;
+    }
+    if (s.ranged) fd.ranges = kRangeCount;
+    out.push_back(fd);
+  }
+  return out;
 }
 
 template <class M>
@@ -102,9 +117,7 @@ DecodeStatus decode_error3(const hal::CanFrame& fr, const NodeIds& ids, Values& 
 
 std::vector<Codec> make_codecs() {
   std::vector<Codec> c;
-  c.push_back(Codec{MessageKind::kCommand,
-                    "Command",
-                    {enum_field("code", 1, 4)},
+  c.push_back(Codec{MessageKind::kCommand, "Command", fields_of(MessageKind::kCommand),
                     [](const Values& v, std::uint8_t k, const NodeIds& ids, hal::CanFrame& out) {
                       return encode(Command{static_cast<CommandCode>(integer<std::uint8_t>(v, "code"))}, k,
                                     ids, out);
@@ -115,22 +128,17 @@ std::vector<Codec> make_codecs() {
                       if (s == DecodeStatus::kOk) out = {{"code", static_cast<double>(m.code)}};
                       return s;
                     }});
-  c.push_back(
-      Codec{MessageKind::kMotorCommand,
-            "MotorCommand",
-            {flag_field("enable"), ranged("u1", kMaxVoltage, 0.001), ranged("u2", kMaxVoltage, 0.001)},
-            [](const Values& v, std::uint8_t k, const NodeIds& ids, hal::CanFrame& out) {
-              return encode(MotorCommand{f(v, "u1"), f(v, "u2"), flag(v, "enable")}, k, ids, out);
-            },
-            [](const hal::CanFrame& fr, const NodeIds& ids, Values& out, std::uint8_t& k) {
-              MotorCommand m;
-              const DecodeStatus s = decode_struct(fr, ids, m, k);
-              if (s == DecodeStatus::kOk) out = {{"u1", m.u1}, {"u2", m.u2}, {"enable", m.enable}};
-              return s;
-            }});
-  const std::vector<Field> feedback_fields{
-      flag_field("enabled"), flag_field("fault"), ranged("wheel_speed", kMaxWheelSpeed, 0.001),
-      ranged("current", kMaxCurrent, 0.0005), int_field("encoder_count", 65535)};
+  c.push_back(Codec{MessageKind::kMotorCommand, "MotorCommand", fields_of(MessageKind::kMotorCommand),
+                    [](const Values& v, std::uint8_t k, const NodeIds& ids, hal::CanFrame& out) {
+                      return encode(MotorCommand{f(v, "u1"), f(v, "u2"), flag(v, "enable")}, k, ids, out);
+                    },
+                    [](const hal::CanFrame& fr, const NodeIds& ids, Values& out, std::uint8_t& k) {
+                      MotorCommand m;
+                      const DecodeStatus s = decode_struct(fr, ids, m, k);
+                      if (s == DecodeStatus::kOk) out = {{"u1", m.u1}, {"u2", m.u2}, {"enable", m.enable}};
+                      return s;
+                    }});
+  const std::vector<Field> feedback_fields = fields_of(MessageKind::kMotorFeedbackRight);
   c.push_back(Codec{MessageKind::kMotorFeedbackRight, "MotorFeedbackRight", feedback_fields,
                     [](const Values& v, std::uint8_t k, const NodeIds& ids, hal::CanFrame& out) {
                       return encode(feedback_of(v, Wheel::kRight), k, ids, out);
@@ -141,9 +149,7 @@ std::vector<Codec> make_codecs() {
                       return encode(feedback_of(v, Wheel::kLeft), k, ids, out);
                     },
                     decode_feedback<Wheel::kLeft>});
-  c.push_back(Codec{MessageKind::kReference,
-                    "Reference",
-                    {scaled("v_r", kMaxLinearVelocity, 0.001), scaled("omega_r", kMaxAngularVelocity, 0.001)},
+  c.push_back(Codec{MessageKind::kReference, "Reference", fields_of(MessageKind::kReference),
                     [](const Values& v, std::uint8_t k, const NodeIds& ids, hal::CanFrame& out) {
                       return encode(Reference{f(v, "v_r"), f(v, "omega_r")}, k, ids, out);
                     },
@@ -153,108 +159,90 @@ std::vector<Codec> make_codecs() {
                       if (s == DecodeStatus::kOk) out = {{"v_r", m.v}, {"omega_r", m.omega}};
                       return s;
                     }});
-  const std::vector<Field> pose_fields{scaled("x", kMaxPosition, 0.001), scaled("y", kMaxPosition, 0.001),
-                                       scaled("theta", kMaxHeading, 0.0001)};
+  const std::vector<Field> pose_fields = fields_of(MessageKind::kReferencePose);
   c.push_back(Codec{MessageKind::kReferencePose, "ReferencePose", pose_fields,
                     [](const Values& v, std::uint8_t k, const NodeIds& ids, hal::CanFrame& out) {
                       return encode(pose_of<ReferencePose>(v), k, ids, out);
                     },
                     decode_pose<ReferencePose>});
-  c.push_back(
-      Codec{MessageKind::kHeartbeat,
-            "Heartbeat",
-            {enum_field("state", 0, 4), int_field("faults", 1048575), int_field("invalid_frames", 4095),
-             int_field("overruns", 255), int_field("bus_off_count", 255)},
-            [](const Values& v, std::uint8_t k, const NodeIds& ids, hal::CanFrame& out) {
-              Heartbeat m;
-              m.state = static_cast<NodeState>(integer<std::uint8_t>(v, "state"));
-              m.faults = integer<std::uint32_t>(v, "faults");
-              m.invalid_frames = integer<std::uint16_t>(v, "invalid_frames");
-              m.overruns = integer<std::uint8_t>(v, "overruns");
-              m.bus_off_count = integer<std::uint8_t>(v, "bus_off_count");
-              return encode(m, k, ids, out);
-            },
-            [](const hal::CanFrame& fr, const NodeIds& ids, Values& out, std::uint8_t& k) {
-              Heartbeat m;
-              const DecodeStatus s = decode_struct(fr, ids, m, k);
-              if (s == DecodeStatus::kOk)
-                out = {{"state", static_cast<double>(m.state)},
-                       {"faults", m.faults},
-                       {"invalid_frames", m.invalid_frames},
-                       {"overruns", m.overruns},
-                       {"bus_off_count", m.bus_off_count}};
-              return s;
-            }});
+  c.push_back(Codec{MessageKind::kHeartbeat, "Heartbeat", fields_of(MessageKind::kHeartbeat),
+                    [](const Values& v, std::uint8_t k, const NodeIds& ids, hal::CanFrame& out) {
+                      Heartbeat m;
+                      m.state = static_cast<NodeState>(integer<std::uint8_t>(v, "state"));
+                      m.faults = integer<std::uint32_t>(v, "faults");
+                      m.invalid_frames = integer<std::uint16_t>(v, "invalid_frames");
+                      m.overruns = integer<std::uint8_t>(v, "overruns");
+                      m.bus_off_count = integer<std::uint8_t>(v, "bus_off_count");
+                      return encode(m, k, ids, out);
+                    },
+                    [](const hal::CanFrame& fr, const NodeIds& ids, Values& out, std::uint8_t& k) {
+                      Heartbeat m;
+                      const DecodeStatus s = decode_struct(fr, ids, m, k);
+                      if (s == DecodeStatus::kOk)
+                        out = {{"state", static_cast<double>(m.state)},
+                               {"faults", m.faults},
+                               {"invalid_frames", m.invalid_frames},
+                               {"overruns", m.overruns},
+                               {"bus_off_count", m.bus_off_count}};
+                      return s;
+                    }});
   c.push_back(Codec{MessageKind::kTelemetryPose, "TelemetryPose", pose_fields,
                     [](const Values& v, std::uint8_t k, const NodeIds& ids, hal::CanFrame& out) {
                       return encode(pose_of<TelemetryPose>(v), k, ids, out);
                     },
                     decode_pose<TelemetryPose>});
-  c.push_back(Codec{MessageKind::kTelemetryTracking,
-                    "TelemetryTracking",
-                    {scaled("e_x", kMaxTrackingPosition, 0.0001), scaled("e_y", kMaxTrackingPosition, 0.0001),
-                     scaled("e_theta", kMaxTrackingHeading, 0.0001)},
+  c.push_back(Codec{MessageKind::kTelemetryTracking, "TelemetryTracking",
+                    fields_of(MessageKind::kTelemetryTracking),
                     [](const Values& v, std::uint8_t k, const NodeIds& ids, hal::CanFrame& out) {
                       return encode(error3_of<TelemetryTracking>(v), k, ids, out);
                     },
                     decode_error3<TelemetryTracking>});
-  c.push_back(Codec{MessageKind::kTelemetryIdentPose,
-                    "TelemetryIdentPose",
-                    {scaled("e_x", kMaxIdentPosition, 0.00001), scaled("e_y", kMaxIdentPosition, 0.00001),
-                     scaled("e_theta", kMaxIdentHeading, 0.00001)},
+  c.push_back(Codec{MessageKind::kTelemetryIdentPose, "TelemetryIdentPose",
+                    fields_of(MessageKind::kTelemetryIdentPose),
                     [](const Values& v, std::uint8_t k, const NodeIds& ids, hal::CanFrame& out) {
                       return encode(error3_of<TelemetryIdentPose>(v), k, ids, out);
                     },
                     decode_error3<TelemetryIdentPose>});
-  c.push_back(Codec{MessageKind::kTelemetryIdentDrive,
-                    "TelemetryIdentDrive",
-                    {scaled("e_nu1", kMaxIdentWheelSpeed, 0.001), scaled("e_nu2", kMaxIdentWheelSpeed, 0.001),
-                     scaled("e_i1", kMaxIdentCurrent, 0.001), scaled("e_i2", kMaxIdentCurrent, 0.001)},
+  c.push_back(Codec{
+      MessageKind::kTelemetryIdentDrive, "TelemetryIdentDrive", fields_of(MessageKind::kTelemetryIdentDrive),
+      [](const Values& v, std::uint8_t k, const NodeIds& ids, hal::CanFrame& out) {
+        return encode(TelemetryIdentDrive{f(v, "e_nu1"), f(v, "e_nu2"), f(v, "e_i1"), f(v, "e_i2")}, k, ids,
+                      out);
+      },
+      [](const hal::CanFrame& fr, const NodeIds& ids, Values& out, std::uint8_t& k) {
+        TelemetryIdentDrive m;
+        const DecodeStatus s = decode_struct(fr, ids, m, k);
+        if (s == DecodeStatus::kOk)
+          out = {{"e_nu1", m.e_nu1}, {"e_nu2", m.e_nu2}, {"e_i1", m.e_i1}, {"e_i2", m.e_i2}};
+        return s;
+      }});
+  c.push_back(Codec{MessageKind::kTelemetryClf, "TelemetryClf", fields_of(MessageKind::kTelemetryClf),
                     [](const Values& v, std::uint8_t k, const NodeIds& ids, hal::CanFrame& out) {
-                      return encode(
-                          TelemetryIdentDrive{f(v, "e_nu1"), f(v, "e_nu2"), f(v, "e_i1"), f(v, "e_i2")}, k,
-                          ids, out);
+                      TelemetryClf m;
+                      m.margin = f(v, "margin");
+                      m.lyapunov = f(v, "lyapunov");
+                      m.valid = flag(v, "valid");
+                      m.u1_saturated = flag(v, "u1_saturated");
+                      m.u2_saturated = flag(v, "u2_saturated");
+                      return encode(m, k, ids, out);
                     },
                     [](const hal::CanFrame& fr, const NodeIds& ids, Values& out, std::uint8_t& k) {
-                      TelemetryIdentDrive m;
+                      TelemetryClf m;
                       const DecodeStatus s = decode_struct(fr, ids, m, k);
                       if (s == DecodeStatus::kOk)
-                        out = {{"e_nu1", m.e_nu1}, {"e_nu2", m.e_nu2}, {"e_i1", m.e_i1}, {"e_i2", m.e_i2}};
+                        out = {{"margin", m.margin},
+                               {"lyapunov", m.lyapunov},
+                               {"valid", m.valid},
+                               {"u1_saturated", m.u1_saturated},
+                               {"u2_saturated", m.u2_saturated}};
                       return s;
                     }});
-  c.push_back(
-      Codec{MessageKind::kTelemetryClf,
-            "TelemetryClf",
-            {flag_field("valid"), flag_field("u1_saturated"), flag_field("u2_saturated"),
-             scaled("margin", kMaxClfMargin, 0.000001), scaled("lyapunov", kMaxLyapunov, 0.00001, false)},
-            [](const Values& v, std::uint8_t k, const NodeIds& ids, hal::CanFrame& out) {
-              TelemetryClf m;
-              m.margin = f(v, "margin");
-              m.lyapunov = f(v, "lyapunov");
-              m.valid = flag(v, "valid");
-              m.u1_saturated = flag(v, "u1_saturated");
-              m.u2_saturated = flag(v, "u2_saturated");
-              return encode(m, k, ids, out);
-            },
-            [](const hal::CanFrame& fr, const NodeIds& ids, Values& out, std::uint8_t& k) {
-              TelemetryClf m;
-              const DecodeStatus s = decode_struct(fr, ids, m, k);
-              if (s == DecodeStatus::kOk)
-                out = {{"margin", m.margin},
-                       {"lyapunov", m.lyapunov},
-                       {"valid", m.valid},
-                       {"u1_saturated", m.u1_saturated},
-                       {"u2_saturated", m.u2_saturated}};
-              return s;
-            }});
   c.push_back(Codec{MessageKind::kSimTruthPose, "SimTruthPose", pose_fields,
                     [](const Values& v, std::uint8_t k, const NodeIds& ids, hal::CanFrame& out) {
                       return encode(pose_of<SimTruthPose>(v), k, ids, out);
                     },
                     decode_pose<SimTruthPose>});
-  c.push_back(Codec{MessageKind::kSync,
-                    "Sync",
-                    {},
+  c.push_back(Codec{MessageKind::kSync, "Sync", fields_of(MessageKind::kSync),
                     [](const Values&, std::uint8_t k, const NodeIds& ids, hal::CanFrame& out) {
                       return encode(Sync{}, k, ids, out);
                     },
@@ -264,26 +252,22 @@ std::vector<Codec> make_codecs() {
                       if (s == DecodeStatus::kOk) out = {};  // no signals besides CRC and counter
                       return s;
                     }});
-  c.push_back(
-      Codec{MessageKind::kTelemetryCycle,
-            "TelemetryCycle",
-            {scaled("age_min", kMaxCycleAge, 0.01, false), scaled("age_median", kMaxCycleAge, 0.01, false),
-             scaled("age_max", kMaxCycleAge, 0.01, false), int_field("late", kMaxLateCycles)},
-            [](const Values& v, std::uint8_t k, const NodeIds& ids, hal::CanFrame& out) {
-              return encode(TelemetryCycle{f(v, "age_min"), f(v, "age_median"), f(v, "age_max"),
-                                           integer<std::uint16_t>(v, "late")},
-                            k, ids, out);
-            },
-            [](const hal::CanFrame& fr, const NodeIds& ids, Values& out, std::uint8_t& k) {
-              TelemetryCycle m;
-              const DecodeStatus s = decode_struct(fr, ids, m, k);
-              if (s == DecodeStatus::kOk)
-                out = {{"age_min", m.age_min_ms},
-                       {"age_median", m.age_median_ms},
-                       {"age_max", m.age_max_ms},
-                       {"late", m.late}};
-              return s;
-            }});
+  c.push_back(Codec{MessageKind::kTelemetryCycle, "TelemetryCycle", fields_of(MessageKind::kTelemetryCycle),
+                    [](const Values& v, std::uint8_t k, const NodeIds& ids, hal::CanFrame& out) {
+                      return encode(TelemetryCycle{f(v, "age_min"), f(v, "age_median"), f(v, "age_max"),
+                                                   integer<std::uint16_t>(v, "late")},
+                                    k, ids, out);
+                    },
+                    [](const hal::CanFrame& fr, const NodeIds& ids, Values& out, std::uint8_t& k) {
+                      TelemetryCycle m;
+                      const DecodeStatus s = decode_struct(fr, ids, m, k);
+                      if (s == DecodeStatus::kOk)
+                        out = {{"age_min", m.age_min_ms},
+                               {"age_median", m.age_median_ms},
+                               {"age_max", m.age_max_ms},
+                               {"late", m.late}};
+                      return s;
+                    }});
   return c;
 }
 

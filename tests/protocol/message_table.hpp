@@ -1,8 +1,10 @@
 #pragma once
 // Test support: every protocol message seen through signal names, so that tests can drive the firmware's
-// encoders and decoders generically and compare them with the DBC signal by signal. The names are the DBC's
-// signal names; positions, lengths and scales are deliberately NOT restated here: the tests take them from
-// the DBC and from the firmware's behaviour and check that the two agree.
+// encoders and decoders generically and compare them with the DBC signal by signal. The field list (names,
+// kinds, limits, resolution, ranges) is read from the firmware's layout table (message_layouts.hpp), not
+// restated here; the struct <-> signal-name adapters are written by hand, so that a table entry bound to the
+// wrong member still disagrees with the DBC. Positions and lengths are not used by the tests: they take them
+// from the DBC and from the firmware's behaviour and check that the two agree.
 
 #include <cstdint>
 #include <map>
