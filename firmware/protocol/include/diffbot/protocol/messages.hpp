@@ -4,6 +4,13 @@
 /// firmware/protocol/diffbot.dbc describes the same frames; tests/protocol/dbc_agreement_test.cpp proves that
 /// the two agree bit for bit. docs/protocol.md has the frame table, rates and bus load.
 ///
+/// Where a layout is written: once, in message_layouts.hpp. Its entry for each struct lists the fields in
+/// check order (layout, struct member, DBC signal name); messages.cpp instantiates every encoder and decoder
+/// below from these entries and derives the reserved bits from them. To add a message: its struct, kind,
+/// kMessages entry, identify() case and encode/decode declarations here; its entry in message_layouts.hpp
+/// (appended to AllMessages); the two forwarding definitions in messages.cpp; the DBC message; its adapter in
+/// tests/protocol/message_table.cpp.
+///
 /// Frame layout (every message, AUTOSAR E2E profile 1 style): classic CAN, 11-bit identifier, no RTR, dlc 8,
 /// little-endian (Intel) signals. Byte 0 is the CRC-8 SAE J1850 (crc8.hpp) over the 16-bit data ID, low byte
 /// then high byte, followed by bytes 1..7. Byte 1 bits 0..3 are the alive counter (e2e.hpp). Byte 1 bits 4..7
