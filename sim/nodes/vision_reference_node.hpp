@@ -3,9 +3,9 @@
 /// (VisionReferences: the stereo pipeline and the planner of diffbot-vision), whose CanReferenceSink sends a
 /// Reference frame for every camera frame with a pose estimate (or bridged with the controller's odometry,
 /// vision.bridge_*) and nothing for the others, and which reads the controller's TelemetryPose as
-/// diffbot-vision does. With vision.rearm (simulation only), after a gap longer than the firmware's reference
-/// timeout it also re-arms the controller with a clear-faults command along with the first fresh reference
-/// (the firmware braked and latched the fault): the shipped node never does. Host code.
+/// diffbot-vision does. Like the shipped node it never clears the board's faults: after a gap longer than
+/// the reference timeout the firmware brakes and holds until an operator's clear-faults (the bench node,
+/// bus.clear_at; docs/firmware.md, "Who clears a fault"). Host code.
 
 #include <cstdint>
 #include <optional>
@@ -22,11 +22,7 @@ namespace diffbot::sim {
 template <hal::CanBus Bus>
 class VisionReferenceNode {
  public:
-  VisionReferenceNode(const Scenario& s, const protocol::NodeIds& ids)
-      : references_(s),
-        ids_(ids),
-        rearm_(s.vision.rearm),
-        timeout_us_(static_cast<std::uint64_t>(s.vision.reference_timeout * 1e6)) {}
+  VisionReferenceNode(const Scenario& s, const protocol::NodeIds& ids) : references_(s), ids_(ids) {}
 
   /// A frame the node received: the controller's TelemetryPose is the odometry the bridge runs on.
   void observe(const hal::CanRxFrame& rx) { (void)references_.on_bus_frame(rx.frame, ids_); }
@@ -41,15 +37,6 @@ class VisionReferenceNode {
     const auto frame = references_.poll(static_cast<double>(now_us) * 1e-6, true_pose);
     if (!frame) return {};
     if (!frame->sent || handed_to_bus() == handed_before) return {true, false};  // none, or refused
-    hal::CanFrame f;
-    if (rearm_ && have_sent_ && now_us - last_sent_us_ > timeout_us_ &&
-        protocol::encode(protocol::Command{protocol::CommandCode::kClearFaults}, command_counter_.next(),
-                         ids_, f) == protocol::EncodeStatus::kOk) {
-      (void)bus.send(f);
-      ++rearms_;
-    }
-    last_sent_us_ = now_us;
-    have_sent_ = true;
     ++sent_;
     return {true, true};
   }
@@ -57,19 +44,13 @@ class VisionReferenceNode {
   [[nodiscard]] std::uint32_t sent() const { return sent_; }
   /// References the sink encoded and gave the bus (queued or dropped by it).
   [[nodiscard]] std::uint32_t handed_to_bus() const { return sink_ ? sink_->sent() + sink_->dropped() : 0u; }
-  [[nodiscard]] std::uint32_t rearms() const { return rearms_; }
   [[nodiscard]] const VisionReferences& references() const { return references_; }
 
  private:
   VisionReferences references_;
   protocol::NodeIds ids_;
-  bool rearm_;
-  std::uint64_t timeout_us_;
   std::optional<vision::CanReferenceSink<Bus>> sink_;
-  protocol::AliveCounter command_counter_{};
-  std::uint64_t last_sent_us_ = 0;
-  bool have_sent_ = false;
-  std::uint32_t sent_ = 0, rearms_ = 0;
+  std::uint32_t sent_ = 0;
 };
 
 }  // namespace diffbot::sim

@@ -152,7 +152,6 @@ class VirtualBusWorld {
     if (vision != nullptr) {
       vi.counters.push_back({"camera_frames", vision->references().frames()});
       vi.counters.push_back({"frames_without_estimate", vision->references().frames_without_estimate()});
-      vi.counters.push_back({"rearms", vision->rearms()});
     }
     report.nodes.push_back(vi);
     NodeCounters be{"bench", {}};

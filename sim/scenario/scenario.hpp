@@ -146,7 +146,6 @@ struct VisionSettings {
   double lost_duration = 0.0;  ///< ... for this long; 0: never
   double reference_timeout =
       0.25;           ///< the firmware's reference watchdog: no usable reference this long brakes
-  bool rearm = true;  ///< on the bus: after a gap longer than the timeout the node sends clear-faults
   /// Until the target is first seen the node turns in place at this rate to find it (vision::TargetSearch),
   /// for at most search_turn of commanded turn; 0: it waits.
   double search_rate = 0.3;                      ///< [rad/s], positive: to the left

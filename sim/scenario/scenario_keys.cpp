@@ -648,7 +648,6 @@ Registry build_registry() {
   // 0 would brake between any two camera frames.
   add_number(r, "vision.reference_timeout", positive(kMaxTime, "a timeout", "s"),
              [](Scenario& s) -> double& { return s.vision.reference_timeout; });
-  add_bool(r, "vision.rearm", [](Scenario& s) -> bool& { return s.vision.rearm; });
   add_bool(r, "vision.require_equal_counts",
            [](Scenario& s) -> bool& { return s.vision.require_equal_counts; });
   add_number(r, "vision.search_rate",

@@ -265,7 +265,7 @@ TEST(ScenarioRanges, ControllerGainsAreWhatConfigureAccepts) {
 TEST(ScenarioRanges, NamesEnumsAndBooleansNameTheirChoices) {
   EXPECT_EQ(set_error("plant.integrator", "rk5"), "plant.integrator = rk5 is not one of rk4|euler");
   EXPECT_TRUE(
-      contains(set_error("vision.rearm", "maybe"), "vision.rearm = maybe is not a boolean: true or false"));
+      contains(set_error("drive.sync", "maybe"), "drive.sync = maybe is not a boolean: true or false"));
   EXPECT_TRUE(contains(set_error("name", ""), "name = '' is not valid"));
 }
 

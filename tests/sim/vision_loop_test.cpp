@@ -36,7 +36,7 @@ TEST(VisionLoop, PaperScenarioWithVisionReferencesMeetsTheBars) {
   EXPECT_EQ(estimates, frames) << "every frame of the nominal run gives an estimate";
 }
 
-TEST(VisionLoop, TargetLostForOneSecondBrakesAndRecovers) {
+TEST(VisionLoop, TargetLostForOneSecondBrakesAndHoldsUntilTheOperatorClears) {
   const Scenario s = scenario({"vision.lost_start=8", "vision.lost_duration=1"});
   const RunLog log = record_closed_loop(s);
   unsigned lost_frames = 0;
@@ -50,24 +50,50 @@ TEST(VisionLoop, TargetLostForOneSecondBrakesAndRecovers) {
   const auto at = [&](double t) { return log.ticks[static_cast<std::size_t>(std::llround(t / s.T))]; };
   EXPECT_EQ(at(8.5).v_cmd, 0.0) << "no reference for longer than the timeout: braking";
   EXPECT_LT(std::abs(at(8.95).plant(3)), 0.05) << "the wheels are at rest";
-  // The reference frame carries v_r in mm/s and the task reads it as float32.
-  EXPECT_NEAR(at(9.5).v_cmd, 0.2, 1e-6) << "resumes once the target is seen again";
+  EXPECT_TRUE(at(9.5).vision_estimate || at(9.5 - 1.0 / 30.0).vision_estimate) << "the target is seen again";
+  // Nobody cleared the latched reference timeout: the robot stays braked to the end of the run.
+  for (double t = 9.0; t < s.duration - 0.01; t += 0.5) EXPECT_EQ(at(t).v_cmd, 0.0) << "moved at " << t;
+  EXPECT_LT(std::abs(at(s.duration - 0.01).plant(3)), 0.05) << "and at rest";
+  ASSERT_FALSE(log.result.events.empty());
+  EXPECT_EQ(log.result.events.back().second, "fault 0x0001") << "the run ends in the fault";
+}
+
+TEST(VisionLoop, TheOperatorsClearResumesTheRunAfterTheTargetIsSeenAgain) {
+  // The bench node (the operator) clears once references flow again; the reference frame carries v_r in
+  // mm/s and the task reads it as float32.
+  const Scenario s = scenario({"vision.lost_start=8", "vision.lost_duration=1", "bus.clear_at=9.3"});
+  const RunLog log = record_closed_loop(s);
+  const auto at = [&](double t) { return log.ticks[static_cast<std::size_t>(std::llround(t / s.T))]; };
+  EXPECT_EQ(at(9.2).v_cmd, 0.0) << "still braked before the clear";
+  EXPECT_NEAR(at(9.5).v_cmd, 0.2, 1e-6) << "running again after the clear";
   expect_bars(log.result.summary);
 }
 
-TEST(VisionLoop, OverTheBusTheFirmwareFaultsBrakesAndIsRearmedByTheVisionNode) {
-  const Scenario s = scenario({"vision.lost_start=8", "vision.lost_duration=1", "duration=20"});
+TEST(VisionLoop, OverTheBusTheFirmwareFaultsBrakesAndResumesOnlyOnTheBenchClear) {
+  const auto states_of = [](const RunLog& log) {
+    std::vector<std::string> states;
+    for (const auto& [t, e] : log.result.events) states.push_back(e);
+    return states;
+  };
+  {
+    const Scenario s = scenario({"vision.lost_start=8", "vision.lost_duration=1", "duration=20"});
+    const RunLog log = record_virtual_bus(s);
+    ASSERT_TRUE(log.result.bus);
+    const std::vector<std::string> states = states_of(log);
+    ASSERT_EQ(states.size(), 3u);
+    EXPECT_EQ(states[2], "fault 0x0001");
+    EXPECT_GT(log.result.events[2].first, 8.0);
+    EXPECT_LT(log.result.events[2].first, 8.3);
+  }
+  const Scenario s =
+      scenario({"vision.lost_start=8", "vision.lost_duration=1", "duration=20", "bus.clear_at=9.3"});
   const RunLog log = record_virtual_bus(s);
-  ASSERT_TRUE(log.result.bus);
-  std::vector<std::string> states;
-  for (const auto& [t, e] : log.result.events) states.push_back(e);
+  const std::vector<std::string> states = states_of(log);
   ASSERT_EQ(states.size(), 4u);
   EXPECT_EQ(states[2], "fault 0x0001");
-  EXPECT_GT(log.result.events[2].first, 8.0);
-  EXPECT_LT(log.result.events[2].first, 8.3);
   EXPECT_EQ(states[3], "running");
-  EXPECT_GE(log.result.events[3].first, 9.0);
-  EXPECT_LT(log.result.events[3].first, 9.1);
+  EXPECT_GT(log.result.events[3].first, 9.29) << "not before the clear at 9.3 s";
+  EXPECT_LT(log.result.events[3].first, 9.35);
 }
 
 TEST(VisionLoop, RigGeometryHandsThePlannerTheRigCentresPose) {
