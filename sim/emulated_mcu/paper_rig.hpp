@@ -24,7 +24,7 @@ using World = InProcessWorld<NoSensorNoise>;
 /// their own: in the rig's unit the configuration code changed GCC's inlining of the controller step.
 [[nodiscard]] app::TaskConfig<float> profile_task_config();
 [[nodiscard]] PlantDriveConfig profile_plant_config();
-using Task = app::ControlTask<World::Port, World::Motors, core::Ionc<float>>;
+using Task = app::ControlTask<World::Port, World::Motors, core::Ionc<float, core::IoncProduct>>;
 
 struct PaperRig {
   World world{};

@@ -64,7 +64,11 @@ decltype(auto) dispatch_controller(const Scenario& s, F&& f) {
     case ControllerType::kIonc:
       break;
   }
-  return f(std::type_identity<core::Ionc<S>>{}, ionc_settings<S>(s));
+  // The flashed instantiation unless the scenario asks for an experiment (controller.feedforward = false,
+  // --ablation, ...): that runs the one that reads the switches at run time.
+  const core::IoncSettings<S> is = ionc_settings<S>(s);
+  if (core::ionc_product_switches(is)) return f(std::type_identity<core::Ionc<S, core::IoncProduct>>{}, is);
+  return f(std::type_identity<core::Ionc<S, core::IoncExperiment>>{}, is);
 }
 
 /// EKF covariance resets of a controller that has neural units; 0 for the others.

@@ -137,11 +137,13 @@ TYPED_TEST(IoncTyped, PaperStructureOverridesTheIdentifierTheLawAndTheLateralTer
 
   IoncSettings<S> bad = s;
   bad.structure = static_cast<IoncStructure>(7);
-  Ionc<S> refused;
+  Ionc<S, IoncExperiment> refused;
   EXPECT_FALSE(refused.configure(bad));
+  Ionc<S> product;
+  EXPECT_FALSE(product.configure(s)) << "the product policy does not run the paper's structure";
 
   // On the plant it runs without a non-finite voltage, whatever it tracks.
-  Ionc<S> c;
+  Ionc<S, IoncExperiment> c;
   ASSERT_TRUE(c.configure(s));
   EXPECT_GT(c.identifier().pose_neuron(0).weights().norm(), S(0));  // the random draw
   sim::PlantModel<double> plant;
@@ -166,7 +168,8 @@ TYPED_TEST(IoncTyped, PaperStructureOverridesTheIdentifierTheLawAndTheLateralTer
 
 /// A few ticks on a moving, turning state so that the identifier has learned something; returns the last
 /// output and leaves `last` as the last input.
-IoncOutput<double> run_ticks(Ionc<double>& c, IoncInput<double>& last) {
+template <class C>
+IoncOutput<double> run_ticks(C& c, IoncInput<double>& last) {
   IoncOutput<double> out;
   for (int k = 0; k < 6; ++k) {
     BlockState<double> chi;
@@ -192,7 +195,7 @@ TEST(IoncSwitches, LookAheadHoldTakesTheNextDesiredCurrentAsThePresentOne) {
   for (const LookAhead mode : {LookAhead::kHold, LookAhead::kPredict}) {
     auto s = switch_test_settings();
     s.look_ahead = mode;
-    Ionc<double> c;
+    Ionc<double, IoncExperiment> c;
     ASSERT_TRUE(c.configure(s));
     IoncInput<double> in;
     const auto out = run_ticks(c, in);
@@ -214,7 +217,7 @@ TEST(IoncSwitches, WithoutFeedforwardTheLawActsOnTheWholeVoltage) {
   auto s = switch_test_settings();
   s.look_ahead = LookAhead::kHold;  // chi_3delta,k+1 = chi_3delta,k, readable from the output
   s.feedforward = false;
-  Ionc<double> c;
+  Ionc<double, IoncExperiment> c;
   ASSERT_TRUE(c.configure(s));
   IoncInput<double> in;
   const auto out = run_ticks(c, in);
@@ -225,7 +228,7 @@ TEST(IoncSwitches, WithoutFeedforwardTheLawActsOnTheWholeVoltage) {
       inverse_optimal_law<double>(d.current - out.current_desired, nn.gains().w3.asDiagonal(), s.law);
   EXPECT_LT((out.u_unsaturated - literal).norm(), 1e-9);
   s.feedforward = true;
-  Ionc<double> ff;
+  Ionc<double, IoncExperiment> ff;
   ASSERT_TRUE(ff.configure(s));
   IoncInput<double> in_ff;
   EXPECT_GT((run_ticks(ff, in_ff).u_unsaturated - literal).norm(), 1e-3);
@@ -235,7 +238,7 @@ TEST(IoncSwitches, TwistAheadIntegratesTheLookAheadWithThePredictedTwists) {
   const auto u_of = [](bool twist_ahead, bool has, double v_ahead) {
     auto s = switch_test_settings();
     s.twist_ahead = twist_ahead;
-    Ionc<double> c;
+    Ionc<double, IoncExperiment> c;
     EXPECT_TRUE(c.configure(s));
     BlockState<double> chi;
     chi.wheel << 0.5, 0.5;
@@ -248,6 +251,50 @@ TEST(IoncSwitches, TwistAheadIntegratesTheLookAheadWithThePredictedTwists) {
   EXPECT_EQ(u_of(false, true, 0.3), held) << "off: the predicted twists are ignored";
   EXPECT_EQ(u_of(true, true, 0.1), held) << "the predicted twists equal to the held one: the same window";
   EXPECT_GT((u_of(true, true, 0.3) - held).norm(), 1e-6) << "a ramping twist moves chi_1delta,k+2, k+3";
+}
+
+TEST(IoncPolicy, TheProductRefusesEveryExperimentTheExperimentPolicyRuns) {
+  using Change = void (*)(IoncSettings<double>&);
+  const Change experiments[] = {
+      [](IoncSettings<double>& s) { s.feedforward = false; },
+      [](IoncSettings<double>& s) { s.look_ahead = LookAhead::kHold; },
+      [](IoncSettings<double>& s) { s.twist_ahead = false; },
+      [](IoncSettings<double>& s) { s.predict_to_actuation = false; },
+      [](IoncSettings<double>& s) { s.structure = IoncStructure::kPaper; },
+      [](IoncSettings<double>& s) { s.rhonn.known_structure = false; },
+      [](IoncSettings<double>& s) { s.rhonn.random_initial_weights = true; },
+      [](IoncSettings<double>& s) { s.input_gains = InputGainModel::kPrinted; },
+  };
+  for (const Change change : experiments) {
+    auto s = default_ionc_settings<double>();
+    change(s);
+    EXPECT_FALSE(ionc_product_switches(s));
+    Ionc<double> product;
+    EXPECT_FALSE(product.configure(s));
+    Ionc<double, IoncExperiment> experiment;
+    EXPECT_TRUE(experiment.configure(s));
+  }
+  // Robot configuration and gains stay run-time in the product.
+  auto s = default_ionc_settings<double>();
+  s.current_block = CurrentBlock::kFull;
+  s.gains.k_lateral = 0.0;
+  s.input_gains = InputGainModel::kZeroOrderHold;
+  EXPECT_TRUE(ionc_product_switches(s));
+  Ionc<double> product;
+  EXPECT_TRUE(product.configure(s));
+}
+
+TEST(IoncPolicy, BothPoliciesGiveTheSameBitsAtTheProductsSwitches) {
+  const auto s = default_ionc_settings<double>();
+  Ionc<double> product;
+  Ionc<double, IoncExperiment> experiment;
+  ASSERT_TRUE(product.configure(s));
+  ASSERT_TRUE(experiment.configure(s));
+  IoncInput<double> in_p, in_e;
+  const auto a = run_ticks(product, in_p);
+  const auto b = run_ticks(experiment, in_e);
+  EXPECT_EQ(a.u_unsaturated, b.u_unsaturated);
+  EXPECT_EQ(a.current_desired, b.current_desired);
 }
 
 }  // namespace

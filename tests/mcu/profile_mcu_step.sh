@@ -13,7 +13,7 @@ tick="${2:-400}"
 for tool in qemu-system-arm gdb-multiarch arm-none-eabi-addr2line; do
   command -v "$tool" >/dev/null || { echo "profile_mcu_step: $tool not installed" >&2; exit 2; }
 done
-entry="$(arm-none-eabi-nm -C "$image" | awk '/ diffbot::core::Ionc<float>::step\(/ && !n++ { print $1 }')"
+entry="$(arm-none-eabi-nm -C "$image" | awk '/ diffbot::core::Ionc<float, diffbot::core::IoncProduct>::step\(/ && !n++ { print $1 }')"
 [ -n "$entry" ] || { echo "profile_mcu_step: no Ionc<float>::step in '$image'" >&2; exit 2; }
 work="$(mktemp -d)"
 port=$((20000 + RANDOM % 20000))

@@ -12,7 +12,9 @@ namespace diffbot::core {
 template class EkfNeuron<float, kPoseRegressors>;
 template class EkfNeuron<float, kDriveRegressors>;
 template class Rhonn<float>;
-template class Ionc<float>;
+template class Rhonn<float, false>;
+template class Ionc<float, IoncProduct>;
+template class Ionc<float, IoncExperiment>;
 template class ReferenceGenerator<float>;
 template class KinematicPlanner<float>;
 template class PosePlanner<float>;

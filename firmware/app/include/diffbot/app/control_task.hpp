@@ -126,7 +126,8 @@ class ControlTask {
 
   /// Validates the configuration, sets up IONC with c.controller. Returns false on an invalid one; the task
   /// then stays idle with kFaultConfig set. Call at init, before the first tick.
-  [[nodiscard]] bool configure(const Config& c) requires std::same_as<Controller, core::Ionc<S>> {
+  [[nodiscard]] bool configure(
+      const Config& c) requires std::same_as<ControllerSettings, core::IoncSettings<S>> {
     return configure(c, c.controller);
   }
 

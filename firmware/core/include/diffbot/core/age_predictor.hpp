@@ -36,6 +36,12 @@ class AgePredictor {
 
   /// The state `fraction` (0..1) of a period after chi, with the voltage u applied throughout.
   [[nodiscard]] BlockState<S> advance(const BlockState<S>& chi, const Vec2<S>& u, S fraction) const {
+    return advance(chi, heading_of(chi.pose(2)), u, fraction);
+  }
+
+  /// The same with the sine and cosine of chi's heading already at hand.
+  [[nodiscard]] BlockState<S> advance(const BlockState<S>& chi, const Heading<S>& heading, const Vec2<S>& u,
+                                      S fraction) const {
     const S f = clamp(fraction, S(0), S(1)) * S(kSteps);
     const int j = f >= S(kSteps) ? kSteps - 1 : static_cast<int>(f);
     const S t = f - S(j);
@@ -48,7 +54,7 @@ class AgePredictor {
     out.wheel = drive.template head<2>();
     out.current = drive.template tail<2>();
     const Vec2<S> mean_wheel = S(0.5) * (chi.wheel + out.wheel);
-    out.pose = chi.pose + (f / S(kSteps)) * (kinematic_gain(kinematics_, chi.pose(2)) * mean_wheel);
+    out.pose = chi.pose + (f / S(kSteps)) * (kinematic_gain(kinematics_, heading) * mean_wheel);
     return out;
   }
 

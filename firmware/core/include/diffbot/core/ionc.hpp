@@ -7,6 +7,16 @@
 ///
 /// Contract: step() is O(1), allocation-free, non-blocking and never throws; non-finite inputs yield u = 0
 /// and valid = false. Call from the control task only.
+///
+/// Experiment switches and the policy (docs/ionc_design.md, "Experiment switches"). The switches that exist
+/// for the host's experiments (the ablation, diffbot-sim --ablation) are feedforward, look_ahead,
+/// twist_ahead, predict_to_actuation, structure, rhonn.known_structure, rhonn.random_initial_weights and
+/// input_gains = kPrinted. Ionc<S, IoncProduct> (the default, flashed) runs them at our defaults, fixed at
+/// compile time, so its step has no branch on them, and configure() refuses settings that ask for another
+/// value (ionc_product_switches()). Ionc<S, IoncExperiment> reads them from the settings at run time. What
+/// depends on the robot or is a tuning value stays run-time in both: the gains (k_lateral included), the
+/// law's weights, u_max, the current block (auto/full/reduced) with its thresholds, the identifier's tuning
+/// and learning, and input_gains Euler or ZOH (read only by configure()).
 
 #include <array>
 #include <cstdint>
@@ -74,6 +84,30 @@ template <typename S>
   return s;
 }
 
+/// The flashed controller: the experiment switches fixed at our defaults (see the file comment).
+struct IoncProduct {
+  static constexpr bool kRunTimeSwitches = false;
+  static constexpr bool kFeedforward = true;
+  static constexpr LookAhead kLookAhead = LookAhead::kPredict;
+  static constexpr bool kTwistAhead = true;
+  static constexpr bool kPredictToActuation = true;
+};
+
+/// The host's experiments: every switch read from IoncSettings at run time.
+struct IoncExperiment {
+  static constexpr bool kRunTimeSwitches = true;
+};
+
+/// True when the settings ask for no experiment: every switch at the value IoncProduct runs.
+template <typename S>
+[[nodiscard]] bool ionc_product_switches(const IoncSettings<S>& s) {
+  return s.feedforward == IoncProduct::kFeedforward && s.look_ahead == IoncProduct::kLookAhead &&
+         s.twist_ahead == IoncProduct::kTwistAhead &&
+         s.predict_to_actuation == IoncProduct::kPredictToActuation && s.structure == IoncStructure::kOurs &&
+         s.rhonn.known_structure && !s.rhonn.random_initial_weights &&
+         s.input_gains != InputGainModel::kPrinted;
+}
+
 template <typename S>
 struct IoncInput {
   BlockState<S> chi{};                                ///< measured plant state chi_k
@@ -107,15 +141,20 @@ struct IoncOutput {
   RhonnTrainingReport training{};
 };
 
-template <typename S>
+template <typename S, class Policy = IoncProduct>
 class Ionc {
  public:
   using Scalar = S;
   using Settings = IoncSettings<S>;
+  using Identifier = Rhonn<S, Policy::kRunTimeSwitches>;
   static constexpr const char* kName = "ionc";
+  /// true: the experiment switches are read from the settings (IoncExperiment).
+  static constexpr bool kRunTimeSwitches = Policy::kRunTimeSwitches;
 
-  /// Validates the settings, derives the fixed weights and resets. Returns false on invalid settings.
+  /// Validates the settings, derives the fixed weights and resets. Returns false on invalid settings, and
+  /// under IoncProduct on settings that ask for an experiment (ionc_product_switches()).
   [[nodiscard]] bool configure(const IoncSettings<S>& given) {
+    if (!kRunTimeSwitches && !ionc_product_switches(given)) return false;
     if (given.structure != IoncStructure::kOurs && given.structure != IoncStructure::kPaper) return false;
     if (given.input_gains != InputGainModel::kEuler && given.input_gains != InputGainModel::kZeroOrderHold &&
         given.input_gains != InputGainModel::kPrinted)
@@ -171,11 +210,22 @@ class Ionc {
     }
     const bool substitute = !in.measured && rhonn_.has_prediction();
     const S T = settings_.T;
-    const bool predict = !substitute && settings_.predict_to_actuation && have_previous_;
-    const BlockState<S> chi = substitute ? rhonn_.prediction()
-                              : predict
-                                  ? predictor_.advance(in.chi, prev_u_, sample_fraction(in.sample_age, T))
-                                  : in.chi;
+    const bool predict = !substitute && predict_to_actuation() && have_previous_;
+    // The state the step acts on, and the sine and cosine of its heading, computed once for w'_1 below.
+    BlockState<S> chi;
+    Heading<S> heading;
+    if (substitute) {
+      chi = rhonn_.prediction();
+      heading = heading_of(chi.pose(2));
+    } else if (predict) {
+      const Heading<S> measured = heading_of(in.chi.pose(2));
+      chi = predictor_.advance(in.chi, measured, prev_u_, sample_fraction(in.sample_age, T));
+      // A sample of age 0 keeps its heading (the same value): its sine and cosine are already at hand.
+      heading = same_value(chi.pose(2), in.chi.pose(2)) ? measured : heading_of(chi.pose(2));
+    } else {
+      chi = in.chi;
+      heading = heading_of(chi.pose(2));
+    }
     if (!substitute) {
       out.training = rhonn_.train(chi);
       out.identification_error = rhonn_.error();
@@ -186,7 +236,7 @@ class Ionc {
 
     const Features<S> f = rhonn_.features_of(chi);
     const NeuralDrift<S> d = rhonn_.drift(chi, f);
-    const Mat32<S> w1 = kinematic_gain(g, chi.pose(2));
+    const Mat32<S> w1 = kinematic_gain(g, heading);
 
     // Block 1 now, and at the predicted pose one tick ahead.  (27)
     const Vec2<S> wheel_des =
@@ -208,7 +258,7 @@ class Ionc {
 
     // Block 2 one tick ahead.
     const Vec2<S> current_des_next =
-        settings_.look_ahead == LookAhead::kPredict
+        look_ahead() == LookAhead::kPredict
             ? desired_current_ahead(next, f_next, f1_next, w1_next, current_des, wheel_des_next, ref, in)
             : current_des;
 
@@ -242,19 +292,49 @@ class Ionc {
     return out;
   }
 
-  [[nodiscard]] const Rhonn<S>& identifier() const { return rhonn_; }
+  [[nodiscard]] const Identifier& identifier() const { return rhonn_; }
   [[nodiscard]] const IoncSettings<S>& settings() const { return settings_; }
   /// True when the reduced current block runs (docs/ionc_design.md, "Fast armatures").
   [[nodiscard]] bool reduced_current_block() const { return reduced_; }
 
  private:
+  // The experiment switches: the settings' values under IoncExperiment, constants under IoncProduct.
+  [[nodiscard]] bool feedforward() const {
+    if constexpr (kRunTimeSwitches) {
+      return settings_.feedforward;
+    } else {
+      return Policy::kFeedforward;
+    }
+  }
+  [[nodiscard]] LookAhead look_ahead() const {
+    if constexpr (kRunTimeSwitches) {
+      return settings_.look_ahead;
+    } else {
+      return Policy::kLookAhead;
+    }
+  }
+  [[nodiscard]] bool twist_ahead() const {
+    if constexpr (kRunTimeSwitches) {
+      return settings_.twist_ahead;
+    } else {
+      return Policy::kTwistAhead;
+    }
+  }
+  [[nodiscard]] bool predict_to_actuation() const {
+    if constexpr (kRunTimeSwitches) {
+      return settings_.predict_to_actuation;
+    } else {
+      return Policy::kPredictToActuation;
+    }
+  }
+
   /// The current block's input: the feedforward u_eq that takes the neural model's current to its desired
   /// value one tick ahead, and the law's u_bar on the error z3 (without feedforward, the law on the model's
   /// drift against that value).
   void current_law(const Vec2<S>& z3, const Vec2<S>& drift, const Vec2<S>& current,
                    const Vec2<S>& current_des, const Vec2<S>& current_des_next, Vec2<S>& u_eq,
                    Vec2<S>& u_bar) const {
-    if (settings_.feedforward) {
+    if (feedforward()) {
       const Vec2<S> learned = drift - current;
       u_eq = (current_des_next - current_des - learned).cwiseQuotient(rhonn_.gains().w3);
       u_bar = inverse_optimal_law<S>(z3, g3_, settings_.law);
@@ -293,7 +373,7 @@ class Ionc {
     const Vec2<S> z2 = chi.wheel - wheel_des;
     Vec2<S> u_eq = Vec2<S>::Zero();
     Vec2<S> u_bar;
-    if (settings_.feedforward) {
+    if (feedforward()) {
       const Vec2<S> drift = d.wheel - chi.wheel;  // back-EMF braking and the learned rest, one tick
       u_eq = w2u_inverse_ * (wheel_des_next - wheel_des - drift);
       u_bar = inverse_optimal_law<S>(z2, g.w2u, reduced_law_);
@@ -342,12 +422,15 @@ class Ionc {
   /// k+2 when the input has them and twist_ahead is on (see the file comment).
   std::array<Vec3<S>, kReferenceWindow> reference_ahead(const IoncInput<S>& in, S T) const {
     std::array<Vec3<S>, kReferenceWindow> ref = in.reference;
-    if (settings_.twist_ahead && in.has_twist_ahead) {
+    if (twist_ahead() && in.has_twist_ahead) {
       for (std::size_t i = 2; i < kReferenceWindow; ++i)
         ref[i] = unicycle_step(ref[i - 1], in.twist_ahead[i - 2], T);
     }
     return ref;
   }
+
+  /// a and b the same value, the sign of a zero included (so their sine is the same bits).
+  static bool same_value(S a, S b) { return a == b && std::signbit(a) == std::signbit(b); }
 
   /// The sample age as a fraction of the period, within [0, 1]: an older sample is predicted over one step
   /// only (the feedback timeout of the task handles stale feedback).
@@ -368,7 +451,7 @@ class Ionc {
   }
 
   IoncSettings<S> settings_{};
-  Rhonn<S> rhonn_{};
+  Identifier rhonn_{};
   AgePredictor<S> predictor_{};
   Mat2<S> w2_inverse_ = Mat2<S>::Identity();
   Mat2<S> g3_ = Mat2<S>::Identity();

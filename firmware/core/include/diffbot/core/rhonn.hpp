@@ -106,15 +106,32 @@ template <typename S>
   return g;
 }
 
+/// The sine and cosine of a heading, computed once for everything evaluated at that heading in a step.
+template <typename S>
+struct Heading {
+  S sin = S(0);
+  S cos = S(1);
+};
+
+template <typename S>
+[[nodiscard]] Heading<S> heading_of(S theta) {
+  return {std::sin(theta), std::cos(theta)};
+}
+
 /// w'_1(theta) = T J(theta): maps wheel speeds to the pose increment over one tick.  (1), (25)
 template <typename S>
-[[nodiscard]] Mat32<S> kinematic_gain(const InputGains<S>& g, S theta) {
-  const S c = g.half_r_T * std::cos(theta);
-  const S s = g.half_r_T * std::sin(theta);
+[[nodiscard]] Mat32<S> kinematic_gain(const InputGains<S>& g, const Heading<S>& h) {
+  const S c = g.half_r_T * h.cos;
+  const S s = g.half_r_T * h.sin;
   const S w = g.half_r_T * g.inv_R;
   Mat32<S> a;
   a << c, c, s, s, w, g.turn_sign * w;
   return a;
+}
+
+template <typename S>
+[[nodiscard]] Mat32<S> kinematic_gain(const InputGains<S>& g, S theta) {
+  return kinematic_gain(g, heading_of(theta));
 }
 
 /// The six distinct sigmoid values the regressors are built from.  (11), (12)
@@ -198,12 +215,15 @@ struct RhonnTrainingReport {
   std::uint8_t resets = 0;   ///< neurons whose covariance was reset this step
 };
 
-template <typename S>
+/// RunTimeStructure: RhonnSettings::known_structure is read at run time (the host's experiments); false: the
+/// known structure is compiled in (IONC's product policy) and configure() refuses known_structure = false.
+template <typename S, bool RunTimeStructure = true>
 class Rhonn {
  public:
   /// Validates and stores the settings and fixed weights, then resets. Returns false on invalid settings.
   [[nodiscard]] bool configure(const RhonnSettings<S>& settings, const InputGains<S>& gains) {
     if (!(settings.T > S(0) && settings.beta > S(0) && std::isfinite(settings.beta))) return false;
+    if (!RunTimeStructure && !settings.known_structure) return false;
     if (!(settings.initial_weight_bound >= S(0) && std::isfinite(settings.initial_weight_bound)))
       return false;
     for (int i = 0; i < 3; ++i) {
@@ -255,7 +275,7 @@ class Rhonn {
     Vec2<S> d;
     for (int j = 0; j < 2; ++j)
       d(j) = known(wheel(j)) + drive_[static_cast<unsigned>(j)].output(drive_regressor(f, j));
-    if (gains_.reduced && settings_.known_structure) d += gains_.emf * wheel;
+    if (gains_.reduced && known_structure()) d += gains_.emf * wheel;
     return d;
   }
 
@@ -350,7 +370,14 @@ class Rhonn {
 
  private:
   /// The known-structure term chi_i,k of a neuron, or nothing for the neurons as printed.
-  [[nodiscard]] S known(S chi) const { return settings_.known_structure ? chi : S(0); }
+  [[nodiscard]] S known(S chi) const { return known_structure() ? chi : S(0); }
+  [[nodiscard]] bool known_structure() const {
+    if constexpr (RunTimeStructure) {
+      return settings_.known_structure;
+    } else {
+      return true;
+    }
+  }
 
   /// L weights uniform in [-bound, bound] from a splitmix64 stream (deterministic, no heap).
   template <int L>
