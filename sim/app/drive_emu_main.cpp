@@ -26,11 +26,12 @@
 #include <string>
 #include <vector>
 
-#include "lockstep/lockstep.hpp"
 #include "diffbot/bench/node_cli.hpp"
 #include "diffbot/bench/sim_time.hpp"
-#include "lockstep/truth_pose.hpp"
 #include "diffbot/hal/stop_signal.hpp"
+#include "lockstep/lockstep.hpp"
+#include "lockstep/time_scale_option.hpp"
+#include "lockstep/truth_pose.hpp"
 #include "nodes/drive_emulator.hpp"
 #include "nodes/vesc_emulator.hpp"
 #include "runner/node_configs.hpp"
@@ -99,10 +100,7 @@ void define_options(CLI::App& app, Options& o) {
   app.add_option("--truth-rate", o.truth_rate, "SimTruthPose frames per second (0: none)")
       ->check(CLI::Range(0.0, 1000.0))
       ->capture_default_str();
-  app.add_option("--time-scale", o.time_scale,
-                 "run in slow motion: simulated time = S x CLOCK_MONOTONIC (0 < S <= 1)")
-      ->check(CLI::Range(0.01, 1.0))
-      ->capture_default_str();
+  tools::add_time_scale_option(app, o.time_scale);
   app.add_flag(
       "--lockstep", o.lockstep,
       "be the clock of a lock-step run (docs/bench.md): one feedback period per step, each step waits for "

@@ -19,6 +19,7 @@
 #include "diffbot/bench/fw_node.hpp"
 #include "diffbot/config/robot_profile_file.hpp"
 #include "lockstep/lockstep.hpp"
+#include "lockstep/time_scale_option.hpp"
 #include "runner/node_configs.hpp"
 #include "scenario/robot_profiles.hpp"
 #include "scenario/scenario_keys.hpp"
@@ -47,10 +48,7 @@ void define_options(CLI::App& app, Options& o) {
       "robot profile YAML (docs/robot_profile.md): the controller's nominal model, supply, limits, "
       "encoder; applied after --scenario, before --set");
   app.add_option("--set", o.overrides, "override a scenario key: key=value (repeatable)");
-  app.add_option("--time-scale", o.time_scale,
-                 "run in slow motion: simulated time = S x CLOCK_MONOTONIC (0 < S <= 1)")
-      ->check(CLI::Range(0.01, 1.0))
-      ->capture_default_str();
+  tools::add_time_scale_option(app, o.time_scale);
   app.add_flag(
       "--lockstep", o.lockstep,
       "tick once per SimTruthPose of diffbot-drive-emu --lockstep instead of on the timer (simulated time "

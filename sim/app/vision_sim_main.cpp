@@ -24,12 +24,13 @@
 
 #include "camera/camera_bridge.hpp"
 #include "camera/chessboard.hpp"
-#include "lockstep/lockstep.hpp"
-#include "lockstep/truth_pose.hpp"
 #include "diffbot/hal/stop_signal.hpp"
 #include "diffbot/vision/png_io.hpp"
 #include "diffbot/vision_node/node_options.hpp"
 #include "diffbot/vision_node/node_run.hpp"
+#include "lockstep/lockstep.hpp"
+#include "lockstep/time_scale_option.hpp"
+#include "lockstep/truth_pose.hpp"
 
 namespace {
 
@@ -180,11 +181,7 @@ void define_cli(CLI::App& app, Options& o) {
                  "with --render-from-can: render nothing when the latest SimTruthPose is older than this")
       ->check(CLI::Range(1.0, 10000.0))
       ->capture_default_str();
-  app.add_option("--time-scale", o.time_scale,
-                 "with --can: slow motion, simulated time = S x CLOCK_MONOTONIC (0 < S <= 1; the same S on "
-                 "every process of the bus)")
-      ->check(CLI::Range(0.01, 1.0))
-      ->capture_default_str();
+  diffbot::tools::add_time_scale_option(app, o.time_scale, "with --can: ");
   app.add_option(
       "--lockstep-fifo", o.lockstep_fifo,
       "with --can: lock-step follower of diffbot-drive-emu --lockstep (docs/bench.md): frames counted "
