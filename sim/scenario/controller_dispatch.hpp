@@ -50,6 +50,18 @@ template <typename S>
   return d.template cast<S>();
 }
 
+/// The scalar IONC's experiments (its run-time switches, docs/ionc_design.md "Experiment switches") run in:
+/// every run dispatches over the controllers, and a second IONC instantiation in float as well would add
+/// some 40 % to the compile time of the runs for experiments nobody runs in float. A float scenario that
+/// asks for one is refused (validate_scenario names the keys).
+using kIoncExperimentScalar = double;
+
+/// The experiment switches' scenario keys, for the messages.
+inline constexpr const char* kIoncExperimentKeys =
+    "controller.feedforward, controller.look_ahead, controller.twist_ahead, controller.predict_to_actuation, "
+    "controller.structure, controller.known_structure, controller.initial_weights, controller.input_gains = "
+    "printed";
+
 /// Calls f(std::type_identity<C>{}, settings) with the scenario's controller class C in scalar S and returns
 /// what f returns.
 template <typename S, typename F>
@@ -65,10 +77,14 @@ decltype(auto) dispatch_controller(const Scenario& s, F&& f) {
       break;
   }
   // The flashed instantiation unless the scenario asks for an experiment (controller.feedforward = false,
-  // --ablation, ...): that runs the one that reads the switches at run time.
+  // --ablation, ...): that runs the one that reads the switches at run time, in double only
+  // (kIoncExperimentScalar). In float the product's configure() refuses an experiment.
   const core::IoncSettings<S> is = ionc_settings<S>(s);
-  if (core::ionc_product_switches(is)) return f(std::type_identity<core::Ionc<S, core::IoncProduct>>{}, is);
-  return f(std::type_identity<core::Ionc<S, core::IoncExperiment>>{}, is);
+  if constexpr (std::is_same_v<S, kIoncExperimentScalar>) {
+    if (!core::ionc_product_switches(is))
+      return f(std::type_identity<core::Ionc<S, core::IoncExperiment>>{}, is);
+  }
+  return f(std::type_identity<core::Ionc<S, core::IoncProduct>>{}, is);
 }
 
 /// EKF covariance resets of a controller that has neural units; 0 for the others.

@@ -785,6 +785,10 @@ void validate_bus_timing(const Scenario& s) {
   if (!(phase < std::round(period_us)))
     throw ScenarioError("bus.controller_phase_us = " + fmt_number(phase) + " us is not less than T = " +
                         fmt_number(s.T) + " s: the control tick would never run");
+  if (s.drive.sync && !(s.bus.sync_deadline_us < std::round(period_us)))
+    throw ScenarioError("bus.sync_deadline_us = " + fmt_number(s.bus.sync_deadline_us) +
+                        " us is not less than T = " + fmt_number(s.T) +
+                        " s: the synchronous cycle would compute after the next period's Sync");
   for (const auto& [key, at] : {std::pair<const char*, double>{"bus.clear_at", s.bus.clear_at},
                                 std::pair<const char*, double>{"bus.estop_at", s.bus.estop_at}}) {
     if (at > 0.0 && !whole_multiple(at * 1e6, micro))
@@ -831,7 +835,19 @@ void validate_controllers(const Scenario& s) {
                           " give IONC input gains it cannot use in " + scalar +
                           " (non-finite, singular or not positive)");
   }
+  // IONC's experiments run in double only (controller_dispatch.hpp): refused for a float run, not judged in
+  // float for a double one.
+  const bool experiment = !core::ionc_product_switches(ionc_settings<S>(s));
+  if constexpr (!std::is_same_v<S, kIoncExperimentScalar>) {
+    if (experiment && s.scalar != Scalar::kDouble && s.controller == ControllerType::kIonc)
+      throw ScenarioError(
+          std::string("controller.scalar = float runs IONC as flashed: its experiment switches (") +
+          kIoncExperimentKeys + ") need controller.scalar = double");
+  }
   for (ControllerType t : all_controllers()) {
+    if constexpr (!std::is_same_v<S, kIoncExperimentScalar>) {
+      if (experiment && t == ControllerType::kIonc) continue;
+    }
     Scenario one = s;
     one.controller = t;
     const bool ok =

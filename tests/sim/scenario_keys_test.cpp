@@ -409,10 +409,27 @@ TEST(ScenarioValidate, TheMicroStepMustDivideTAndThePhase) {
   e = validate_error({"bus.clear_at=9.0001"});
   EXPECT_TRUE(contains(e, "bus.clear_at = 9.0001 s") && contains(e, "bus.micro_step_us")) << e;
   Scenario s;
+  e = validate_error({"bus.sync_deadline_us=10000"});
+  EXPECT_TRUE(contains(e, "bus.sync_deadline_us = 10000 us is not less than T = 0.01 s")) << e;
+  e = validate_error({"T=0.001", "bus.micro_step_us=100"});
+  EXPECT_TRUE(contains(e, "bus.sync_deadline_us = 1000 us is not less than T = 0.001 s")) << e;
   for (const char* o : {"T=0.001", "bus.micro_step_us=100", "bus.controller_phase_us=300",
-                        "bus.clear_at=9.0001", "bus.estop_at=12"})
+                        "bus.sync_deadline_us=600", "bus.clear_at=9.0001", "bus.estop_at=12"})
     apply_override(s, o);
   EXPECT_NO_THROW(validate_scenario(s));
+}
+
+TEST(ScenarioValidate, IoncExperimentsRunInDoubleOnly) {
+  const std::string e = validate_error({"controller.scalar=float", "controller.feedforward=false"});
+  EXPECT_TRUE(contains(e, "controller.scalar = float runs IONC as flashed") &&
+              contains(e, "controller.feedforward"))
+      << e;
+  Scenario s;
+  apply_override(s, "controller.feedforward=false");
+  EXPECT_NO_THROW(validate_scenario(s)) << "in double the experiment instantiation runs it";
+  apply_override(s, "controller.scalar=float");
+  apply_override(s, "controller.type=pi");
+  EXPECT_NO_THROW(validate_scenario(s)) << "the switch is IONC's only";
 }
 
 TEST(ScenarioValidate, TheReferenceResumesAfterItStops) {

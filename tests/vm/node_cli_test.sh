@@ -46,6 +46,10 @@ for opt in "--lockstep" "--time-scale 0.5" "--scenario x.yaml" "--set drive.sync
 done
 expect 2 "^diffbot-fw: --vesc-right-id and --vesc-left-id are both 7" \
   "$bin/diffbot-fw" --can vcan0 --drive vesc --vesc-right-id 7 --vesc-left-id 7
+expect 2 "^diffbot-fw: --sync-deadline-us 10000 must be below --period-us 10000" \
+  "$bin/diffbot-fw" --can vcan0 --sync-deadline-us 10000
+expect 2 "^diffbot-fw-sim: bus.sync_deadline_us = 10000 us is not less than T" \
+  "$bin/diffbot-fw-sim" --can vcan0 --set bus.sync_deadline_us=10000
 expect 2 "^diffbot-fw-sim: --phase-us 10000 must be below --period-us 10000" "$bin/diffbot-fw-sim" --can vcan0 --phase-us 10000
 expect 2 "^diffbot-fw-sim: .*controller\.k1" "$bin/diffbot-fw-sim" --can vcan0 --set controller.k1=2
 expect 2 "^diffbot-fw-sim: --lockstep needs the native drives" "$bin/diffbot-fw-sim" --can vcan0 --lockstep --drive vesc

@@ -83,6 +83,11 @@ std::optional<tools::FwConfigs> build_configs(const Options& o) {
   c.link.vesc.left_id = static_cast<std::uint8_t>(o.vesc_left_id);
   if (o.sync_deadline_us) c.task.sync_deadline_us = *o.sync_deadline_us;
   tools::apply_fw_common_options(o.common, c);
+  if (c.task.sync && c.task.sync_deadline_us >= c.task.period_us) {
+    std::fprintf(stderr, "%s: --sync-deadline-us %u must be below --period-us %u\n", kProgram,
+                 c.task.sync_deadline_us, c.task.period_us);
+    return std::nullopt;
+  }
   if (c.link.vesc.right_id == c.link.vesc.left_id) {
     std::fprintf(stderr,
                  "%s: --vesc-right-id and --vesc-left-id are both %u: each wheel needs its own VESC\n",
