@@ -36,21 +36,19 @@ class VisionReferenceNode {
     const std::uint32_t handed_before = handed_to_bus();
     const auto frame = references_.poll(static_cast<double>(now_us) * 1e-6, true_pose);
     if (!frame) return {};
-    if (!frame->sent || handed_to_bus() == handed_before) return {true, false};  // none, or refused
-    ++sent_;
-    return {true, true};
+    return {true, frame->sent && handed_to_bus() != handed_before};  // false: none, or refused
   }
 
-  [[nodiscard]] std::uint32_t sent() const { return sent_; }
   /// References the sink encoded and gave the bus (queued or dropped by it).
-  [[nodiscard]] std::uint32_t handed_to_bus() const { return sink_ ? sink_->sent() + sink_->dropped() : 0u; }
+  [[nodiscard]] std::uint32_t sent() const { return handed_to_bus(); }
   [[nodiscard]] const VisionReferences& references() const { return references_; }
 
  private:
   VisionReferences references_;
   protocol::NodeIds ids_;
+  [[nodiscard]] std::uint32_t handed_to_bus() const { return sink_ ? sink_->sent() + sink_->dropped() : 0u; }
+
   std::optional<vision::CanReferenceSink<Bus>> sink_;
-  std::uint32_t sent_ = 0;
 };
 
 }  // namespace diffbot::sim

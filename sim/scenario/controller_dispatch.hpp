@@ -51,10 +51,10 @@ template <typename S>
 }
 
 /// The scalar IONC's experiments (its run-time switches, docs/ionc_design.md "Experiment switches") run in:
-/// every run dispatches over the controllers, and a second IONC instantiation in float as well would add
-/// some 40 % to the compile time of the runs for experiments nobody runs in float. A float scenario that
-/// asks for one is refused (validate_scenario names the keys).
-using kIoncExperimentScalar = double;
+/// every run is compiled once per controller class and scalar, so an experiment instantiation in float as
+/// well would compile each run once more, for experiments nobody runs in float. A float scenario that asks
+/// for one is refused (validate_scenario names the keys).
+using IoncExperimentScalar = double;
 
 /// The experiment switches' scenario keys, for the messages.
 inline constexpr const char* kIoncExperimentKeys =
@@ -78,9 +78,9 @@ decltype(auto) dispatch_controller(const Scenario& s, F&& f) {
   }
   // The flashed instantiation unless the scenario asks for an experiment (controller.feedforward = false,
   // --ablation, ...): that runs the one that reads the switches at run time, in double only
-  // (kIoncExperimentScalar). In float the product's configure() refuses an experiment.
+  // (IoncExperimentScalar). In float the product's configure() refuses an experiment.
   const core::IoncSettings<S> is = ionc_settings<S>(s);
-  if constexpr (std::is_same_v<S, kIoncExperimentScalar>) {
+  if constexpr (std::is_same_v<S, IoncExperimentScalar>) {
     if (!core::ionc_product_switches(is))
       return f(std::type_identity<core::Ionc<S, core::IoncExperiment>>{}, is);
   }

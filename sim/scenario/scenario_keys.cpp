@@ -838,14 +838,14 @@ void validate_controllers(const Scenario& s) {
   // IONC's experiments run in double only (controller_dispatch.hpp): refused for a float run, not judged in
   // float for a double one.
   const bool experiment = !core::ionc_product_switches(ionc_settings<S>(s));
-  if constexpr (!std::is_same_v<S, kIoncExperimentScalar>) {
+  if constexpr (!std::is_same_v<S, IoncExperimentScalar>) {
     if (experiment && s.scalar != Scalar::kDouble && s.controller == ControllerType::kIonc)
       throw ScenarioError(
           std::string("controller.scalar = float runs IONC as flashed: its experiment switches (") +
           kIoncExperimentKeys + ") need controller.scalar = double");
   }
   for (ControllerType t : all_controllers()) {
-    if constexpr (!std::is_same_v<S, kIoncExperimentScalar>) {
+    if constexpr (!std::is_same_v<S, IoncExperimentScalar>) {
       if (experiment && t == ControllerType::kIonc) continue;
     }
     Scenario one = s;
