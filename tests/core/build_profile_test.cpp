@@ -7,8 +7,10 @@
 #include <string>
 #include <vector>
 
+#include "diffbot/app/control_task.hpp"
 #include "diffbot/app/task_profile.hpp"
 #include "diffbot/config/robot_profile_file.hpp"
+#include "diffbot/hal/virtual_can.hpp"
 #include "diffbot/robot/shipped/geometry_only.hpp"
 #include "diffbot/robot/shipped/heavy_100kg.hpp"
 #include "diffbot/robot/shipped/mid_9kg.hpp"
@@ -87,6 +89,37 @@ TEST(BuildProfile, TheBoardsFloatProfileIsTheSameCompletionInFloat) {
       }
     }
     EXPECT_EQ(core::first_invalid_field(s.robot_float), ProfileField::kCount);
+  }
+}
+
+TEST(BuildProfile, EveryShippedProfileConfiguresTheBoardsTaskWithEitherDrive) {
+  using Port = hal::VirtualCanPort;
+  static app::ControlTask<Port, app::NativeDrives<Port>> native_task;  // large: not on the stack
+  static app::ControlTask<Port, app::VescDrives<Port>> vesc_task;
+  for (const Shipped& s : shipped_profiles()) {
+    SCOPED_TRACE(s.stem);
+    // The board's compile-time profile, and the file as diffbot-fw --robot reads it (double, then float).
+    const core::RobotProfile<float> from_file =
+        core::cast_profile<float>(config::load_robot_profile(path_of(s)).profile);
+    EXPECT_EQ(from_file.given, s.robot_float.given);
+    for (std::size_t i = 0; i < core::kProfileFields; ++i) {
+      const auto f = static_cast<ProfileField>(i);
+      if (!s.robot_float.has(f)) continue;
+      EXPECT_EQ(core::profile_value(from_file, f), core::profile_value(s.robot_float, f));
+    }
+    for (const core::RobotProfile<float>* robot : {&s.robot_float, &from_file}) {
+      const app::BoardConfig<float> native = app::board_config(*robot, app::DriveProtocol::kNative);
+      EXPECT_TRUE(native.task.sync);
+      EXPECT_EQ(native.link.protocol, app::DriveProtocol::kNative);
+      EXPECT_EQ(native.task.odometry.counts_per_wheel_rev, robot->counts_per_rev);
+      EXPECT_TRUE(native_task.configure(native.task));
+      const app::BoardConfig<float> vesc = app::board_config(*robot, app::DriveProtocol::kVesc);
+      EXPECT_FALSE(vesc.task.sync) << "VESCs send on their own timers";
+      EXPECT_EQ(vesc.task.odometry.counts_per_wheel_rev, app::vesc_counts_per_wheel_rev(vesc.link.vesc));
+      EXPECT_EQ(vesc.link.vesc.gear_ratio, robot->params.N);
+      EXPECT_TRUE(app::vesc_config_valid(vesc.link.vesc));
+      EXPECT_TRUE(vesc_task.configure(vesc.task));
+    }
   }
 }
 
